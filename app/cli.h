@@ -1,0 +1,47 @@
+/* cli.h — the hexi command line: a table of subcommands and a small table-driven
+ * option parser that also writes each command's --help (every option with its
+ * unit and default). No science lives in app/. */
+#ifndef HEXI_APP_CLI_H
+#define HEXI_APP_CLI_H
+
+#include "core/core.h"
+
+typedef enum cli_type {
+  CLI_FLAG,    /* --name            sets *(int*)dest = 1 */
+  CLI_STRING,  /* --name VALUE      *(const char**)dest = VALUE */
+  CLI_DOUBLE,  /* --name X          *(double*)dest = X (finite) */
+  CLI_INT,     /* --name N          *(int*)dest = N */
+  CLI_DOUBLES  /* --name X,Y,...    exactly count numbers into (double*)dest */
+} cli_type;
+
+typedef struct cli_opt {
+  const char *name;   /* long option name without "--" */
+  cli_type type;
+  void *dest;         /* where the value goes (see cli_type) */
+  int count;          /* CLI_DOUBLES: how many comma-separated numbers */
+  const char *meta;   /* value placeholder in --help ("M", "DX,DY,DZ") */
+  const char *unit;   /* unit of the value ("m", "deg", NULL when none) */
+  const char *defval; /* default as shown in --help, NULL when none / required */
+  const char *help;   /* one-line meaning */
+  int *seen;          /* optional: set to 1 when the option was given */
+} cli_opt;
+
+/* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
+ * against opts (terminated by an entry with name NULL); --quiet and --help are
+ * always accepted. Remaining arguments go to pos (at most max_pos); fewer than
+ * min_pos is a usage error. Returns 0 to go on, 2 after printing a usage error,
+ * or -1 after printing help (the caller then exits 0). */
+int cli_parse(const char *command, const char *synopsis, const char *description, const cli_opt *opts,
+              int argc, char **argv, const char **pos, int min_pos, int max_pos, int *npos);
+
+/* Print an error record as "hexi <command>: message" and return its exit code. */
+int cli_report(const char *command, const hexi_error *err);
+
+/* Subcommands: each is int cmd_<name>(int argc, char **argv), argv[0] the name. */
+typedef struct cli_command {
+  const char *name;
+  const char *summary;
+  int (*run)(int argc, char **argv);
+} cli_command;
+
+#endif

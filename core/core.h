@@ -1,0 +1,190 @@
+/* core.h — what every hexi module shares: status codes and error records,
+ * logging and progress on stderr, atomic output files, small 3-vector helpers,
+ * and the plain data types that cross module boundaries (meshes, contact frames).
+ *
+ * Units: SI everywhere (m, kg, s, N, N·m, rad). Conversion happens once, on input.
+ */
+#ifndef HEXI_CORE_H
+#define HEXI_CORE_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- status */
+
+/* Status of every fallible call. The values are also the process exit codes
+ * (0 success, 1 failure of the computation, 2 bad input or usage). */
+typedef enum hexi_status {
+  HEXI_OK = 0,
+  HEXI_ECOMPUTE = 1, /* the computation failed (solver, numerical trouble, I/O on output) */
+  HEXI_EINPUT = 2    /* bad input or usage: file, format, option, value */
+} hexi_status;
+
+#define HEXI_ERR_MSG 1024
+
+/* An error record filled by the first failure of a call chain. The message says
+ * what is wrong, where (file and line for input files) and what to do. */
+typedef struct hexi_error {
+  hexi_status status;       /* HEXI_OK while nothing failed */
+  char msg[HEXI_ERR_MSG];   /* one or more sentences, no trailing newline */
+} hexi_error;
+
+/* Clear an error record (status HEXI_OK, empty message). Accepts NULL. */
+void hexi_error_clear(hexi_error *err);
+
+/* Fill err (if not NULL and not already set) with a printf-style message and
+ * return status, so callers can write `return hexi_fail(err, HEXI_EINPUT, ...)`.
+ * The first error wins: later calls do not overwrite it. */
+hexi_status hexi_fail(hexi_error *err, hexi_status status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ---------------------------------------------------------------- logging */
+
+/* Messages go to stderr. Notes and progress are silenced by --quiet;
+ * warnings are always printed (and counted). */
+void hexi_log_set_quiet(int quiet);
+int hexi_log_quiet(void);
+void hexi_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void hexi_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+int hexi_warn_count(void); /* warnings printed since start */
+
+/* Progress for long work: a bar with ETA on a terminal, a few plain lines
+ * otherwise; nothing when quiet. Call begin, then update with done in [0,total],
+ * then end. Cheap enough to call per item (it rate-limits itself). */
+typedef struct hexi_progress {
+  const char *label;
+  double total;
+  double t_start, t_last;
+  int tty, last_pct;
+} hexi_progress;
+void hexi_progress_begin(hexi_progress *p, const char *label, double total);
+void hexi_progress_update(hexi_progress *p, double done);
+void hexi_progress_end(hexi_progress *p);
+
+/* Monotonic wall clock in seconds (for progress and benchmarks, never for tests). */
+double hexi_now(void);
+
+/* ---------------------------------------------------------------- output files */
+
+/* An output file written under a temporary name in the same directory and renamed
+ * into place by hexi_outfile_commit, so an interrupted run never leaves a
+ * half-written result. hexi_outfile_abort (or a failed commit) removes the
+ * temporary. Parent directories are not created. */
+typedef struct hexi_outfile {
+  FILE *fp;            /* write here */
+  char path[4096];     /* final path */
+  char tmp_path[4096]; /* temporary path */
+} hexi_outfile;
+hexi_status hexi_outfile_open(hexi_outfile *out, const char *path, hexi_error *err);
+hexi_status hexi_outfile_commit(hexi_outfile *out, hexi_error *err);
+void hexi_outfile_abort(hexi_outfile *out);
+/* Temporary path for libraries that write files themselves (assimp, OCCT):
+ * fills tmp with "<dir>/.<base>.tmp-<pid>" for path; rename with hexi_rename. */
+void hexi_tmp_path_for(const char *path, char *tmp, size_t tmp_size);
+hexi_status hexi_rename(const char *tmp, const char *path, hexi_error *err);
+/* Create a directory and its parents (like mkdir -p). */
+hexi_status hexi_mkdir_p(const char *dir, hexi_error *err);
+
+/* Lowercase extension of a path without the dot ("stl"), or "" when none. */
+const char *hexi_path_ext(const char *path, char *buf, size_t buf_size);
+
+/* Format a double so that strtod gives back the same bits: the shortest of
+ * %.15g, %.16g, %.17g that round-trips. buf needs 32 bytes. Returns buf. */
+char *hexi_fmt_double(char *buf, double x);
+
+/* ---------------------------------------------------------------- 3-vectors */
+
+static inline void hexi_v3_set(double r[3], double x, double y, double z) { r[0] = x; r[1] = y; r[2] = z; }
+static inline void hexi_v3_copy(double r[3], const double a[3]) { r[0] = a[0]; r[1] = a[1]; r[2] = a[2]; }
+static inline void hexi_v3_add(double r[3], const double a[3], const double b[3]) { r[0] = a[0] + b[0]; r[1] = a[1] + b[1]; r[2] = a[2] + b[2]; }
+static inline void hexi_v3_sub(double r[3], const double a[3], const double b[3]) { r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2]; }
+static inline void hexi_v3_scale(double r[3], const double a[3], double s) { r[0] = a[0] * s; r[1] = a[1] * s; r[2] = a[2] * s; }
+/* r = a + s*b */
+static inline void hexi_v3_axpy(double r[3], const double a[3], double s, const double b[3]) { r[0] = a[0] + s * b[0]; r[1] = a[1] + s * b[1]; r[2] = a[2] + s * b[2]; }
+static inline double hexi_v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline void hexi_v3_cross(double r[3], const double a[3], const double b[3]) {
+  double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
+  r[0] = x; r[1] = y; r[2] = z;
+}
+static inline double hexi_v3_norm(const double a[3]) { return sqrt(hexi_v3_dot(a, a)); }
+/* Normalise in place; returns the old length (0 leaves a unchanged). */
+static inline double hexi_v3_normalize(double a[3]) {
+  double l = hexi_v3_norm(a);
+  if (l > 0) { a[0] /= l; a[1] /= l; a[2] /= l; }
+  return l;
+}
+
+/* ---------------------------------------------------------------- meshes */
+
+/* A triangle mesh in memory, in metres, as read by cad_in or made by geom.
+ * Vertices are welded; every triangle has three distinct vertices.
+ * Named parts (CAD bodies, OBJ groups, glTF nodes) are kept as a per-triangle id. */
+typedef struct hexi_mesh {
+  int nvert;            /* number of vertices */
+  double *vert;         /* vertex positions, m (nvert x 3) */
+  int ntri;             /* number of triangles */
+  int *tri;             /* vertex ids, counter-clockwise seen from outside (ntri x 3) */
+  int npart;            /* number of named parts (>= 1) */
+  char **part_name;     /* part names (npart), never NULL strings */
+  int *tri_part;        /* part id of each triangle (ntri) */
+  char source[4096];    /* file it came from, or a description ("parametric cuff") */
+  char unit[16];        /* unit of the source file ("mm", "m", ...) */
+  double unit_scale;    /* metres per source unit */
+} hexi_mesh;
+
+/* Allocate a mesh with room for nvert vertices, ntri triangles and one part
+ * named part (all triangles in part 0). Returns NULL when out of memory. */
+hexi_mesh *hexi_mesh_alloc(int nvert, int ntri, const char *part);
+/* Free a mesh and everything it owns. Accepts NULL. */
+void hexi_mesh_free(hexi_mesh *mesh);
+/* Axis-aligned bounds, m. */
+void hexi_mesh_bounds(const hexi_mesh *mesh, double lo[3], double hi[3]);
+/* Sum of triangle areas, m^2. */
+double hexi_mesh_area(const hexi_mesh *mesh);
+
+/* ---------------------------------------------------------------- contact frames */
+
+/* A contact frame on an interface surface: origin o on the exoskeleton surface,
+ * n pointing from the exoskeleton surface into the limb, t along the limb
+ * (proximal->distal on cuffs, front->rear on seats), b = n x t; right-handed and
+ * orthonormal. It stands for a patch of the surface of the given area. */
+typedef struct hexi_frame {
+  char name[96];     /* "<interface>_L<line>_N<node>" or "<interface>_R<row>_C<col>" */
+  int line;          /* cuff line index (seat: row), from 0 */
+  int node;          /* node along the line (seat: column), from 0 */
+  double angle_deg;  /* cuff line angle about the axis from the reference direction, deg; NAN on seats */
+  double o[3];       /* origin, m */
+  double n[3];       /* unit normal into the limb */
+  double t[3];       /* unit tangent along the limb / seat */
+  double b[3];       /* n x t */
+  double area;       /* surface area the frame stands for, m^2 */
+  /* Matching human node, when a limb surface was given (has_node): */
+  int has_node;      /* 1 when h and gap are set */
+  double h[3];       /* node on the limb surface, m */
+  double gap;        /* signed distance from o to h along n, m (negative: limb inside the shell) */
+} hexi_frame;
+
+/* A set of frames for one or more interfaces. */
+typedef struct hexi_frameset {
+  int nframe;          /* number of frames */
+  int capacity;        /* allocated length of frame */
+  hexi_frame *frame;   /* frames (nframe) */
+  int has_nodes;       /* 1 when every frame has a human node (CSV then has hx,hy,hz,gap_m) */
+} hexi_frameset;
+
+/* Make an empty set; append one frame (growing as needed); free. */
+void hexi_frameset_init(hexi_frameset *set);
+hexi_status hexi_frameset_push(hexi_frameset *set, const hexi_frame *frame, hexi_error *err);
+void hexi_frameset_free(hexi_frameset *set);
+/* Sum of frame areas, m^2. */
+double hexi_frameset_area(const hexi_frameset *set);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,28 @@
+# Every tests/test_*.c is one cmocka executable and one ctest test.
+# Tests find bundled data through HEXI_DATA_DIR, the executable through HEXI_EXE,
+# and write scratch files under the build tree (HEXI_TEST_TMP).
+file(GLOB test_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
+set(HEXI_TEST_TMP "${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${HEXI_TEST_TMP}")
+foreach(src ${test_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} "${CMAKE_CURRENT_SOURCE_DIR}/support.c")
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${HEXI_LIBS} PkgConfig::CMOCKA)
+  target_compile_definitions(${name} PRIVATE
+    HEXI_DATA_DIR="${HEXI_DATA_DIR}"
+    HEXI_TEST_TMP="${HEXI_TEST_TMP}"
+    HEXI_EXE="$<TARGET_FILE:hexi>")
+  add_dependencies(${name} hexi)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Tests with a C++ half (OpenCASCADE readers): tests/occt/*.cpp are linked into
+# every test named in HEXI_OCCT_TESTS.
+file(GLOB occt_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/occt/*.cpp")
+if(occt_srcs)
+  add_library(hexi_test_occt STATIC ${occt_srcs})
+  target_include_directories(hexi_test_occt PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(hexi_test_occt PUBLIC TKSTEP TKXSBase TKBRep TKernel TKMath TKXDESTEP TKXCAF TKLCAF TKCAF TKG3d TKTopAlgo)
+endif()

@@ -1,0 +1,51 @@
+#include "support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+extern const char *__progname;
+
+const char *test_tmp(const char *name) {
+  static char buf[8][4096];
+  static int k = 0;
+  char *b = buf[k++ & 7];
+  snprintf(b, 4096, "%s/%s-%s", HEXI_TEST_TMP, __progname, name);
+  return b;
+}
+
+int test_run_hexi(const char *args, const char *out_path) {
+  char cmd[16384];
+  snprintf(cmd, sizeof cmd, "'%s' %s >'%s' 2>&1", HEXI_EXE, args, out_path ? out_path : "/dev/null");
+  int rc = system(cmd);
+  if (rc == -1) return -1;
+  return WEXITSTATUS(rc);
+}
+
+char *test_read_file(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+    free(b);
+    b = NULL;
+  }
+  fclose(f);
+  if (b) {
+    b[n] = '\0';
+    if (len) *len = (size_t)n;
+  }
+  return b;
+}
+
+int test_file_exists(const char *path) { return access(path, F_OK) == 0; }
+
+double test_angle(const double a[3], const double b[3]) {
+  double c[3];
+  hexi_v3_cross(c, a, b);
+  return atan2(hexi_v3_norm(c), hexi_v3_dot(a, b));
+}

@@ -1,0 +1,26 @@
+/* support.h — helpers shared by the tests: scratch paths, running the hexi
+ * executable, reading files. Include after <cmocka.h>'s prerequisites. */
+#ifndef HEXI_TEST_SUPPORT_H
+#define HEXI_TEST_SUPPORT_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "core/core.h"
+
+/* Path of a scratch file in the build tree, unique per test executable:
+ * HEXI_TEST_TMP/<prog>-<name>. Returns a static buffer (one of 8 rotating). */
+const char *test_tmp(const char *name);
+/* Run "HEXI_EXE args" through the shell, stdout and stderr to out_path (may be NULL: discarded).
+ * Returns the exit code. */
+int test_run_hexi(const char *args, const char *out_path);
+/* Read a whole file into a NUL-terminated malloc'd buffer; NULL if unreadable. */
+char *test_read_file(const char *path, size_t *len);
+int test_file_exists(const char *path);
+/* Angle between two vectors, rad. */
+double test_angle(const double a[3], const double b[3]);
+
+#endif
