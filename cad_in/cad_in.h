@@ -25,6 +25,11 @@ double cadin_unit_scale(const char *unit);
  * On failure *mesh is NULL and err says what is wrong with which file. */
 hexi_status cadin_mesh_load(const char *path, const cadin_mesh_options *opt, hexi_mesh **mesh, hexi_error *err);
 
+/* Read a frames CSV as written by `hexi frames` (header name,line,node,angle_deg,
+ * ox..bz,area_m2 and optionally hx,hy,hz,gap_m; extra columns are ignored) into
+ * an initialised set. Errors name the file, line and column. */
+hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_error *err);
+
 #ifdef __cplusplus
 }
 #endif
