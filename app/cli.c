@@ -8,11 +8,12 @@
 static void print_help(const char *command, const char *synopsis, const char *description, const cli_opt *opts) {
   printf("usage: hexi %s %s\n\n%s\n\noptions:\n", command, synopsis, description);
   for (const cli_opt *o = opts; o && o->name; o++) {
-    char lhs[96];
+    char lhs[96], shortform[16] = "";
+    if (o->alias) snprintf(shortform, sizeof shortform, "-%s, ", o->alias);
     if (o->type == CLI_FLAG)
-      snprintf(lhs, sizeof lhs, "--%s", o->name);
+      snprintf(lhs, sizeof lhs, "%s--%s", shortform, o->name);
     else
-      snprintf(lhs, sizeof lhs, "--%s %s", o->name, o->meta ? o->meta : "VALUE");
+      snprintf(lhs, sizeof lhs, "%s--%s %s", shortform, o->name, o->meta ? o->meta : "VALUE");
     printf("  %-28s %s", lhs, o->help);
     if (o->unit) printf(" [%s]", o->unit);
     if (o->defval) printf(" (default: %s)", o->defval);
@@ -42,6 +43,15 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       hexi_log_set_quiet(1);
       continue;
     }
+    const cli_opt *o = opts;
+    const char *name = a + 2, *eq = NULL;
+    size_t len = 0;
+    if (a[0] == '-' && a[1] != '-' && a[1] != '\0') {
+      /* -x: a short alias, or (matching none) a positional argument */
+      for (; o && o->name; o++)
+        if (o->alias && strcmp(o->alias, a + 1) == 0) break;
+      if (o && o->name) goto matched;
+    }
     if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
       if (*npos >= max_pos) {
         fprintf(stderr, "hexi %s: unexpected argument '%s'; see 'hexi %s --help'\n", command, a, command);
@@ -51,15 +61,15 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       continue;
     }
     /* --name or --name=value */
-    const char *name = a + 2, *eq = strchr(name, '=');
-    size_t len = eq ? (size_t)(eq - name) : strlen(name);
-    const cli_opt *o = opts;
-    for (; o && o->name; o++)
+    eq = strchr(name, '=');
+    len = eq ? (size_t)(eq - name) : strlen(name);
+    for (o = opts; o && o->name; o++)
       if (strlen(o->name) == len && strncmp(o->name, name, len) == 0) break;
     if (!o || !o->name) {
       fprintf(stderr, "hexi %s: unknown option '%s'; see 'hexi %s --help'\n", command, a, command);
       return 2;
     }
+  matched:
     if (o->seen) *o->seen = 1;
     if (o->type == CLI_FLAG) {
       if (eq) {

@@ -24,11 +24,13 @@ typedef struct cli_opt {
   const char *defval; /* default as shown in --help, NULL when none / required */
   const char *help;   /* one-line meaning */
   int *seen;          /* optional: set to 1 when the option was given */
+  const char *alias;  /* optional one-letter short form without "-" ("o" for -o), NULL when none */
 } cli_opt;
 
 /* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
  * against opts (terminated by an entry with name NULL); --quiet and --help are
- * always accepted. Remaining arguments go to pos (at most max_pos); fewer than
+ * always accepted; an option with an alias is also matched by "-<alias>" (an
+ * argument "-x" that matches no alias stays positional). Remaining arguments go to pos (at most max_pos); fewer than
  * min_pos is a usage error. Returns 0 to go on, 2 after printing a usage error,
  * or -1 after printing help (the caller then exits 0). */
 int cli_parse(const char *command, const char *synopsis, const char *description, const cli_opt *opts,

@@ -21,6 +21,66 @@ hexi_status report_frames_csv(const hexi_frameset *set, const char *path, hexi_e
  * of a unitless STL). */
 hexi_status report_mesh_stl(const hexi_mesh *mesh, const char *path, const char *unit, hexi_error *err);
 
+/* ---------------------------------------------------------------- frames back to CAD
+ *
+ * Axis convention of every export (docs/export.md): a frame's local axes are
+ *   x = t (along the limb), y = b (= n x t), z = n (normal into the limb),
+ * right-handed; the origin is o. STEP places each frame's component with its
+ * placement's axis (z) = n and ref_direction (x) = t; AnyScript's ARel has the
+ * columns (t, b, n); IGES and the viewing glyphs draw n, t, b as separate lines. */
+
+/* Largest deviation from orthonormality (|n|, |t|, |b| = 1, n.t = 0, b = n x t)
+ * a frame may have to be exported. */
+#define REPORT_FRAME_ORTHO_TOL 1e-6
+
+/* Default glyph (axis line / triad) length, m. */
+#define REPORT_GLYPH_DEFAULT 0.005
+
+/* What the CAD exports draw and include. Zero-initialised fields take the
+ * defaults noted. */
+typedef struct report_export_options {
+  double glyph;      /* length of each drawn axis (STEP triad, IGES lines, PLY/glTF arrows), m; 0: REPORT_GLYPH_DEFAULT */
+  int frames_only;   /* 1: leave out the human-side nodes even when the set has them */
+  const char *title; /* name of the root assembly (STEP) / file description; NULL: "hexi_frames" */
+} report_export_options;
+
+/* Check that every frame is finite and orthonormal within REPORT_FRAME_ORTHO_TOL
+ * and that names are unique and non-empty. source names the input in messages.
+ * Every writer below calls it first. */
+hexi_status report_frames_check(const hexi_frameset *set, const char *source, hexi_error *err);
+
+/* STEP AP214 (ISO 10303-21, millimetres): a root assembly with one component per
+ * frame (PRODUCT named after the frame, placed at the frame: axis = n,
+ * ref_direction = t) carrying a triad of three polylines (x, y, z, glyph long) in
+ * its own coordinates; human nodes (when present and wanted) as components
+ * "<name>_h" with the same axes at h. */
+hexi_status report_frames_step(const hexi_frameset *set, const report_export_options *opt, const char *path,
+                               hexi_error *err);
+
+/* IGES 5.3 (millimetres, unit flag 2): per frame a point (116, label ORIGIN) at o
+ * and three lines (110, labels NORMAL, TANGENT, BINORMAL) of glyph length from o
+ * along n, t, b; subscript = frame number from 1; full names in name properties
+ * (406 form 15): "<name>", "<name>_n", "<name>_t", "<name>_b"; human nodes as
+ * points labelled HUMAN named "<name>_h". */
+hexi_status report_frames_iges(const hexi_frameset *set, const report_export_options *opt, const char *path,
+                               hexi_error *err);
+
+/* AnyScript include (metres): an AnyRefNode "HexiFrames" holding one AnyRefNode
+ * per frame (sRel = o, ARel columns t, b, n), and when the set has human nodes an
+ * AnyRefNode "HexiHumanNodes" holding one node per frame at h with the same name
+ * and axes. Names that are not AnyScript identifiers are made so ('_' for other
+ * characters, leading '_' before a digit); a clash is an error. */
+hexi_status report_frames_anyscript(const hexi_frameset *set, const report_export_options *opt, const char *path,
+                                    hexi_error *err);
+
+/* A scene for viewing through assimp's exporter: the surface (when not NULL) and
+ * per frame three thin triangles (glyph long) along n, t, b, gathered in meshes
+ * "frames_n" (red), "frames_t" (green), "frames_b" (blue). format_id is assimp's:
+ * "ply"/"plyb" (written in millimetres, PLY has no unit) or "gltf2"/"glb2"
+ * (metres, glTF's unit). Extra files (a .gltf's .bin) land next to path. */
+hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surface, const char *format_id,
+                               const report_export_options *opt, const char *path, hexi_error *err);
+
 #ifdef __cplusplus
 }
 #endif
