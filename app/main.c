@@ -9,9 +9,11 @@
 #endif
 
 int cmd_mesh_info(int argc, char **argv);
+int cmd_export(int argc, char **argv);
 
 static const cli_command commands[] = {
     {"mesh-info", "describe a mesh: units, extents, counts, components, borders, orientation, area", cmd_mesh_info},
+    {"export", "write contact frames for CAD, AnyBody or a viewer (STEP, IGES, AnyScript, CSV, PLY, glTF)", cmd_export},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
 

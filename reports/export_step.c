@@ -23,22 +23,6 @@ typedef struct step_writer {
   int next_id; /* next free entity id */
 } step_writer;
 
-/* A REAL as Part 21 wants it: digits with a decimal point, upper-case exponent,
- * the shortest form that reads back to the same double. */
-static const char *step_real(char *buf, double x) {
-  char tmp[32];
-  hexi_fmt_double(tmp, x == 0 ? 0.0 : x); /* no "-0." */
-  char *e = strpbrk(tmp, "eE");
-  char mant[40], expo[16] = "";
-  if (e) {
-    snprintf(expo, sizeof expo, "E%s", e + 1);
-    *e = '\0';
-  }
-  snprintf(mant, sizeof mant, "%s%s", tmp, strchr(tmp, '.') ? "" : ".");
-  snprintf(buf, 64, "%s%s", mant, expo);
-  return buf;
-}
-
 /* A Part 21 string: apostrophes doubled, backslashes doubled, bytes outside
  * printable ASCII replaced by '_' (frame names are ASCII by construction). */
 static void step_string(FILE *fp, const char *s) {
@@ -55,15 +39,15 @@ static void step_string(FILE *fp, const char *s) {
 static int step_point(step_writer *w, const double p_mm[3]) {
   char a[64], b[64], c[64];
   int id = w->next_id++;
-  fprintf(w->fp, "#%d=CARTESIAN_POINT('',(%s,%s,%s));\n", id, step_real(a, p_mm[0]), step_real(b, p_mm[1]),
-          step_real(c, p_mm[2]));
+  fprintf(w->fp, "#%d=CARTESIAN_POINT('',(%s,%s,%s));\n", id, export_real(a, p_mm[0]), export_real(b, p_mm[1]),
+          export_real(c, p_mm[2]));
   return id;
 }
 
 static int step_direction(step_writer *w, const double d[3]) {
   char a[64], b[64], c[64];
   int id = w->next_id++;
-  fprintf(w->fp, "#%d=DIRECTION('',(%s,%s,%s));\n", id, step_real(a, d[0]), step_real(b, d[1]), step_real(c, d[2]));
+  fprintf(w->fp, "#%d=DIRECTION('',(%s,%s,%s));\n", id, export_real(a, d[0]), export_real(b, d[1]), export_real(c, d[2]));
   return id;
 }
 

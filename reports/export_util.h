@@ -37,6 +37,22 @@ static inline struct tm export_time(void) {
   return tm;
 }
 
+/* A real number as STEP and IGES want it: digits with a decimal point and an
+ * upper-case exponent, the shortest form that reads back to the same double
+ * ("0.", "120.", "1.5E-05"). buf needs 64 bytes. Returns buf. */
+static inline const char *export_real(char *buf, double x) {
+  char tmp[32], mant[40], expo[16] = "";
+  hexi_fmt_double(tmp, x == 0 ? 0.0 : x); /* no "-0." */
+  char *e = strpbrk(tmp, "eE");
+  if (e) {
+    snprintf(expo, sizeof expo, "E%s", e + 1);
+    *e = '\0';
+  }
+  snprintf(mant, sizeof mant, "%s%s", tmp, strchr(tmp, '.') ? "" : ".");
+  snprintf(buf, 64, "%s%s", mant, expo);
+  return buf;
+}
+
 /* Last component of a path. */
 static inline const char *export_basename(const char *path) {
   const char *s = strrchr(path, '/');
