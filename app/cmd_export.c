@@ -40,7 +40,7 @@ int cmd_export(int argc, char **argv) {
       {"format", CLI_STRING, &format, 0, "FMT", NULL,
        "from the extension of -o (.step/.stp, .iges/.igs, .any, .csv, .ply, .gltf/.glb)",
        "step|iges|anyscript|csv|ply|gltf: STEP AP214 assembly (mm), IGES 5.3 points and lines (mm), AnyScript AnyRefNodes (m), "
-       "frames CSV (m), binary PLY (mm) or glTF 2 (m; .glb for one binary file) for viewing"},
+       "frames CSV (m), ASCII PLY with coloured axes (mm) or glTF 2 (m; .glb for one binary file) for viewing"},
       {"mesh", CLI_STRING, &mesh_path, 0, "FILE", NULL, "none", "ply/gltf: the interface surface to show with the frames"},
       {"unit", CLI_STRING, &unit, 0, "mm|cm|m|in", NULL, "the file's own unit (mm for STL/OBJ/PLY/OFF)",
        "unit of the coordinates in the --mesh file"},
@@ -115,7 +115,7 @@ int cmd_export(int argc, char **argv) {
   case FMT_IGES: what = "IGES 5.3, mm"; report_frames_iges(&set, &eo, output, &err); break;
   case FMT_ANYSCRIPT: what = "AnyScript, m"; report_frames_anyscript(&set, &eo, output, &err); break;
   case FMT_CSV: what = "frames CSV, m"; report_frames_csv(&set, output, &err); break;
-  case FMT_PLY: what = "binary PLY, mm"; report_frames_view(&set, mesh, "plyb", &eo, output, &err); break;
+  case FMT_PLY: what = "PLY, mm"; report_frames_view(&set, mesh, "ply", &eo, output, &err); break;
   case FMT_GLTF: {
     int glb = !strcmp(hexi_path_ext(output, ext, sizeof ext), "glb");
     what = glb ? "glTF 2 binary, m" : "glTF 2, m";

@@ -246,6 +246,13 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
   view_scene v;
   if (view_scene_build(&v, set, surface, es.glyph, scale, es.title))
     return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory building the scene", path);
+  if (!strcmp(format_id, "plyb"))
+    /* assimp 5.2 writes binary PLY colours as floats under a uchar header, which
+     * no reader can read back: binary PLY goes without colours. */
+    for (unsigned k = 0; k < v.scene.mNumMeshes; k++) {
+      free(v.mesh[k]->mColors[0]);
+      v.mesh[k]->mColors[0] = NULL;
+    }
 
   /* assimp writes the file itself (and for .gltf a .bin next to it, named after
    * the file): export into a scratch directory under the final base name, then

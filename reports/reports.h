@@ -76,7 +76,8 @@ hexi_status report_frames_anyscript(const hexi_frameset *set, const report_expor
 /* A scene for viewing through assimp's exporter: the surface (when not NULL) and
  * per frame three thin triangles (glyph long) along n, t, b, gathered in meshes
  * "frames_n" (red), "frames_t" (green), "frames_b" (blue). format_id is assimp's:
- * "ply"/"plyb" (written in millimetres, PLY has no unit) or "gltf2"/"glb2"
+ * "ply" (ASCII, coloured) / "plyb" (binary, without colours: assimp 5.2 writes
+ * binary PLY colours unreadably) in millimetres, as PLY has no unit, or "gltf2"/"glb2"
  * (metres, glTF's unit). Extra files (a .gltf's .bin) land next to path. */
 hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surface, const char *format_id,
                                const report_export_options *opt, const char *path, hexi_error *err);

@@ -48,7 +48,12 @@ extern "C" int occt_iges_entities(const char *path, occt_iges_entity **ent, int 
       x.type = e->TypeNumber();
       x.form = e->FormNumber();
       if (x.type != 110 && x.type != 116) continue;
-      if (e->HasShortLabel()) std::snprintf(x.label, sizeof x.label, "%s", e->ShortLabel()->ToCString());
+      if (e->HasShortLabel()) {
+        TCollection_AsciiString label(e->ShortLabel()->ToCString());
+        label.LeftAdjust();
+        label.RightAdjust();
+        std::snprintf(x.label, sizeof x.label, "%s", label.ToCString());
+      }
       x.subscript = e->HasSubScriptNumber() ? e->SubScriptNumber() : -1;
       Handle(IGESBasic_Name) name = Handle(IGESBasic_Name)::DownCast(e->TypedProperty(STANDARD_TYPE(IGESBasic_Name)));
       if (!name.IsNull() && !name->Value().IsNull()) std::snprintf(x.name, sizeof x.name, "%s", name->Value()->ToCString());
