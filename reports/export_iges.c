@@ -146,8 +146,6 @@ static void iges_line(iges_writer *w, const char *name, const char *label, int s
   iges_tail(w, nm);
 }
 
-static void iges_de_field_label(FILE *fp, const char *label) { fprintf(fp, "%8.8s", label); }
-
 hexi_status report_frames_iges(const hexi_frameset *set, const report_export_options *opt, const char *path,
                                hexi_error *err) {
   if (report_frames_check(set, path, err)) return err->status;
@@ -239,11 +237,10 @@ hexi_status report_frames_iges(const hexi_frameset *set, const report_export_opt
   int dseq = 0;
   for (int j = 0; j < w.nentry; j++) {
     const iges_entry *e = &w.entry[j];
-    fprintf(fp, "%8d%8d%8d%8d%8d%8d%8d%8d%02d%02d%02d%02d%c%7d\n", e->type, e->p_start, 0, 1, 0, 0, 0, 0, 0,
-            e->subordinate, 0, 0, 'D', ++dseq);
+    fprintf(fp, "%8d%8d%8d%8d%8d%8d%8d%8d%02d%02d%02d%02d%c%7d\n", e->type, e->p_start, 0, e->subordinate ? 0 : 1, 0,
+            0, 0, 0, 0, e->subordinate, 0, 0, 'D', ++dseq);
     fprintf(fp, "%8d%8d%8d%8d%8d%8s%8s", e->type, 0, e->color, e->p_count, e->form, "", "");
-    iges_de_field_label(fp, e->label);
-    fprintf(fp, "%8d%c%7d\n", e->subscript, 'D', ++dseq);
+    fprintf(fp, "%8.8s%8d%c%7d\n", e->label, e->subscript, 'D', ++dseq); /* label right-justified */
   }
   fwrite(pbuf, 1, plen, fp);
   fprintf(fp, "S%7dG%7dD%7dP%7d%40s%c%7d\n", nstart, g.seq, dseq, w.p.seq, "", 'T', 1);

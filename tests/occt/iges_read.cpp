@@ -15,6 +15,9 @@
 #include <IGESGeom_Line.hxx>
 #include <IGESGeom_Point.hxx>
 #include <Interface_Check.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
 #include <XSControl_WorkSession.hxx>
 #include <Interface_CheckIterator.hxx>
 #include <Standard_Failure.hxx>
@@ -25,6 +28,7 @@ extern "C" int occt_iges_entities(const char *path, occt_iges_entity **ent, int 
   *ent = nullptr;
   *nent = 0;
   try {
+    Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
     IGESControl_Reader reader;
     reader.SetReadVisible(false);
     if (reader.ReadFile(path) != IFSelect_RetDone) {

@@ -9,7 +9,13 @@
 #include <string>
 #include <vector>
 
+#include <Interface_CheckIterator.hxx>
 #include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <STEPControl_Reader.hxx>
+#include <XSControl_WorkSession.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <Standard_Failure.hxx>
 #include <TDF_Label.hxx>
@@ -46,8 +52,15 @@ extern "C" int occt_step_components(const char *path, occt_component **comp, int
     Interface_Static::SetCVal("xstep.cascade.unit", "M");
     STEPCAFControl_Reader reader;
     reader.SetNameMode(true);
+    Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
     if (reader.ReadFile(path) != IFSelect_RetDone) {
       std::snprintf(msg, msg_size, "%s: STEP reader failed to parse the file", path);
+      return -1;
+    }
+    // Strict: any entity the reader flags as failing (syntax, references, types) fails the read.
+    Interface_CheckIterator checks = reader.Reader().WS()->ModelCheckList();
+    if (checks.Status() == Interface_CheckFail) {
+      std::snprintf(msg, msg_size, "%s: the STEP model has failing entity checks", path);
       return -1;
     }
     if (!reader.Transfer(doc)) {
