@@ -33,6 +33,8 @@ if(TARGET hexi_test_occt)
   foreach(t ${HEXI_OCCT_TESTS})
     if(TARGET ${t})
       target_link_libraries(${t} PRIVATE hexi_test_occt)
+      set_tests_properties(${t} PROPERTIES ENVIRONMENT
+        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/occt/lsan.supp:print_suppressions=0")
     endif()
   endforeach()
 endif()
