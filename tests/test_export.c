@@ -494,21 +494,29 @@ static void assert_no_scratch_left(const char *out) {
   assert_false(test_file_exists(tmp));
 }
 
+/* Write set (and surface) as format_id to the scratch file name, check that no
+ * scratch is left, and import it back with assimp (no post-processing). */
+static const struct aiScene *export_and_import(const hexi_frameset *set, const hexi_mesh *surface,
+                                               const char *format_id, double glyph, const char *name) {
+  report_export_options opt = {glyph, 0, NULL};
+  const char *path = test_tmp(name);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(report_frames_view(set, surface, format_id, &opt, path, &err), HEXI_OK);
+  assert_no_scratch_left(path);
+  const struct aiScene *sc = aiImportFile(path, 0);
+  if (!sc) fail_msg("assimp: %s", aiGetErrorString());
+  return sc;
+}
+
 static void ply_reimports_with_surface_and_glyphs(void **state) {
   hexi_frameset set;
   make_frames(&set, 17, 1);
   hexi_mesh *surface = plate();
   const double glyph = 0.004;
-  report_export_options opt = {glyph, 0, NULL};
   const char *fmt[2] = {"ply", "plyb"}, *name[2] = {"view.ply", "view-bin.ply"};
   for (int f = 0; f < 2; f++) {
-    const char *path = test_tmp(name[f]);
-    hexi_error err;
-    hexi_error_clear(&err);
-    assert_int_equal(report_frames_view(&set, surface, fmt[f], &opt, path, &err), HEXI_OK);
-    assert_no_scratch_left(path);
-    const struct aiScene *sc = aiImportFile(path, 0);
-    if (!sc) fail_msg("assimp: %s", aiGetErrorString());
+    const struct aiScene *sc = export_and_import(&set, surface, fmt[f], glyph, name[f]);
     assert_int_equal(sc->mNumMeshes, 1); /* PLY holds one mesh: surface, then the n, t, b glyphs */
     const struct aiMesh *m = sc->mMeshes[0];
     assert_int_equal(m->mNumFaces, 2 + 3 * set.nframe);
@@ -540,17 +548,11 @@ static void gltf_reimports_with_named_meshes(void **state) {
   make_frames(&set, 13, 0);
   hexi_mesh *surface = plate();
   const double glyph = 0.003;
-  report_export_options opt = {glyph, 0, NULL};
   const char *fmt[2] = {"glb2", "gltf2"}, *name[2] = {"view.glb", "view.gltf"};
   for (int f = 0; f < 2; f++) {
-    const char *path = test_tmp(name[f]);
-    hexi_error err;
-    hexi_error_clear(&err);
-    assert_int_equal(report_frames_view(&set, surface, fmt[f], &opt, path, &err), HEXI_OK);
-    assert_no_scratch_left(path);
-    if (f == 1) assert_true(test_file_exists(test_tmp("view.bin"))); /* the .gltf's buffer, beside it */
-    const struct aiScene *sc = aiImportFile(path, 0);
-    if (!sc) fail_msg("assimp: %s", aiGetErrorString());
+    remove(test_tmp("view.bin"));
+    const struct aiScene *sc = export_and_import(&set, surface, fmt[f], glyph, name[f]);
+    assert_int_equal(test_file_exists(test_tmp("view.bin")), f == 1); /* the .gltf's buffer, beside it */
     assert_int_equal(sc->mNumMeshes, 4);
     static const char *mesh_names[4] = {"surface", "frames_n", "frames_t", "frames_b"};
     double worst = 0, c[3][3];
@@ -558,7 +560,7 @@ static void gltf_reimports_with_named_meshes(void **state) {
       const struct aiMesh *m = NULL;
       for (unsigned i = 0; i < sc->mNumMeshes; i++)
         if (!strcmp(sc->mMeshes[i]->mName.data, mesh_names[k])) m = sc->mMeshes[i];
-      if (!m) fail_msg("%s: no mesh named %s", path, mesh_names[k]);
+      if (!m) fail_msg("%s: no mesh named %s", name[f], mesh_names[k]);
       if (k == 0) {
         assert_int_equal(m->mNumFaces, 2);
         assert_int_equal(m->mNumVertices, 4);
@@ -613,6 +615,26 @@ static void command_writes_every_format(void **state) {
   assert_null(strstr(text, "thigh_"));
   assert_null(strstr(text, "HexiHumanNodes"));
   free(text);
+  /* --mesh: an STL in millimetres comes out in metres in glTF */
+  hexi_mesh *surface = plate();
+  char stl[4096];
+  snprintf(stl, sizeof stl, "%s", test_tmp("plate.stl"));
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(report_mesh_stl(surface, stl, "mm", &err), HEXI_OK);
+  const char *glb = test_tmp("cli-mesh.glb");
+  snprintf(args, sizeof args, "%s -o %s --mesh %s --unit mm --glyph 0.002", csv, glb, stl);
+  assert_int_equal(run_export(args, NULL), 0);
+  const struct aiScene *sc = aiImportFile(glb, 0);
+  assert_non_null(sc);
+  assert_int_equal(sc->mNumMeshes, 4);
+  double hi = 0;
+  for (unsigned i = 0; i < sc->mNumMeshes; i++)
+    if (!strcmp(sc->mMeshes[i]->mName.data, "surface"))
+      for (unsigned v = 0; v < sc->mMeshes[i]->mNumVertices; v++) hi = fmax(hi, sc->mMeshes[i]->mVertices[v].x);
+  assert_true(fabs(hi - 0.04) < POS_TOL);
+  aiReleaseImport(sc);
+  hexi_mesh_free(surface);
   const char *help = test_tmp("help.txt");
   assert_int_equal(run_export("--help", help), 0);
   text = test_read_file(help, NULL);
