@@ -69,10 +69,14 @@ static void iges_int(iges_stream *s, int x, char delim) {
   iges_param(s, buf, delim);
 }
 
+/* Longest string written, characters (longer ones are cut, keeping the count right). */
+#define IGES_MAX_STRING 512
+
 /* A Hollerith string "<n>H<text>". */
 static void iges_string(iges_stream *s, const char *text, char delim) {
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%zuH%s", strlen(text), text);
+  char buf[IGES_MAX_STRING + 16];
+  int n = (int)strnlen(text, IGES_MAX_STRING);
+  snprintf(buf, sizeof buf, "%dH%.*s", n, n, text);
   iges_param(s, buf, delim);
 }
 

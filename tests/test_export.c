@@ -71,6 +71,7 @@ static double dist3(const double a[3], const double b[3]) {
 static void step_reads_back_as_named_frames(void **state) {
   hexi_frameset set;
   make_frames(&set, 37, 1);
+  strcpy(set.frame[5].name, "cuff's_L1_N0"); /* a quote, doubled in the file */
   const char *path = test_tmp("frames.step");
   hexi_error err;
   hexi_error_clear(&err);
