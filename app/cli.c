@@ -30,6 +30,24 @@ static int parse_double(const char *s, double *x) {
   return !(end == s || *end != '\0' || errno == ERANGE || !isfinite(*x));
 }
 
+/* The option an argument names: "--name", "--name=value" (*eq then points at
+ * the '=') or "-alias"; NULL when it names none. */
+static const cli_opt *find_opt(const cli_opt *opts, const char *a, const char **eq) {
+  *eq = NULL;
+  if (a[0] != '-' || a[1] == '\0') return NULL;
+  if (a[1] != '-') {
+    for (const cli_opt *o = opts; o && o->name; o++)
+      if (o->alias && strcmp(o->alias, a + 1) == 0) return o;
+    return NULL;
+  }
+  const char *name = a + 2;
+  *eq = strchr(name, '=');
+  size_t len = *eq ? (size_t)(*eq - name) : strlen(name);
+  for (const cli_opt *o = opts; o && o->name; o++)
+    if (strlen(o->name) == len && strncmp(o->name, name, len) == 0) return o;
+  return NULL;
+}
+
 int cli_parse(const char *command, const char *synopsis, const char *description, const cli_opt *opts,
               int argc, char **argv, const char **pos, int min_pos, int max_pos, int *npos) {
   *npos = 0;
@@ -43,16 +61,9 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       hexi_log_set_quiet(1);
       continue;
     }
-    const cli_opt *o = opts;
-    const char *name = a + 2, *eq = NULL;
-    size_t len = 0;
-    if (a[0] == '-' && a[1] != '-' && a[1] != '\0') {
-      /* -x: a short alias, or (matching none) a positional argument */
-      for (; o && o->name; o++)
-        if (o->alias && strcmp(o->alias, a + 1) == 0) break;
-      if (o && o->name) goto matched;
-    }
-    if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
+    const char *eq = NULL;
+    const cli_opt *o = find_opt(opts, a, &eq);
+    if (!o && (strncmp(a, "--", 2) != 0 || a[2] == '\0')) {
       if (*npos >= max_pos) {
         fprintf(stderr, "hexi %s: unexpected argument '%s'; see 'hexi %s --help'\n", command, a, command);
         return 2;
@@ -60,16 +71,10 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       pos[(*npos)++] = a;
       continue;
     }
-    /* --name or --name=value */
-    eq = strchr(name, '=');
-    len = eq ? (size_t)(eq - name) : strlen(name);
-    for (o = opts; o && o->name; o++)
-      if (strlen(o->name) == len && strncmp(o->name, name, len) == 0) break;
-    if (!o || !o->name) {
+    if (!o) {
       fprintf(stderr, "hexi %s: unknown option '%s'; see 'hexi %s --help'\n", command, a, command);
       return 2;
     }
-  matched:
     if (o->seen) *o->seen = 1;
     if (o->type == CLI_FLAG) {
       if (eq) {
