@@ -31,6 +31,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 # Where bundled data lives, for the executable's defaults and for tests.
 set(HEXI_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
@@ -48,7 +49,7 @@ function(hexi_module name)
 endfunction()
 
 hexi_module(core m)
-hexi_module(cad_in hexi_core assimp::assimp LibXml2::LibXml2 PkgConfig::FYAML PkgConfig::CJSON)
+hexi_module(cad_in hexi_core assimp::assimp LibXml2::LibXml2 PkgConfig::LIBZIP PkgConfig::FYAML PkgConfig::CJSON)
 hexi_module(geom hexi_cad_in embree CGAL::CGAL Threads::Threads)
 hexi_module(solver hexi_geom PkgConfig::IPOPT PkgConfig::CJSON ${LAPACK_LIBRARIES})
 hexi_module(optimise hexi_solver PkgConfig::NLOPT)
