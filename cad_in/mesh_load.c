@@ -261,10 +261,11 @@ static void check_extents(const char *path, const char *part, const hexi_mesh *m
     snprintf(fix, sizeof fix, "did you mean --unit %s?", rep->suggest_unit);
   else
     snprintf(fix, sizeof fix, "check the unit of the CAD export");
+  const char *from = !strcmp(unit_from, "option") ? "given by --unit" : !strcmp(unit_from, "file") ? "the file's unit" : "the default";
   hexi_warn("%s%s%s%s: the mesh is %.4g m across (largest extent), implausibly %s for a body interface "
-            "(expected %g m to %g m) when read in %s (%s unit); %s",
+            "(expected %g m to %g m) with coordinates in %s (%s); %s",
             path, part ? " (part '" : "", part ? part : "", part ? "')" : "", ext, ext > CADIN_EXTENT_MAX ? "large" : "small",
-            CADIN_EXTENT_MIN, CADIN_EXTENT_MAX, m->unit, unit_from, fix);
+            CADIN_EXTENT_MIN, CADIN_EXTENT_MAX, m->unit, from, fix);
 }
 
 /* ---------------------------------------------------------------- units */
@@ -287,9 +288,11 @@ static hexi_status decide_unit(const char *path, const format_def *fmt, const ca
     snprintf(rep->unit_from, sizeof rep->unit_from, "file");
     break;
   case UNIT_COLLADA: {
-    hexi_status st = cadin_collada_unit(path, &applied, m->unit, sizeof m->unit, err);
+    double meter = 1;
+    hexi_status st = cadin_collada_unit(path, &meter, m->unit, sizeof m->unit, err);
     if (st) return st;
-    m->unit_scale = applied;
+    m->unit_scale = meter;
+    applied = (double)(ai_real)meter; /* assimp scales the root node by meter in its own precision */
     snprintf(rep->unit_from, sizeof rep->unit_from, "file");
     break;
   }

@@ -1,5 +1,5 @@
 # Every tests/test_*.c is one cmocka executable and one ctest test.
-# Tests find bundled data through HEXI_DATA_DIR, the executable through HEXI_EXE,
+# Tests find bundled data through HEXI_DATA_DIR, shared data (../shared) through HEXI_SHARED_DIR, the executable through HEXI_EXE,
 # and write scratch files under the build tree (HEXI_TEST_TMP).
 file(GLOB test_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
 set(HEXI_TEST_TMP "${CMAKE_BINARY_DIR}/test-tmp")
@@ -11,6 +11,7 @@ foreach(src ${test_srcs})
   target_link_libraries(${name} PRIVATE ${HEXI_LIBS} PkgConfig::CMOCKA)
   target_compile_definitions(${name} PRIVATE
     HEXI_DATA_DIR="${HEXI_DATA_DIR}"
+    HEXI_SHARED_DIR="${HEXI_SHARED_DIR}"
     HEXI_TEST_TMP="${HEXI_TEST_TMP}"
     HEXI_EXE="$<TARGET_FILE:hexi>")
   add_dependencies(${name} hexi)
