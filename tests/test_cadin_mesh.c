@@ -247,6 +247,13 @@ static void obj_groups_are_parts(void **state) {
   assert_int_equal(rep.npart_file, 2);
   hexi_mesh_free(m);
 
+  const char *lines = test_tmp("lines.obj");
+  write_text(lines, "v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 3\nl 1 2\nl 2 3\n");
+  m = load_ok(lines, NULL, NULL, &rep);
+  assert_int_equal(m->ntri, 1);
+  assert_int_equal(rep.nskipped, 2); /* line segments are not surface */
+  hexi_mesh_free(m);
+
   m = load_ok(path, NULL, "LID", NULL); /* case-insensitive when unambiguous */
   assert_string_equal(m->part_name[0], "lid");
   hexi_mesh_free(m);
