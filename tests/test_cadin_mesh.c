@@ -55,6 +55,21 @@ static void load_fails(const char *path, const char *unit, const char *part, con
   assert_non_null(strstr(err.msg, needle));
 }
 
+/* The importer read the file as format, in unit, decided by from ("file", "default", "option"). */
+static void check_unit(const hexi_mesh *m, const cadin_mesh_report *rep, const char *format, const char *unit, const char *from) {
+  assert_string_equal(rep->format, format);
+  assert_string_equal(m->unit, unit);
+  assert_string_equal(rep->unit_from, from);
+  assert_true(fabs(m->unit_scale - cadin_unit_scale(unit)) <= 1e-15);
+}
+
+/* The mesh has npart parts, ntri triangles and nvert vertices. */
+static void check_counts(const hexi_mesh *m, int npart, int ntri, int nvert) {
+  assert_int_equal(m->npart, npart);
+  assert_int_equal(m->ntri, ntri);
+  assert_int_equal(m->nvert, nvert);
+}
+
 /* 1 when the mesh has a vertex within tol of p. */
 static int has_vertex(const hexi_mesh *m, double x, double y, double z, double tol) {
   for (int i = 0; i < m->nvert; i++) {
@@ -145,10 +160,7 @@ static void stl_ascii_cad_normals_weld_to_8(void **state) {
   assert_int_equal(m->nvert, 8);
   assert_int_equal(m->ntri, 12);
   assert_int_equal(rep.ncorner, 36);
-  assert_string_equal(rep.format, "STL");
-  assert_string_equal(m->unit, "mm");
-  assert_string_equal(rep.unit_from, "default");
-  assert_true(m->unit_scale == 1e-3);
+  check_unit(m, &rep, "STL", "mm", "default");
   assert_int_equal(m->npart, 1);
   assert_string_equal(m->part_name[0], "Part1");
   assert_true(fabs(hexi_mesh_area(m) - 6 * 0.1 * 0.1) < 1e-12);
@@ -240,8 +252,7 @@ static void obj_groups_are_parts(void **state) {
   m = load_ok(path, NULL, "lid", &rep);
   assert_int_equal(m->npart, 1);
   assert_string_equal(m->part_name[0], "lid");
-  assert_int_equal(m->ntri, 2);
-  assert_int_equal(m->nvert, 4);
+  check_counts(m, m->npart, 2, 4);
   for (int i = 0; i < m->nvert; i++) assert_true(fabs(m->vert[3 * i + 2] - 0.1) < 1e-15);
   for (int t = 0; t < m->ntri; t++) assert_int_equal(m->tri_part[t], 0);
   assert_int_equal(rep.npart_file, 2);
@@ -333,13 +344,8 @@ static void gltf_node_transforms(void **state) {
 
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
-  assert_string_equal(rep.format, "glTF");
-  assert_string_equal(m->unit, "m");
-  assert_string_equal(rep.unit_from, "file");
-  assert_int_equal(m->npart, 3);
-  assert_int_equal(m->ntri, 12);
-  /* 3 placements x 4 corners, no two of them at the same point */
-  assert_int_equal(m->nvert, 12);
+  check_unit(m, &rep, "glTF", "m", "file");
+  check_counts(m, 3, 12, 12); /* 3 placements x 4 corners, no two of them at the same point */
   /* shell: translated */
   assert_true(has_vertex(m, 0.6, 0.2, 0.3, 1e-7));
   assert_true(has_vertex(m, 0.5, 0.2, 0.4, 1e-7));
@@ -355,8 +361,7 @@ static void gltf_node_transforms(void **state) {
   hexi_mesh_free(m);
 
   m = load_ok(path, NULL, "pad", NULL);
-  assert_int_equal(m->ntri, 4);
-  assert_int_equal(m->nvert, 4);
+  check_counts(m, m->npart, 4, 4);
   assert_true(has_vertex(m, 0, 0, 1.1, 1e-7));
   assert_true(signed_volume(m) > 0);
   hexi_mesh_free(m);
@@ -368,8 +373,7 @@ static void gltf_node_transforms(void **state) {
   assert_int_equal(aiExportScene(scene, "glb2", glb, 0), aiReturn_SUCCESS);
   aiReleaseImport(scene);
   m = load_ok(glb, NULL, NULL, NULL);
-  assert_int_equal(m->ntri, 12);
-  assert_int_equal(m->nvert, 12);
+  check_counts(m, m->npart, 12, 12);
   assert_true(has_vertex(m, 0, 0.1, 1, 1e-7));
   assert_true(has_vertex(m, 0.6, 0.2, 0.3, 1e-7));
   assert_true(fabs(signed_volume(m) - 3 * 0.1 * 0.1 * 0.1 / 6) < 1e-9);
@@ -408,13 +412,8 @@ static void collada_unit_element(void **state) {
   write_text(path, text);
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
-  assert_string_equal(rep.format, "COLLADA");
-  assert_string_equal(m->unit, "mm");
-  assert_string_equal(rep.unit_from, "file");
-  assert_true(fabs(m->unit_scale - 1e-3) < 1e-15);
-  assert_int_equal(m->npart, 2);
-  assert_int_equal(m->ntri, 8);
-  assert_int_equal(m->nvert, 8);
+  check_unit(m, &rep, "COLLADA", "mm", "file");
+  check_counts(m, 2, 8, 8);
   /* millimetres to metres, the translation applied, Z_UP not rotated to Y_UP */
   assert_true(has_vertex(m, 0.11, 0, 0, 1e-9));
   assert_true(has_vertex(m, 0.01, 0, 0.1, 1e-9));
@@ -489,9 +488,7 @@ static void threemf_unit_and_names(void **state) {
   write_3mf(path, model);
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
-  assert_string_equal(rep.format, "3MF");
-  assert_string_equal(m->unit, "in");
-  assert_string_equal(rep.unit_from, "file");
+  check_unit(m, &rep, "3MF", "in", "file");
   assert_int_equal(m->npart, 2);
   assert_int_equal(part_triangles(m, "Thigh cuff"), 4);
   assert_int_equal(part_triangles(m, "Liner"), 1);
