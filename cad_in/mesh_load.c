@@ -97,10 +97,18 @@ typedef struct loader {
   hexi_error *err;
 } loader;
 
-/* Names assimp makes up when the file has none. */
+/* Names assimp makes up when the file has none: "", "<STL_BINARY>", OBJ's
+ * "defaultobject", glTF's "nodes[3]" / "meshes[0]". */
 static int is_generic_name(const char *s) {
   size_t n = strlen(s);
-  return n == 0 || (s[0] == '<' && s[n - 1] == '>') || !strcmp(s, "defaultobject");
+  if (n == 0 || (s[0] == '<' && s[n - 1] == '>') || !strcmp(s, "defaultobject")) return 1;
+  const char *open = strchr(s, '[');
+  if ((!strncmp(s, "nodes[", 6) || !strncmp(s, "meshes[", 7)) && s[n - 1] == ']') {
+    for (const char *c = open + 1; c < s + n - 1; c++)
+      if (*c < '0' || *c > '9') return 0;
+    return 1;
+  }
+  return 0;
 }
 
 /* Id of the part with this name, adding it when new; -1 when out of memory. */

@@ -366,6 +366,19 @@ static void gltf_node_transforms(void **state) {
   assert_true(signed_volume(m) > 0);
   hexi_mesh_free(m);
 
+  /* unnamed nodes take their mesh's name */
+  const char *unnamed = test_tmp("unnamed.gltf");
+  char json2[4096];
+  snprintf(json2, sizeof json2, gltf_json_fmt, uri);
+  char *shell = strstr(json2, "\"name\":\"shell\",");
+  assert_non_null(shell);
+  memmove(shell, shell + 15, strlen(shell + 15) + 1);
+  write_text(unnamed, json2);
+  m = load_ok(unnamed, NULL, NULL, NULL);
+  assert_int_equal(m->npart, 3);
+  assert_int_equal(part_triangles(m, "tet"), 4);
+  hexi_mesh_free(m);
+
   /* the same scene as binary glTF, written by assimp's exporter */
   const struct aiScene *scene = aiImportFile(path, 0);
   assert_non_null(scene);
