@@ -559,6 +559,20 @@ static void bad_files_named(void **state) {
   write_text(flat, "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
   load_fails(flat, NULL, NULL, "degenerate");
   assert_int_equal(test_run_hexi("mesh-info /nonexistent/cuff.stl", NULL), 2);
+  char args[8192];
+  snprintf(args, sizeof args, "mesh-info '%s'", step);
+  assert_int_equal(test_run_hexi(args, NULL), 2);
+  /* an unknown --part from the command line: exit 2 and the names on offer */
+  const char *obj = test_tmp("parts.obj"), *out = test_tmp("parts.out");
+  write_text(obj, obj_box_and_lid);
+  snprintf(args, sizeof args, "mesh-info '%s' --part cuff", obj);
+  assert_int_equal(test_run_hexi(args, out), 2);
+  char *text = test_read_file(out, NULL);
+  assert_non_null(text);
+  assert_non_null(strstr(text, "no part named 'cuff'; the file has 2 parts: 'box', 'lid'"));
+  free(text);
+  snprintf(args, sizeof args, "mesh-info '%s' --part lid --quiet", obj);
+  assert_int_equal(test_run_hexi(args, out), 0);
 }
 
 /* ---------------------------------------------------------------- implausible extents */
