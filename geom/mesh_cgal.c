@@ -81,7 +81,6 @@ static int int_pair_cmp(const void *pa, const void *pb) {
 typedef struct soup_topology {
   geom_mesh_stats stats;     /* every field but nself_intersection, ndegenerate_tri and area */
   int ninvalid_tri;          /* triangles using a vertex twice */
-  int ncoincident_vertex;    /* vertices at the position of an earlier vertex */
   int *tri_component;        /* component of each triangle, numbered in order of first triangle (ntri) */
   int *component_nborder;    /* border edges of each component (ncomponent) */
   double *component_volume;  /* signed enclosed volume of each component, m^3 (ncomponent) */
@@ -116,19 +115,6 @@ static int vertex_is_pinched(const hexi_mesh *m, const int *vt, int nvt, int v, 
   return nroot > 1;
 }
 
-/* A vertex position with its id, for finding vertices at identical positions. */
-typedef struct vertex_at {
-  double x[3];
-  int id;
-} vertex_at;
-
-static int vertex_at_cmp(const void *pa, const void *pb) {
-  const vertex_at *a = pa, *b = pb;
-  for (int k = 0; k < 3; k++)
-    if (a->x[k] != b->x[k]) return a->x[k] < b->x[k] ? -1 : 1;
-  return a->id < b->id ? -1 : a->id > b->id;
-}
-
 static int sorted_triple_cmp(const void *pa, const void *pb) {
   const int *a = pa, *b = pb;
   for (int k = 0; k < 3; k++)
@@ -155,12 +141,11 @@ static hexi_status soup_topology_compute(const hexi_mesh *m, soup_topology *tp, 
   int *on_border = calloc((size_t)(nv ? nv : 1), sizeof(int));
   int *vt_start = calloc((size_t)nv + 1, sizeof(int));
   int *vt = malloc(sizeof(int) * (size_t)(ne ? ne : 1));
-  vertex_at *order = malloc(sizeof *order * (size_t)(nv ? nv : 1));
   int *triples = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
   tp->tri_component = malloc(sizeof(int) * (size_t)(nt ? nt : 1));
   int *fan = NULL, *fan_parent = NULL;
   hexi_status st = HEXI_OK;
-  if (!edges || !tri_parent || !vert_parent || !on_border || !vt_start || !vt || !order || !triples ||
+  if (!edges || !tri_parent || !vert_parent || !on_border || !vt_start || !vt || !triples ||
       !tp->tri_component) {
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory analysing %d triangles", mesh_name(m), nt);
     goto done;
@@ -278,14 +263,6 @@ static hexi_status soup_topology_compute(const hexi_mesh *m, soup_topology *tp, 
   qsort(triples, (size_t)nt, 3 * sizeof(int), sorted_triple_cmp);
   for (int t = 1; t < nt; t++) s->nduplicate_tri += sorted_triple_cmp(triples + 3 * t, triples + 3 * (t - 1)) == 0;
 
-  /* Vertices at identical positions (a mesh that was not welded). */
-  for (int v = 0; v < nv; v++) {
-    memcpy(order[v].x, m->vert + 3 * v, sizeof order[v].x);
-    order[v].id = v;
-  }
-  qsort(order, (size_t)nv, sizeof *order, vertex_at_cmp);
-  for (int v = 1; v < nv; v++) tp->ncoincident_vertex += memcmp(order[v].x, order[v - 1].x, sizeof order[v].x) == 0;
-
 done:
   free(edges);
   free(tri_parent);
@@ -293,7 +270,6 @@ done:
   free(on_border);
   free(vt_start);
   free(vt);
-  free(order);
   free(triples);
   free(fan);
   free(fan_parent);
@@ -365,7 +341,7 @@ hexi_status geom_mesh_repair(hexi_mesh *mesh, geom_repair_report *report, hexi_e
   if ((st = soup_topology_compute(mesh, &tp, err))) return st;
   const geom_mesh_stats *s = &tp.stats;
   int good = s->consistent && !s->nnonmanifold_edge && !s->nnonmanifold_vertex && !s->nduplicate_tri &&
-             !tp.ninvalid_tri && !tp.ncoincident_vertex && !s->ninward_component;
+             !tp.ninvalid_tri && !s->ninward_component;
   soup_topology_free(&tp);
   if (good) return HEXI_OK;
 
