@@ -312,6 +312,43 @@ static void repair_flipped_triangles(void **state) {
   hexi_mesh_free(m);
 }
 
+static void repair_open_mesh(void **state) {
+  /* An open cylinder with 5 of its 480 triangles reversed: repair turns back those
+   * five (the orientation most triangles have wins) and keeps the parts. */
+  hexi_mesh *m = make_cylinder(0.12, 0.2, 48, 5);
+  m->part_name = realloc(m->part_name, 2 * sizeof(char *));
+  m->part_name[1] = strdup("upper");
+  m->npart = 2;
+  for (int t = 0; t < m->ntri; t++) m->tri_part[t] = m->vert[3 * m->tri[3 * t] + 2] > 0.1 - 1e-9;
+  const int flip[] = {3, 77, 150, 151, 400};
+  for (int i = 0; i < 5; i++) {
+    int *q = m->tri + 3 * flip[i], x = q[1];
+    q[1] = q[2];
+    q[2] = x;
+  }
+  assert_false(analyse(m).consistent);
+  hexi_error err;
+  hexi_error_clear(&err);
+  geom_repair_report r;
+  assert_int_equal(geom_mesh_repair(m, &r, &err), HEXI_OK);
+  assert_int_equal(r.nflipped, 5);
+  assert_int_equal(r.nvertex_split, 0);
+  geom_mesh_stats s = analyse(m);
+  assert_true(s.consistent);
+  assert_int_equal(s.ntri, 480);
+  assert_int_equal(s.nborder_loop, 2);
+  for (int t = 0; t < m->ntri; t++) {
+    double n[3], radial[3];
+    tri_normal(m, t, n);
+    const double *a = m->vert + 3 * m->tri[3 * t];
+    hexi_v3_set(radial, a[0], a[1], 0);
+    assert_true(hexi_v3_dot(n, radial) > 0); /* faces outwards, as before */
+    double lowest = fmin(a[2], fmin(m->vert[3 * m->tri[3 * t + 1] + 2], m->vert[3 * m->tri[3 * t + 2] + 2]));
+    assert_int_equal(m->tri_part[t], lowest > 0.1 - 1e-9);
+  }
+  hexi_mesh_free(m);
+}
+
 static void repair_inside_out_and_duplicates(void **state) {
   /* A cube with every triangle reversed, and one triangle given twice. */
   hexi_mesh *c = make_cube(0.1, origin, 1);
@@ -594,6 +631,7 @@ int main(void) {
       cmocka_unit_test(nonmanifold),
       cmocka_unit_test(repair_leaves_good_mesh),
       cmocka_unit_test(repair_flipped_triangles),
+      cmocka_unit_test(repair_open_mesh),
       cmocka_unit_test(repair_inside_out_and_duplicates),
       cmocka_unit_test(closest_on_sphere),
       cmocka_unit_test(closest_on_plane),
