@@ -358,7 +358,16 @@ extern "C" hexi_status cgal_clip(const hexi_mesh *m, const double point[3], cons
     if (!build_surface_mesh(m, sm)) return not_a_manifold(err, m, "clip");
     // PMP::clip keeps the negative side of the plane, so the plane's normal is reversed.
     Plane plane(Point(point[0], point[1], point[2]), Vector(-normal[0], -normal[1], -normal[2]));
-    if (!PMP::clip(sm, plane, CGAL::parameters::clip_volume(close_cut != 0)))
+    bool manifold;
+    try {
+      manifold = PMP::clip(sm, plane, CGAL::parameters::clip_volume(close_cut != 0).throw_on_self_intersection(true));
+    } catch (const PMP::Corefinement::Self_intersection_exception &) {
+      return hexi_fail(err, HEXI_EINPUT,
+                       "%s: cannot clip: the surface intersects itself near the cutting plane; fix the "
+                       "self-intersections in CAD ('hexi mesh-info' counts them) and export again",
+                       m->source[0] ? m->source : "mesh");
+    }
+    if (!manifold)
       return hexi_fail(err, HEXI_ECOMPUTE,
                        "%s: clipping by the plane would leave a non-manifold surface (the plane runs along an edge "
                        "or through a pinched vertex); move the plane slightly",

@@ -72,7 +72,9 @@ typedef struct geom_repair_report {
  * (positive enclosed volume) and every open one keeps the orientation most of its
  * triangles had. tri_part follows each triangle. A mesh that is already good
  * (consistent, manifold, no duplicates, closed parts outward) is left exactly as it
- * was (same triangles in the same order) and the report is all zero. Degenerate
+ * was (same triangles in the same order) and the report is all zero. Vertices
+ * split apart keep their position (the repaired mesh then has coincident vertices
+ * that are not joined, by design). Degenerate
  * (zero-area) triangles and self-intersections are not repaired; geom_mesh_analyse
  * counts them. On failure the mesh is unchanged. */
 hexi_status geom_mesh_repair(hexi_mesh *mesh, geom_repair_report *report, hexi_error *err);
@@ -124,7 +126,8 @@ hexi_status geom_mesh_slice(const hexi_mesh *mesh, const double point[3], const 
  * clipping); otherwise the result is the clipped surface, open along the cut.
  * *out is a new mesh (free with hexi_mesh_free) with the input's parts, unit and
  * source; each triangle keeps the part of the triangle it came from (cap triangles
- * take the part of the nearest input triangle). The result may be empty. */
+ * take the part of the nearest input triangle). The result may be empty. A mesh
+ * that intersects itself near the plane is refused (HEXI_EINPUT). */
 hexi_status geom_mesh_clip(const hexi_mesh *mesh, const double point[3], const double normal[3], int close_cut,
                            hexi_mesh **out, hexi_error *err);
 

@@ -533,6 +533,15 @@ static void clip_cube(void **state) {
   assert_true(fabs(hi[2] - 0.05) < 1e-15 && fabs(lo[2]) < 1e-15);
   hexi_mesh_free(top);
   hexi_mesh_free(half);
+  /* Two overlapping cubes intersect each other at the plane: refused as bad input. */
+  const double shift[3] = {0.05, 0.05, 0.05};
+  hexi_mesh *b = make_cube(a, shift, 0), *both = concat(m, b), *cut = NULL;
+  const double mid[3] = {0, 0, 0.075};
+  assert_int_equal(geom_mesh_clip(both, mid, up, 0, &cut, &err), HEXI_EINPUT);
+  assert_null(cut);
+  assert_non_null(strstr(err.msg, "intersects itself"));
+  hexi_mesh_free(b);
+  hexi_mesh_free(both);
   hexi_mesh_free(m);
 }
 
