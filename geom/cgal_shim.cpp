@@ -66,12 +66,13 @@ hexi_status guarded(hexi_error *err, const char *what, Body &&body) {
 }
 
 // Build a halfedge mesh whose vertex i is the mesh's vertex i. Returns false when a
-// triangle cannot be added (non-manifold or inconsistently oriented input).
+// triangle cannot be added (a vertex used twice, non-manifold or inconsistently oriented input).
 bool build_surface_mesh(const hexi_mesh *m, Mesh &sm) {
   sm.reserve((Mesh::size_type)m->nvert, (Mesh::size_type)(3 * (size_t)m->ntri / 2 + 3), (Mesh::size_type)m->ntri);
   for (int v = 0; v < m->nvert; v++) sm.add_vertex(vertex_point(m, v));
   for (int t = 0; t < m->ntri; t++) {
     const int *c = m->tri + 3 * (size_t)t;
+    if (c[0] == c[1] || c[1] == c[2] || c[2] == c[0]) return false;
     if (sm.add_face(Mesh::Vertex_index((Mesh::size_type)c[0]), Mesh::Vertex_index((Mesh::size_type)c[1]),
                     Mesh::Vertex_index((Mesh::size_type)c[2])) == Mesh::null_face())
       return false;

@@ -102,6 +102,13 @@ static hexi_mesh *make_sphere(double r, int nlat, int nlon) {
   return m;
 }
 
+/* Reverse the orientation of triangle t. */
+static void reverse_triangle(hexi_mesh *m, int t) {
+  int *q = m->tri + 3 * t, x = q[1];
+  q[1] = q[2];
+  q[2] = x;
+}
+
 static geom_mesh_stats analyse(const hexi_mesh *m) {
   geom_mesh_stats s;
   hexi_error err;
@@ -277,11 +284,7 @@ static void repair_flipped_triangles(void **state) {
   const double a = 0.1;
   hexi_mesh *m = make_cube(a, origin, 1);
   const int flip[] = {0, 5, 9};
-  for (int i = 0; i < 3; i++) {
-    int *q = m->tri + 3 * flip[i], x = q[1];
-    q[1] = q[2];
-    q[2] = x;
-  }
+  for (int i = 0; i < 3; i++) reverse_triangle(m, flip[i]);
   geom_mesh_stats s = analyse(m);
   assert_false(s.consistent);
   assert_true(s.ninconsistent_edge > 0);
@@ -321,11 +324,7 @@ static void repair_open_mesh(void **state) {
   m->npart = 2;
   for (int t = 0; t < m->ntri; t++) m->tri_part[t] = m->vert[3 * m->tri[3 * t] + 2] > 0.1 - 1e-9;
   const int flip[] = {3, 77, 150, 151, 400};
-  for (int i = 0; i < 5; i++) {
-    int *q = m->tri + 3 * flip[i], x = q[1];
-    q[1] = q[2];
-    q[2] = x;
-  }
+  for (int i = 0; i < 5; i++) reverse_triangle(m, flip[i]);
   assert_false(analyse(m).consistent);
   hexi_error err;
   hexi_error_clear(&err);
@@ -459,9 +458,7 @@ static void vertex_normals(void **state) {
   for (int v = 0; v < m->nvert; v++) assert_true(test_angle(sn + 3 * v, m->vert + 3 * v) < PI / 24);
   free(sn);
   /* An inconsistent mesh is refused with a message saying what to do. */
-  int x = m->tri[1];
-  m->tri[1] = m->tri[2];
-  m->tri[2] = x;
+  reverse_triangle(m, 0);
   sn = malloc(sizeof(double) * 3 * (size_t)m->nvert);
   assert_int_equal(geom_mesh_vertex_normals(m, sn, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "repair"));
