@@ -90,7 +90,8 @@ char *geom_repair_report_describe(const geom_repair_report *report, char *buf, s
 typedef struct geom_closest geom_closest;
 geom_closest *geom_closest_create(const hexi_mesh *mesh, hexi_error *err);
 /* Closest point on the mesh to p (m): writes it to out (m) and, when tri is not
- * NULL, the id of the triangle it lies on; returns the distance |p - out| in m. */
+ * NULL, the id of the triangle it lies on; returns the distance |p - out| in m
+ * (NAN, out NAN and tri -1 when every triangle of the mesh was degenerate). */
 double geom_closest_query(const geom_closest *closest, const double p[3], double out[3], int *tri);
 void geom_closest_destroy(geom_closest *closest); /* accepts NULL */
 
