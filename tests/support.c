@@ -15,12 +15,23 @@ const char *test_tmp(const char *name) {
   return b;
 }
 
-int test_run_hexi(const char *args, const char *out_path) {
-  char cmd[16384];
-  snprintf(cmd, sizeof cmd, "'%s' %s >'%s' 2>&1", HEXI_EXE, args, out_path ? out_path : "/dev/null");
+static int run(const char *cmd) {
   int rc = system(cmd);
   if (rc == -1) return -1;
   return WEXITSTATUS(rc);
+}
+
+int test_run_hexi(const char *args, const char *out_path) {
+  char cmd[16384];
+  snprintf(cmd, sizeof cmd, "'%s' %s >'%s' 2>&1", HEXI_EXE, args, out_path ? out_path : "/dev/null");
+  return run(cmd);
+}
+
+int test_run_hexi_split(const char *args, const char *out_path, const char *err_path) {
+  char cmd[16384];
+  snprintf(cmd, sizeof cmd, "'%s' %s >'%s' 2>'%s'", HEXI_EXE, args, out_path ? out_path : "/dev/null",
+           err_path ? err_path : "/dev/null");
+  return run(cmd);
 }
 
 char *test_read_file(const char *path, size_t *len) {

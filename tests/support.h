@@ -17,6 +17,9 @@ const char *test_tmp(const char *name);
 /* Run "HEXI_EXE args" through the shell, stdout and stderr to out_path (may be NULL: discarded).
  * Returns the exit code. */
 int test_run_hexi(const char *args, const char *out_path);
+/* The same with stdout to out_path and stderr to err_path (either may be NULL: discarded),
+ * for commands whose stdout is machine-readable (--json). */
+int test_run_hexi_split(const char *args, const char *out_path, const char *err_path);
 /* Read a whole file into a NUL-terminated malloc'd buffer; NULL if unreadable. */
 char *test_read_file(const char *path, size_t *len);
 int test_file_exists(const char *path);

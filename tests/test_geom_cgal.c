@@ -594,8 +594,8 @@ static void mesh_info_command(void **state) {
   assert_non_null(strstr(text, "1 triangle reversed"));
   free(text);
 
-  snprintf(args, sizeof args, "mesh-info '%s' --json --quiet", obj); /* notes go to stderr, which the helper merges */
-  assert_int_equal(test_run_hexi(args, out), 0);
+  snprintf(args, sizeof args, "mesh-info '%s' --json", obj);
+  assert_int_equal(test_run_hexi_split(args, out, NULL), 0);
   text = test_read_file(out, NULL);
   cJSON *o = cJSON_Parse(text);
   assert_non_null(o);
@@ -612,7 +612,7 @@ static void mesh_info_command(void **state) {
   free(text);
 
   snprintf(args, sizeof args, "mesh-info '%s' --unit m --json", obj);
-  assert_int_equal(test_run_hexi(args, out), 0);
+  assert_int_equal(test_run_hexi_split(args, out, NULL), 0);
   text = test_read_file(out, NULL);
   o = cJSON_Parse(text);
   assert_non_null(o);
