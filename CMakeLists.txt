@@ -49,7 +49,7 @@ endfunction()
 
 hexi_module(core m)
 hexi_module(cad_in hexi_core assimp::assimp LibXml2::LibXml2 PkgConfig::FYAML PkgConfig::CJSON)
-hexi_module(geom hexi_cad_in embree CGAL::CGAL Threads::Threads)
+hexi_module(geom hexi_cad_in embree CGAL::CGAL Threads::Threads ${LAPACK_LIBRARIES})
 hexi_module(solver hexi_geom PkgConfig::IPOPT PkgConfig::CJSON ${LAPACK_LIBRARIES})
 hexi_module(optimise hexi_solver PkgConfig::NLOPT)
 hexi_module(reports hexi_core hexi_cad_in assimp::assimp PkgConfig::CJSON)

@@ -42,6 +42,7 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       hexi_log_set_quiet(1);
       continue;
     }
+    if (strcmp(a, "-o") == 0) a = "--output"; /* the one short option: the output file */
     if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
       if (*npos >= max_pos) {
         fprintf(stderr, "hexi %s: unexpected argument '%s'; see 'hexi %s --help'\n", command, a, command);

@@ -28,7 +28,7 @@ typedef struct cli_opt {
 
 /* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
  * against opts (terminated by an entry with name NULL); --quiet and --help are
- * always accepted. Remaining arguments go to pos (at most max_pos); fewer than
+ * always accepted; -o is short for --output. Remaining arguments go to pos (at most max_pos); fewer than
  * min_pos is a usage error. Returns 0 to go on, 2 after printing a usage error,
  * or -1 after printing help (the caller then exits 0). */
 int cli_parse(const char *command, const char *synopsis, const char *description, const cli_opt *opts,

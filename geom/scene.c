@@ -1,0 +1,399 @@
+/* Embree scene per mesh: first-hit rays refined in double precision, smoothed
+ * normals, closest points through rtcPointQuery. */
+#include <embree3/rtcore.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "geom/geom.h"
+#include "geom/internal.h"
+#include "geom/parallel.h"
+
+struct geom_scene {
+  const hexi_mesh *mesh; /* not owned */
+  RTCDevice device;
+  RTCScene rtc;
+  double shift[3];       /* Embree sees vertex - shift (the bounds' centre), for float accuracy */
+  double *face_n;        /* unit face normals (ntri x 3) */
+  double *corner_n;      /* unit smoothed normals per triangle corner (ntri x 3 x 3) */
+};
+
+/* Below this |determinant| the double-precision refinement trusts Embree's float hit. */
+#define REFINE_DET_MIN 1e-300
+
+const hexi_mesh *geom_scene_mesh(const geom_scene *s) { return s->mesh; }
+
+int geom_default_threads(void) {
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  if (n < 1) n = 1;
+  if (n > GEOM_MAX_THREADS) n = GEOM_MAX_THREADS;
+  return (int)n;
+}
+
+void geom_scene_destroy(geom_scene *s) {
+  if (!s) return;
+  if (s->rtc) rtcReleaseScene(s->rtc);
+  if (s->device) rtcReleaseDevice(s->device);
+  free(s->face_n);
+  free(s->corner_n);
+  free(s);
+}
+
+/* ---- welding by position, only to decide which faces meet at a vertex */
+
+static uint64_t hash_pos(const double *p) {
+  uint64_t h = 1469598103934665603ULL;
+  for (int k = 0; k < 3; k++) {
+    double x = p[k] == 0 ? 0.0 : p[k]; /* -0 and +0 weld */
+    uint64_t bits;
+    memcpy(&bits, &x, 8);
+    h ^= bits + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+/* canon[i] = smallest vertex id at the same position as vertex i. */
+static int weld_positions(const hexi_mesh *m, int *canon) {
+  size_t cap = 1;
+  while (cap < 2 * (size_t)m->nvert) cap <<= 1;
+  int *table = malloc(sizeof(int) * cap);
+  if (!table) return 0;
+  for (size_t i = 0; i < cap; i++) table[i] = -1;
+  for (int i = 0; i < m->nvert; i++) {
+    const double *p = m->vert + 3 * i;
+    size_t h = (size_t)hash_pos(p) & (cap - 1);
+    canon[i] = i;
+    for (;; h = (h + 1) & (cap - 1)) {
+      int j = table[h];
+      if (j < 0) {
+        table[h] = i;
+        break;
+      }
+      const double *q = m->vert + 3 * j;
+      if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) {
+        canon[i] = j;
+        break;
+      }
+    }
+  }
+  free(table);
+  return 1;
+}
+
+/* Corner angle at a between edges to b and c, rad. */
+static double corner_angle(const double a[3], const double b[3], const double c[3]) {
+  double u[3], v[3], w[3];
+  hexi_v3_sub(u, b, a);
+  hexi_v3_sub(v, c, a);
+  hexi_v3_cross(w, u, v);
+  return atan2(hexi_v3_norm(w), hexi_v3_dot(u, v));
+}
+
+/* Smoothed normals weighted by the faces' corner angles at the vertex (Thuermer
+ * and Wuethrich): unlike area weights they do not depend on how a grid's
+ * quads were split into triangles, so a tessellated cylinder gets radial
+ * normals also on its rim. */
+static hexi_status compute_normals(geom_scene *s, hexi_error *err) {
+  const hexi_mesh *m = s->mesh;
+  int nt = m->ntri, nv = m->nvert;
+  double *angle = malloc(sizeof(double) * 3 * (size_t)nt); /* corner angles (ntri x 3), rad */
+  int *canon = malloc(sizeof(int) * (size_t)nv);
+  int *start = calloc((size_t)nv + 1, sizeof(int));
+  int *adj = malloc(sizeof(int) * 3 * (size_t)nt); /* corners 3 f + k around each welded vertex */
+  int *fill = malloc(sizeof(int) * (size_t)nv);
+  s->face_n = malloc(sizeof(double) * 3 * (size_t)nt);
+  s->corner_n = malloc(sizeof(double) * 9 * (size_t)nt);
+  hexi_status st = HEXI_OK;
+  if (!angle || !canon || !start || !adj || !fill || !s->face_n || !s->corner_n || !weld_positions(m, canon)) {
+    st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory for normals of %d triangles", m->source, nt);
+    goto done;
+  }
+  for (int f = 0; f < nt; f++) {
+    const int *t = m->tri + 3 * f;
+    const double *p0 = m->vert + 3 * t[0], *p1 = m->vert + 3 * t[1], *p2 = m->vert + 3 * t[2];
+    double e1[3], e2[3];
+    hexi_v3_sub(e1, p1, p0);
+    hexi_v3_sub(e2, p2, p0);
+    hexi_v3_cross(s->face_n + 3 * f, e1, e2);
+    hexi_v3_normalize(s->face_n + 3 * f);
+    angle[3 * f] = corner_angle(p0, p1, p2);
+    angle[3 * f + 1] = corner_angle(p1, p2, p0);
+    angle[3 * f + 2] = corner_angle(p2, p0, p1);
+    for (int k = 0; k < 3; k++) start[canon[t[k]] + 1]++;
+  }
+  for (int i = 0; i < nv; i++) start[i + 1] += start[i];
+  memcpy(fill, start, sizeof(int) * (size_t)nv);
+  for (int f = 0; f < nt; f++)
+    for (int k = 0; k < 3; k++) adj[fill[canon[m->tri[3 * f + k]]]++] = 3 * f + k;
+  const double cos_crease = cos(GEOM_CREASE_DEG * GEOM_DEG);
+  for (int f = 0; f < nt; f++) {
+    const double *nf = s->face_n + 3 * f;
+    for (int k = 0; k < 3; k++) {
+      int c = canon[m->tri[3 * f + k]];
+      double sum[3] = {0, 0, 0};
+      for (int a = start[c]; a < start[c + 1]; a++) {
+        const double *ng = s->face_n + 3 * (adj[a] / 3);
+        if (hexi_v3_dot(nf, ng) >= cos_crease) hexi_v3_axpy(sum, sum, angle[adj[a]], ng);
+      }
+      double *out = s->corner_n + 9 * f + 3 * k;
+      if (hexi_v3_normalize(sum) > 0)
+        hexi_v3_copy(out, sum);
+      else
+        hexi_v3_copy(out, nf);
+    }
+  }
+done:
+  free(angle);
+  free(canon);
+  free(start);
+  free(adj);
+  free(fill);
+  return st;
+}
+
+hexi_status geom_scene_create(const hexi_mesh *m, geom_scene **out, hexi_error *err) {
+  *out = NULL;
+  if (!m || m->ntri <= 0 || m->nvert <= 0)
+    return hexi_fail(err, HEXI_EINPUT, "%s: the mesh has no triangles; export the surface as a mesh",
+                     m ? m->source : "mesh");
+  for (int i = 0; i < 3 * m->nvert; i++)
+    if (!isfinite(m->vert[i]))
+      return hexi_fail(err, HEXI_EINPUT, "%s: vertex %d has a non-finite coordinate (NaN or infinity); re-export "
+                       "the mesh from CAD", m->source, i / 3);
+  for (int i = 0; i < 3 * m->ntri; i++)
+    if (m->tri[i] < 0 || m->tri[i] >= m->nvert)
+      return hexi_fail(err, HEXI_EINPUT, "%s: triangle %d refers to vertex %d of %d", m->source, i / 3, m->tri[i],
+                       m->nvert);
+  geom_scene *s = calloc(1, sizeof *s);
+  if (!s) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory for a scene");
+  s->mesh = m;
+  double lo[3], hi[3];
+  hexi_mesh_bounds(m, lo, hi);
+  for (int k = 0; k < 3; k++) s->shift[k] = 0.5 * (lo[k] + hi[k]);
+  if (compute_normals(s, err)) goto fail;
+  s->device = rtcNewDevice(NULL);
+  if (!s->device) {
+    hexi_fail(err, HEXI_ECOMPUTE, "Embree could not start (error %d)", (int)rtcGetDeviceError(NULL));
+    goto fail;
+  }
+  s->rtc = rtcNewScene(s->device);
+  rtcSetSceneFlags(s->rtc, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(s->rtc, RTC_BUILD_QUALITY_MEDIUM);
+  RTCGeometry g = rtcNewGeometry(s->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  float *vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                      (size_t)m->nvert);
+  unsigned *ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                         (size_t)m->ntri);
+  if (!vb || !ib) {
+    rtcReleaseGeometry(g);
+    hexi_fail(err, HEXI_ECOMPUTE, "%s: Embree could not allocate buffers for %d triangles", m->source, m->ntri);
+    goto fail;
+  }
+  for (int i = 0; i < m->nvert; i++)
+    for (int k = 0; k < 3; k++) vb[3 * i + k] = (float)(m->vert[3 * i + k] - s->shift[k]);
+  for (int i = 0; i < 3 * m->ntri; i++) ib[i] = (unsigned)m->tri[i];
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(s->rtc, g);
+  rtcReleaseGeometry(g);
+  rtcCommitScene(s->rtc);
+  if (rtcGetDeviceError(s->device) != RTC_ERROR_NONE) {
+    hexi_fail(err, HEXI_ECOMPUTE, "%s: Embree could not build the scene", m->source);
+    goto fail;
+  }
+  *out = s;
+  return HEXI_OK;
+fail:
+  geom_scene_destroy(s);
+  return err ? err->status : HEXI_ECOMPUTE;
+}
+
+/* Smoothed normal at barycentrics (u, v) of triangle f. */
+static void smooth_normal(const geom_scene *s, int f, double u, double v, double n[3]) {
+  if (u < 0) u = 0;
+  if (v < 0) v = 0;
+  if (u + v > 1) {
+    double sum = u + v;
+    u /= sum;
+    v /= sum;
+  }
+  const double *c = s->corner_n + 9 * f;
+  double w = 1 - u - v;
+  for (int k = 0; k < 3; k++) n[k] = w * c[k] + u * c[3 + k] + v * c[6 + k];
+  if (hexi_v3_normalize(n) == 0) hexi_v3_copy(n, s->face_n + 3 * f);
+}
+
+int geom_ray_first_hit(const geom_scene *s, const double o[3], const double d_in[3], double tmax, geom_hit *hit) {
+  double d[3];
+  hexi_v3_copy(d, d_in);
+  if (hexi_v3_normalize(d) == 0) return 0;
+  struct RTCRayHit rh;
+  rh.ray.org_x = (float)(o[0] - s->shift[0]);
+  rh.ray.org_y = (float)(o[1] - s->shift[1]);
+  rh.ray.org_z = (float)(o[2] - s->shift[2]);
+  rh.ray.dir_x = (float)d[0];
+  rh.ray.dir_y = (float)d[1];
+  rh.ray.dir_z = (float)d[2];
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = isfinite(tmax) ? (float)tmax : INFINITY;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  struct RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcIntersect1(s->rtc, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0;
+  int f = (int)rh.hit.primID;
+  const hexi_mesh *m = s->mesh;
+  const double *a = m->vert + 3 * m->tri[3 * f], *b = m->vert + 3 * m->tri[3 * f + 1],
+               *c = m->vert + 3 * m->tri[3 * f + 2];
+  /* Refine in double (Moller-Trumbore on the triangle Embree chose): Embree
+   * works in float, the frames need the exact plane of the triangle. */
+  double e1[3], e2[3], pv[3], tv[3], qv[3];
+  hexi_v3_sub(e1, b, a);
+  hexi_v3_sub(e2, c, a);
+  hexi_v3_cross(pv, d, e2);
+  double det = hexi_v3_dot(e1, pv);
+  double t = rh.ray.tfar, u = rh.hit.u, v = rh.hit.v;
+  if (fabs(det) > REFINE_DET_MIN) {
+    hexi_v3_sub(tv, o, a);
+    u = hexi_v3_dot(tv, pv) / det;
+    hexi_v3_cross(qv, tv, e1);
+    v = hexi_v3_dot(d, qv) / det;
+    t = hexi_v3_dot(e2, qv) / det;
+  }
+  hit->dist = t;
+  hit->tri = f;
+  hit->u = u;
+  hit->v = v;
+  hexi_v3_axpy(hit->p, o, t, d);
+  hexi_v3_copy(hit->n_face, s->face_n + 3 * f);
+  smooth_normal(s, f, u, v, hit->n);
+  return 1;
+}
+
+typedef struct rays_job {
+  const geom_scene *scene;
+  const double *orig, *dir;
+  double tmax;
+  geom_hit *hits;
+  int *flag;
+} rays_job;
+
+static void rays_block(void *ctx, int begin, int end, int worker) {
+  rays_job *j = ctx;
+  for (int i = begin; i < end; i++) j->flag[i] = geom_ray_first_hit(j->scene, j->orig + 3 * i, j->dir + 3 * i, j->tmax, &j->hits[i]);
+}
+
+hexi_status geom_ray_first_hits(const geom_scene *s, int nray, const double *orig, const double *dir, double tmax,
+                                int nthread, geom_hit *hits, int *hit_flag, hexi_error *err) {
+  if (nray < 0) return hexi_fail(err, HEXI_EINPUT, "negative ray count %d", nray);
+  rays_job job = {s, orig, dir, tmax, hits, hit_flag};
+  geom_parallel_for(nray, nthread, rays_block, &job);
+  return HEXI_OK;
+}
+
+/* ---- closest point */
+
+typedef struct closest_query {
+  const geom_scene *scene;
+  double q[3];
+  double best;     /* distance of the best point so far, m */
+  int tri;
+  double u, v, p[3];
+} closest_query;
+
+/* Closest point to p on triangle abc (Ericson, Real-Time Collision Detection,
+ * 5.1.5), with its barycentrics (u for b, v for c). */
+static void closest_on_triangle(const double p[3], const double a[3], const double b[3], const double c[3],
+                                double out[3], double *u_out, double *v_out) {
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  hexi_v3_sub(ab, b, a);
+  hexi_v3_sub(ac, c, a);
+  hexi_v3_sub(ap, p, a);
+  double d1 = hexi_v3_dot(ab, ap), d2 = hexi_v3_dot(ac, ap);
+  double u, v;
+  if (d1 <= 0 && d2 <= 0) { u = 0; v = 0; goto out; }
+  hexi_v3_sub(bp, p, b);
+  double d3 = hexi_v3_dot(ab, bp), d4 = hexi_v3_dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) { u = 1; v = 0; goto out; }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) { u = d1 / (d1 - d3); v = 0; goto out; }
+  hexi_v3_sub(cp, p, c);
+  double d5 = hexi_v3_dot(ab, cp), d6 = hexi_v3_dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) { u = 0; v = 1; goto out; }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) { u = 0; v = d2 / (d2 - d6); goto out; }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    u = 1 - w;
+    v = w;
+    goto out;
+  }
+  double denom = 1.0 / (va + vb + vc);
+  u = vb * denom;
+  v = vc * denom;
+out:
+  for (int k = 0; k < 3; k++) out[k] = a[k] + u * ab[k] + v * ac[k];
+  *u_out = u;
+  *v_out = v;
+}
+
+/* Relative and absolute slack when shrinking the float query radius, so float
+ * rounding never cuts off a triangle as close as the best one. */
+#define QUERY_RADIUS_SLACK_REL 1e-6
+#define QUERY_RADIUS_SLACK_ABS 1e-9
+
+static bool closest_cb(struct RTCPointQueryFunctionArguments *args) {
+  closest_query *cq = args->userPtr;
+  const hexi_mesh *m = cq->scene->mesh;
+  int f = (int)args->primID;
+  double p[3], u, v;
+  closest_on_triangle(cq->q, m->vert + 3 * m->tri[3 * f], m->vert + 3 * m->tri[3 * f + 1],
+                      m->vert + 3 * m->tri[3 * f + 2], p, &u, &v);
+  double dv[3];
+  hexi_v3_sub(dv, p, cq->q);
+  double dist = hexi_v3_norm(dv);
+  if (dist < cq->best) {
+    cq->best = dist;
+    cq->tri = f;
+    cq->u = u;
+    cq->v = v;
+    hexi_v3_copy(cq->p, p);
+    args->query->radius = (float)(dist * (1 + QUERY_RADIUS_SLACK_REL) + QUERY_RADIUS_SLACK_ABS);
+    return true;
+  }
+  return false;
+}
+
+int geom_closest_point(const geom_scene *s, const double q[3], double max_dist, geom_hit *hit) {
+  closest_query cq;
+  cq.scene = s;
+  hexi_v3_copy(cq.q, q);
+  cq.best = isfinite(max_dist) ? max_dist : INFINITY;
+  cq.tri = -1;
+  struct RTCPointQuery pq;
+  pq.x = (float)(q[0] - s->shift[0]);
+  pq.y = (float)(q[1] - s->shift[1]);
+  pq.z = (float)(q[2] - s->shift[2]);
+  pq.time = 0.0f;
+  pq.radius = isfinite(max_dist) ? (float)(max_dist * (1 + QUERY_RADIUS_SLACK_REL) + QUERY_RADIUS_SLACK_ABS)
+                                 : INFINITY;
+  struct RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  rtcPointQuery(s->rtc, &pq, &ctx, closest_cb, &cq);
+  if (cq.tri < 0) return 0;
+  hit->dist = cq.best;
+  hit->tri = cq.tri;
+  hit->u = cq.u;
+  hit->v = cq.v;
+  hexi_v3_copy(hit->p, cq.p);
+  hexi_v3_copy(hit->n_face, s->face_n + 3 * cq.tri);
+  smooth_normal(s, cq.tri, cq.u, cq.v, hit->n);
+  return 1;
+}
