@@ -1,0 +1,149 @@
+/* hexi shape and hexi frames from the command line: outputs, summaries, bad input. */
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "cad_in/cad_in.h"
+
+#define PI 3.14159265358979323846
+
+/* A scratch path that stays valid (test_tmp rotates through a few buffers). */
+static const char *tmp_keep(char buf[4096], const char *name) {
+  snprintf(buf, 4096, "%s", test_tmp(name));
+  return buf;
+}
+
+static char *run_ok(const char *args) {
+  const char *log = test_tmp("log.txt");
+  int rc = test_run_hexi(args, log);
+  char *text = test_read_file(log, NULL);
+  if (rc != 0) fprintf(stderr, "hexi %s -> %d\n%s\n", args, rc, text ? text : "");
+  assert_int_equal(rc, 0);
+  return text;
+}
+
+/* Run args expecting exit 2 with a message containing what, and no file at out. */
+static void run_bad(const char *args, const char *what, const char *out) {
+  const char *log = test_tmp("bad.txt");
+  remove(out);
+  int rc = test_run_hexi(args, log);
+  char *text = test_read_file(log, NULL);
+  if (rc != 2 || !text || !strstr(text, what) || test_file_exists(out)) fprintf(stderr, "hexi %s -> %d\n%s\n", args, rc, text ? text : "");
+  assert_int_equal(rc, 2);
+  assert_non_null(strstr(text, what));
+  assert_false(test_file_exists(out));
+  free(text);
+}
+
+static void shape_and_cuff_frames(void **state) {
+  char args[16384];
+  char b1[4096], b2[4096];
+  const char *stl = tmp_keep(b1, "cyl.stl"), *csv = tmp_keep(b2, "cyl.csv");
+  snprintf(args, sizeof args, "shape cuff --radius 0.12 --length 0.2 --extent 360 --thickness 0 -o '%s'", stl);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "frames '%s' --cuff --unit mm --axis 0,0,0,0,0,-1 --name shank -o '%s'", stl, csv);
+  char *out = run_ok(args);
+  assert_non_null(strstr(out, "264 on 24 lines"));
+  assert_non_null(strstr(out, "cm^2"));
+  free(out);
+  hexi_frameset set;
+  hexi_frameset_init(&set);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  assert_int_equal(set.nframe, 264);
+  assert_string_equal(set.frame[0].name, "shank_L0_N0");
+  for (int i = 0; i < set.nframe; i++) assert_true(fabs(hypot(set.frame[i].o[0], set.frame[i].o[1]) - 0.12) < 0.5e-3);
+  assert_true(fabs(hexi_frameset_area(&set) - 2 * PI * 0.12 * 0.2) < 0.01 * 2 * PI * 0.12 * 0.2);
+  assert_false(set.has_nodes);
+  hexi_frameset_free(&set);
+  /* fitted axis and a limb: the summary names the fit, the CSV gets the node columns */
+  snprintf(args, sizeof args, "frames '%s' --cuff --name cyl --limb-cone 0,0,0.05,0,0,-0.3,0.115,0.115 -o '%s'", stl,
+           csv);
+  out = run_ok(args);
+  assert_non_null(strstr(out, "fitted"));
+  const char *rad = strstr(out, "radius ");
+  assert_non_null(rad);
+  assert_true(fabs(atof(rad + 7) - 120) < 0.5); /* mm */
+  free(out);
+  hexi_frameset_init(&set);
+  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  assert_true(set.has_nodes);
+  assert_int_equal(set.nframe, 264);
+  assert_string_equal(set.frame[0].name, "cyl_L0_N0");
+  for (int i = 0; i < set.nframe; i++) assert_true(fabs(set.frame[i].gap - 0.005) < 1e-5);
+  hexi_frameset_free(&set);
+}
+
+static void seat_frames(void **state) {
+  char args[16384];
+  char b1[4096], b2[4096];
+  const char *stl = tmp_keep(b1, "plate.stl"), *csv = tmp_keep(b2, "plate.csv");
+  snprintf(args, sizeof args, "shape seat --length 0.4 --width 0.2 --thickness 0.01 -o '%s'", stl);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "frames '%s' --seat --grid 40x20 --name plate -o '%s'", stl, csv);
+  char *out = run_ok(args);
+  assert_non_null(strstr(out, "800 in 40 rows"));
+  free(out);
+  hexi_frameset set;
+  hexi_frameset_init(&set);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  assert_int_equal(set.nframe, 800);
+  assert_string_equal(set.frame[21].name, "plate_R1_C1");
+  assert_true(isnan(set.frame[0].angle_deg));
+  assert_true(fabs(hexi_frameset_area(&set) - 0.08) < 1e-6);
+  hexi_frameset_free(&set);
+}
+
+static void bad_input(void **state) {
+  char args[16384];
+  char b1[4096], b2[4096], b3[4096], b4[4096];
+  const char *csv = tmp_keep(b1, "bad.csv"), *stl = tmp_keep(b2, "cyl2.stl"), *plate = tmp_keep(b3, "plate2.stl");
+  snprintf(args, sizeof args, "shape cuff --radius 0.12 --length 0.2 --extent 360 --thickness 0 -o '%s'", stl);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "shape seat --thickness 0 -o '%s'", plate);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "frames /nonexistent/cuff.stl --cuff -o '%s'", csv);
+  run_bad(args, "/nonexistent/cuff.stl", csv);
+  snprintf(args, sizeof args, "frames '%s' --seat --grid 0x5 -o '%s'", plate, csv);
+  run_bad(args, "--grid '0x5'", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --seat -o '%s'", stl, csv);
+  run_bad(args, "exactly one of --cuff and --seat", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --axis 0.3,0,0,0,0,-1 -o '%s'", stl, csv);
+  run_bad(args, "outside the cuff", csv);
+  /* a flat plate has no inner surface about an axis through it */
+  snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,0,0,0,-1 -o '%s'", plate, csv);
+  run_bad(args, "no ray from the axis meets the surface", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,0,0,0,0 -o '%s'", stl, csv);
+  run_bad(args, "direction", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --every 0 -o '%s'", stl, csv);
+  run_bad(args, "must be positive", csv);
+  /* NaN coordinates */
+  const char *nan_stl = tmp_keep(b4, "nan.stl");
+  FILE *fp = fopen(nan_stl, "w");
+  assert_non_null(fp);
+  fputs("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+        "endsolid x\n", fp);
+  fclose(fp);
+  snprintf(args, sizeof args, "frames '%s' --seat -o '%s'", nan_stl, csv);
+  run_bad(args, "nan.stl", csv);
+  /* shape: unknown kind, bad sizes */
+  snprintf(args, sizeof args, "shape sphere -o '%s'", csv);
+  run_bad(args, "unknown shape", csv);
+  snprintf(args, sizeof args, "shape cuff --extent 400 -o '%s'", csv);
+  run_bad(args, "extent", csv);
+  assert_int_equal(test_run_hexi("frames --help", NULL), 0);
+  assert_int_equal(test_run_hexi("shape --help", NULL), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(shape_and_cuff_frames),
+      cmocka_unit_test(seat_frames),
+      cmocka_unit_test(bad_input),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
