@@ -11,11 +11,13 @@
 int cmd_mesh_info(int argc, char **argv);
 int cmd_frames(int argc, char **argv);
 int cmd_shape(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
 
 static const cli_command commands[] = {
     {"mesh-info", "describe a mesh: units, extents, counts, components, borders, orientation, area", cmd_mesh_info},
     {"frames", "place contact frames on a cuff or seat (and their nodes on the limb)", cmd_frames},
     {"shape", "write a parametric cuff, seat or limb as STL", cmd_shape},
+    {"bench", "run a benchmark (frames) and print its timings", cmd_bench},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
 

@@ -7,6 +7,7 @@
 
 #define CUFF_SCAN 32                /* rays along a line to find where the surface is */
 #define CUFF_BISECT_TOL 1e-7        /* edges along a line are located to this, m */
+#define CUFF_EDGE_PROBE 1e-6        /* a line meeting the surface this close to the mesh's end reaches it, m */
 #define CUFF_ANGLE_TOL 1e-8         /* edges across lines are located to this, rad */
 #define CUFF_EDGE_EPS 1e-5          /* a ray that grazes an edge is retried this far to each side, rad */
 #define CUFF_OPENING_BINS 720       /* histogram of vertex angles to find the largest opening */
@@ -87,6 +88,17 @@ static void extent_block(void *ctx, int begin, int end, int worker) {
     double th = line_angle(c, i);
     int first = -1, last = -1;
     geom_hit h;
+    /* the common case first: the line runs over the whole extent of the mesh */
+    if (line_ray(c, th, c->zlo + CUFF_EDGE_PROBE, &h, NULL) && line_ray(c, th, c->zhi - CUFF_EDGE_PROBE, &h, NULL) &&
+        line_ray(c, th, 0.5 * (c->zlo + c->zhi), &h, NULL)) {
+      L->hit = 1;
+      L->z0 = c->zlo;
+      L->z1 = c->zhi;
+      L->zhit = 0.5 * (c->zlo + c->zhi);
+      double len = L->z1 - L->z0;
+      L->nnode = len < 0.5 * s ? 1 : (int)floor((len - 0.5 * s) / s) + 1;
+      continue;
+    }
     for (int k = 0; k < CUFF_SCAN; k++)
       if (line_ray(c, th, c->zlo + (k + 0.5) * dz, &h, NULL)) {
         if (first < 0) first = k;
@@ -143,43 +155,58 @@ static void frames_block(void *ctx, int begin, int end, int worker) {
     else
       hi = opt->to_deg * GEOM_DEG - th > 0 ? cell_side(c, i, opt->to_deg * GEOM_DEG, -1) : 0;
     double dtheta = lo + hi;
-    for (int k = 0; k < L->nnode; k++) {
-      hexi_frame *f = &c->slot[L->first + k];
-      f->name[0] = '\0';
-      double z, za, zb;
-      if (L->nnode == 1 && L->z1 - L->z0 < 0.5 * s) {
-        z = 0.5 * (L->z0 + L->z1);
-        za = L->z0;
-        zb = L->z1;
-      } else {
-        z = L->z0 + 0.5 * s + k * s;
-        za = k == 0 ? L->z0 : z - 0.5 * s;
-        zb = k == L->nnode - 1 ? L->z1 : z + 0.5 * s;
+    double dir[3], o[GEOM_PACKET][3], dirs[GEOM_PACKET][3];
+    for (int k = 0; k < 3; k++) dir[k] = cos(th) * c->r0[k] + sin(th) * c->r1[k];
+    for (int k0 = 0; k0 < L->nnode; k0 += GEOM_PACKET) {
+      int np = L->nnode - k0 < GEOM_PACKET ? L->nnode - k0 : GEOM_PACKET;
+      double z[GEOM_PACKET], za[GEOM_PACKET], zb[GEOM_PACKET];
+      for (int j = 0; j < np; j++) {
+        int k = k0 + j;
+        if (L->nnode == 1 && L->z1 - L->z0 < 0.5 * s) {
+          z[j] = 0.5 * (L->z0 + L->z1);
+          za[j] = L->z0;
+          zb[j] = L->z1;
+        } else {
+          z[j] = L->z0 + 0.5 * s + k * s;
+          za[j] = k == 0 ? L->z0 : z[j] - 0.5 * s;
+          zb[j] = k == L->nnode - 1 ? L->z1 : z[j] + 0.5 * s;
+        }
+        hexi_v3_axpy(o[j], c->p, z[j], c->d);
+        hexi_v3_copy(dirs[j], dir);
       }
-      geom_hit h;
-      double dir[3], n[3];
-      if (!line_ray(c, th, z, &h, dir)) {
-        c->nmiss[worker]++;
-        continue;
+      geom_hit hits[GEOM_PACKET];
+      int flag[GEOM_PACKET];
+      geom_ray_packet(c->scene, np, &o[0][0], &dirs[0][0], INFINITY, hits, flag);
+      for (int j = 0; j < np; j++) {
+        int k = k0 + j;
+        hexi_frame *f = &c->slot[L->first + k];
+        f->name[0] = '\0';
+        geom_hit *h = &hits[j];
+        double hdir[3], n[3];
+        hexi_v3_copy(hdir, dir);
+        if (!flag[j] && !line_ray(c, th, z[j], h, hdir)) {
+          c->nmiss[worker]++;
+          continue;
+        }
+        hexi_v3_copy(n, h->n);
+        if (hexi_v3_dot(n, hdir) > 0) hexi_v3_scale(n, n, -1); /* towards the axis, into the limb */
+        if (!geom_frame_axes(f, n, c->d)) { /* a face across the axis (a rim), not the inner surface */
+          c->nmiss[worker]++;
+          continue;
+        }
+        double cosang = fabs(hexi_v3_dot(n, hdir));
+        geom_frame_name(f->name, sizeof f->name, opt->name, 'L', i, 'N', k);
+        f->line = i;
+        f->node = k;
+        f->angle_deg = opt->from_deg + i * opt->every_deg;
+        hexi_v3_copy(f->o, h->p);
+        /* the patch between the midlines: rho dtheta dz on the cylinder through o,
+         * divided by the obliquity of the surface to the ray */
+        f->area = h->dist * dtheta * (zb[j] - za[j]) / cosang;
+        f->has_node = 0;
+        hexi_v3_set(f->h, 0, 0, 0);
+        f->gap = 0;
       }
-      hexi_v3_copy(n, h.n);
-      if (hexi_v3_dot(n, dir) > 0) hexi_v3_scale(n, n, -1); /* towards the axis, into the limb */
-      if (!geom_frame_axes(f, n, c->d)) { /* a face across the axis (a rim), not the inner surface */
-        c->nmiss[worker]++;
-        continue;
-      }
-      double cosang = fabs(hexi_v3_dot(n, dir));
-      geom_frame_name(f->name, sizeof f->name, opt->name, 'L', i, 'N', k);
-      f->line = i;
-      f->node = k;
-      f->angle_deg = opt->from_deg + i * opt->every_deg;
-      hexi_v3_copy(f->o, h.p);
-      /* the patch between the midlines: rho dtheta dz on the cylinder through o,
-       * divided by the obliquity of the surface to the ray */
-      f->area = h.dist * dtheta * (zb - za) / cosang;
-      f->has_node = 0;
-      hexi_v3_set(f->h, 0, 0, 0);
-      f->gap = 0;
     }
   }
 }

@@ -1,5 +1,8 @@
 /* Helpers shared by the cuff and seat samplers. */
+#define _DEFAULT_SOURCE /* madvise */
+#include <stdint.h>
 #include <stdlib.h>
+#include <sys/mman.h>
 #include <string.h>
 
 #include "geom/internal.h"
@@ -66,10 +69,27 @@ void geom_frame_name(char *name, size_t size, const char *prefix, char a, int i,
   *p = '\0';
 }
 
+#define BIG_PAGE ((size_t)2 << 20) /* transparent huge page, bytes */
+
+void geom_big_advise(void *ptr, size_t size) {
+#ifdef MADV_HUGEPAGE
+  uintptr_t lo = ((uintptr_t)ptr + BIG_PAGE - 1) & ~(uintptr_t)(BIG_PAGE - 1);
+  uintptr_t hi = ((uintptr_t)ptr + size) & ~(uintptr_t)(BIG_PAGE - 1);
+  if (ptr && hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE); /* a hint: failure changes nothing */
+#endif
+}
+
+void *geom_big_alloc(size_t size) {
+  void *p = malloc(size > 0 ? size : 1);
+  geom_big_advise(p, size);
+  return p;
+}
+
 hexi_status geom_frameset_reserve(hexi_frameset *set, int n, hexi_error *err) {
   if (set->capacity >= n) return HEXI_OK;
   hexi_frame *f = realloc(set->frame, sizeof *f * (size_t)n);
   if (!f) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory for %d contact frames", n);
+  geom_big_advise(f, sizeof *f * (size_t)n);
   set->frame = f;
   set->capacity = n;
   return HEXI_OK;

@@ -58,6 +58,13 @@ int geom_ray_first_hit(const geom_scene *scene, const double o[3], const double 
 hexi_status geom_ray_first_hits(const geom_scene *scene, int nray, const double *orig, const double *dir, double tmax,
                                 int nthread, geom_hit *hits, int *hit_flag, hexi_error *err);
 
+/* Up to GEOM_PACKET rays in one Embree packet (faster when they are coherent,
+ * e.g. neighbouring frames); same results as geom_ray_first_hit ray by ray.
+ * orig and dir are (n x 3). Thread-safe. */
+#define GEOM_PACKET 16
+void geom_ray_packet(const geom_scene *scene, int n, const double *orig, const double *dir, double tmax,
+                     geom_hit *hits, int *hit_flag);
+
 /* Closest point of the surface to q within max_dist (INFINITY: anywhere), via
  * rtcPointQuery. Returns 1 and fills hit (dist = |p - q|), 0 when nothing is
  * that close. Thread-safe. */

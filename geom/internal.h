@@ -27,6 +27,12 @@ int geom_circle_fit(const hexi_mesh *m, const double d[3], double centre[3], dou
 /* Range of the vertices' coordinates along the axis, m from axis->p. */
 void geom_axis_extent(const hexi_mesh *m, const geom_axis *axis, double *lo, double *hi);
 
+/* Large arrays (normals, frames): malloc'd memory that the kernel is asked to
+ * back with transparent huge pages. On virtual machines a first touch of a 4 KiB
+ * page can cost ~20 us, which dominated building a scene; free with free(). */
+void *geom_big_alloc(size_t size);
+void geom_big_advise(void *ptr, size_t size);
+
 /* Make room for at least n frames in set (no change to nframe). */
 hexi_status geom_frameset_reserve(hexi_frameset *set, int n, hexi_error *err);
 

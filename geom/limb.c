@@ -12,6 +12,7 @@ typedef struct limb_ctx {
   double max_gap;
   hexi_frame *frame;
   unsigned char *flag; /* NODE_* per frame */
+  int nframe;
 } limb_ctx;
 
 /* Approximate closest point on the analytic cone: the point of the section at
@@ -33,43 +34,61 @@ static void cone_closest(const geom_limb_cone *c, const double o[3], double h[3]
   for (int k = 0; k < 3; k++) h[k] = c->p_proximal[k] + s * w[k] + r * (cx * u[k] + c->aspect * cy * v[k]);
 }
 
+/* Node of frame f from the ray result (hit, t along n from the start point). */
+static unsigned char finish_node(const limb_ctx *c, hexi_frame *f, int hit, double t) {
+  const geom_limb *limb = c->limb;
+  if (hit) {
+    f->gap = t - c->max_gap;
+  } else {
+    if (limb->scene) {
+      geom_hit h;
+      if (geom_closest_point(limb->scene, f->o, INFINITY, &h))
+        hexi_v3_copy(f->h, h.p);
+      else
+        hexi_v3_copy(f->h, f->o);
+    } else {
+      cone_closest(limb->cone, f->o, f->h);
+    }
+    double dv[3];
+    hexi_v3_sub(dv, f->h, f->o);
+    f->gap = hexi_v3_dot(dv, f->n) < 0 ? -hexi_v3_norm(dv) : hexi_v3_norm(dv);
+  }
+  f->has_node = 1;
+  return !hit ? NODE_MISSED : fabs(f->gap) > c->max_gap ? NODE_FAR : NODE_OK;
+}
+
+/* Packets of GEOM_PACKET consecutive frames (blocks of whole packets, so the
+ * result does not depend on the thread count). */
 static void limb_block(void *ctx, int begin, int end, int worker) {
   limb_ctx *c = ctx;
   const geom_limb *limb = c->limb;
-  for (int i = begin; i < end; i++) {
-    hexi_frame *f = &c->frame[i];
-    double start[3], t = 0;
-    int hit;
-    /* start behind o, so a limb that reaches through the shell is still found */
-    hexi_v3_axpy(start, f->o, -c->max_gap, f->n);
-    if (limb->scene) {
-      geom_hit h;
-      hit = geom_ray_first_hit(limb->scene, start, f->n, INFINITY, &h);
-      if (hit) {
-        t = h.dist;
-        hexi_v3_copy(f->h, h.p);
-      }
-    } else {
-      hit = geom_limb_cone_ray(limb->cone, start, f->n, 0, &t, f->h);
+  for (int p = begin; p < end; p++) {
+    int i0 = p * GEOM_PACKET, n = c->nframe - i0 < GEOM_PACKET ? c->nframe - i0 : GEOM_PACKET;
+    double start[GEOM_PACKET][3], dir[GEOM_PACKET][3];
+    geom_hit hits[GEOM_PACKET];
+    int flag[GEOM_PACKET];
+    for (int k = 0; k < n; k++) {
+      const hexi_frame *f = &c->frame[i0 + k];
+      /* start behind o, so a limb that reaches through the shell is still found */
+      hexi_v3_axpy(start[k], f->o, -c->max_gap, f->n);
+      hexi_v3_copy(dir[k], f->n);
     }
-    if (hit) {
-      f->gap = t - c->max_gap;
-    } else {
+    if (limb->scene) geom_ray_packet(limb->scene, n, &start[0][0], &dir[0][0], INFINITY, hits, flag);
+    for (int k = 0; k < n; k++) {
+      hexi_frame *f = &c->frame[i0 + k];
+      double t = 0;
+      int hit;
       if (limb->scene) {
-        geom_hit h;
-        if (geom_closest_point(limb->scene, f->o, INFINITY, &h))
-          hexi_v3_copy(f->h, h.p);
-        else
-          hexi_v3_copy(f->h, f->o);
+        hit = flag[k];
+        if (hit) {
+          t = hits[k].dist;
+          hexi_v3_copy(f->h, hits[k].p);
+        }
       } else {
-        cone_closest(limb->cone, f->o, f->h);
+        hit = geom_limb_cone_ray(limb->cone, start[k], dir[k], 0, &t, f->h);
       }
-      double dv[3];
-      hexi_v3_sub(dv, f->h, f->o);
-      f->gap = hexi_v3_dot(dv, f->n) < 0 ? -hexi_v3_norm(dv) : hexi_v3_norm(dv);
+      c->flag[i0 + k] = finish_node(c, f, hit, t);
     }
-    f->has_node = 1;
-    c->flag[i] = !hit ? NODE_MISSED : fabs(f->gap) > c->max_gap ? NODE_FAR : NODE_OK;
   }
 }
 
@@ -81,9 +100,9 @@ hexi_status geom_limb_nodes(const geom_limb *limb, double max_gap, int nthread, 
   if (!(max_gap > 0)) return hexi_fail(err, HEXI_EINPUT, "the largest gap (%g m) must be positive", max_gap);
   int n = set->nframe - first;
   if (n <= 0) return HEXI_OK;
-  limb_ctx c = {limb, max_gap, set->frame + first, malloc((size_t)n)};
+  limb_ctx c = {limb, max_gap, set->frame + first, malloc((size_t)n), n};
   if (!c.flag) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory for %d human nodes", n);
-  geom_parallel_for(n, nthread, limb_block, &c);
+  geom_parallel_for((n + GEOM_PACKET - 1) / GEOM_PACKET, nthread, limb_block, &c);
   for (int i = 0; i < n; i++) {
     if (c.flag[i] == NODE_MISSED) {
       if (miss_ids && *nmiss_out < report_cap) miss_ids[*nmiss_out] = first + i;

@@ -15,14 +15,19 @@ struct geom_scene {
   RTCDevice device;
   RTCScene rtc;
   double shift[3];       /* Embree sees vertex - shift (the bounds' centre), for float accuracy */
-  double *face_n;        /* unit face normals (ntri x 3) */
-  double *corner_n;      /* unit smoothed normals per triangle corner (ntri x 3 x 3) */
+  float *face_n;         /* unit face normals (ntri x 3); float: 1e-7 rad is ample and halves the memory */
+  float *corner_n;       /* unit smoothed normals per triangle corner (ntri x 3 x 3) */
 };
 
 /* Below this |determinant| the double-precision refinement trusts Embree's float hit. */
 #define REFINE_DET_MIN 1e-300
 
 const hexi_mesh *geom_scene_mesh(const geom_scene *s) { return s->mesh; }
+
+static void face_normal(const geom_scene *s, int f, double n[3]) {
+  for (int k = 0; k < 3; k++) n[k] = s->face_n[3 * f + k];
+  hexi_v3_normalize(n);
+}
 
 int geom_default_threads(void) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -91,6 +96,57 @@ static double corner_angle(const double a[3], const double b[3], const double c[
   return atan2(hexi_v3_norm(w), hexi_v3_dot(u, v));
 }
 
+typedef struct normals_job {
+  const hexi_mesh *m;
+  geom_scene *s;
+  float *angle;      /* corner angles (ntri x 3), rad */
+  const int *canon;  /* welded vertex of each vertex (nvert) */
+  const int *start;  /* corners around welded vertex v: adj[start[v] .. start[v+1]) */
+  const int *adj;    /* corner ids 3 f + k */
+  double cos_crease;
+} normals_job;
+
+static void face_block(void *ctx, int begin, int end, int worker) {
+  normals_job *j = ctx;
+  const hexi_mesh *m = j->m;
+  for (int f = begin; f < end; f++) {
+    const int *t = m->tri + 3 * f;
+    const double *p0 = m->vert + 3 * t[0], *p1 = m->vert + 3 * t[1], *p2 = m->vert + 3 * t[2];
+    double e1[3], e2[3], n[3];
+    hexi_v3_sub(e1, p1, p0);
+    hexi_v3_sub(e2, p2, p0);
+    hexi_v3_cross(n, e1, e2);
+    hexi_v3_normalize(n);
+    for (int k = 0; k < 3; k++) j->s->face_n[3 * f + k] = (float)n[k];
+    j->angle[3 * f] = (float)corner_angle(p0, p1, p2);
+    j->angle[3 * f + 1] = (float)corner_angle(p1, p2, p0);
+    j->angle[3 * f + 2] = (float)corner_angle(p2, p0, p1);
+  }
+}
+
+static void corner_block(void *ctx, int begin, int end, int worker) {
+  normals_job *j = ctx;
+  const float *fn = j->s->face_n;
+  for (int f = begin; f < end; f++) {
+    const float *nf = fn + 3 * f;
+    for (int k = 0; k < 3; k++) {
+      int c = j->canon[j->m->tri[3 * f + k]];
+      double sum[3] = {0, 0, 0};
+      for (int a = j->start[c]; a < j->start[c + 1]; a++) {
+        const float *ng = fn + 3 * (j->adj[a] / 3);
+        double w = j->angle[j->adj[a]];
+        if ((double)nf[0] * ng[0] + (double)nf[1] * ng[1] + (double)nf[2] * ng[2] >= j->cos_crease)
+          for (int q = 0; q < 3; q++) sum[q] += w * ng[q];
+      }
+      float *out = j->s->corner_n + 9 * f + 3 * k;
+      if (hexi_v3_normalize(sum) > 0)
+        for (int q = 0; q < 3; q++) out[q] = (float)sum[q];
+      else
+        for (int q = 0; q < 3; q++) out[q] = nf[q];
+    }
+  }
+}
+
 /* Smoothed normals weighted by the faces' corner angles at the vertex (Thuermer
  * and Wuethrich): unlike area weights they do not depend on how a grid's
  * quads were split into triangles, so a tessellated cylinder gets radial
@@ -98,52 +154,26 @@ static double corner_angle(const double a[3], const double b[3], const double c[
 static hexi_status compute_normals(geom_scene *s, hexi_error *err) {
   const hexi_mesh *m = s->mesh;
   int nt = m->ntri, nv = m->nvert;
-  double *angle = malloc(sizeof(double) * 3 * (size_t)nt); /* corner angles (ntri x 3), rad */
+  float *angle = geom_big_alloc(sizeof(float) * 3 * (size_t)nt);
   int *canon = malloc(sizeof(int) * (size_t)nv);
   int *start = calloc((size_t)nv + 1, sizeof(int));
-  int *adj = malloc(sizeof(int) * 3 * (size_t)nt); /* corners 3 f + k around each welded vertex */
+  int *adj = geom_big_alloc(sizeof(int) * 3 * (size_t)nt);
   int *fill = malloc(sizeof(int) * (size_t)nv);
-  s->face_n = malloc(sizeof(double) * 3 * (size_t)nt);
-  s->corner_n = malloc(sizeof(double) * 9 * (size_t)nt);
+  s->face_n = geom_big_alloc(sizeof(float) * 3 * (size_t)nt);
+  s->corner_n = geom_big_alloc(sizeof(float) * 9 * (size_t)nt);
   hexi_status st = HEXI_OK;
   if (!angle || !canon || !start || !adj || !fill || !s->face_n || !s->corner_n || !weld_positions(m, canon)) {
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory for normals of %d triangles", m->source, nt);
     goto done;
   }
-  for (int f = 0; f < nt; f++) {
-    const int *t = m->tri + 3 * f;
-    const double *p0 = m->vert + 3 * t[0], *p1 = m->vert + 3 * t[1], *p2 = m->vert + 3 * t[2];
-    double e1[3], e2[3];
-    hexi_v3_sub(e1, p1, p0);
-    hexi_v3_sub(e2, p2, p0);
-    hexi_v3_cross(s->face_n + 3 * f, e1, e2);
-    hexi_v3_normalize(s->face_n + 3 * f);
-    angle[3 * f] = corner_angle(p0, p1, p2);
-    angle[3 * f + 1] = corner_angle(p1, p2, p0);
-    angle[3 * f + 2] = corner_angle(p2, p0, p1);
-    for (int k = 0; k < 3; k++) start[canon[t[k]] + 1]++;
-  }
+  normals_job job = {m, s, angle, canon, start, adj, cos(GEOM_CREASE_DEG * GEOM_DEG)};
+  int nthread = geom_default_threads();
+  geom_parallel_for(nt, nthread, face_block, &job);
+  for (int i = 0; i < 3 * nt; i++) start[canon[m->tri[i]] + 1]++;
   for (int i = 0; i < nv; i++) start[i + 1] += start[i];
   memcpy(fill, start, sizeof(int) * (size_t)nv);
-  for (int f = 0; f < nt; f++)
-    for (int k = 0; k < 3; k++) adj[fill[canon[m->tri[3 * f + k]]]++] = 3 * f + k;
-  const double cos_crease = cos(GEOM_CREASE_DEG * GEOM_DEG);
-  for (int f = 0; f < nt; f++) {
-    const double *nf = s->face_n + 3 * f;
-    for (int k = 0; k < 3; k++) {
-      int c = canon[m->tri[3 * f + k]];
-      double sum[3] = {0, 0, 0};
-      for (int a = start[c]; a < start[c + 1]; a++) {
-        const double *ng = s->face_n + 3 * (adj[a] / 3);
-        if (hexi_v3_dot(nf, ng) >= cos_crease) hexi_v3_axpy(sum, sum, angle[adj[a]], ng);
-      }
-      double *out = s->corner_n + 9 * f + 3 * k;
-      if (hexi_v3_normalize(sum) > 0)
-        hexi_v3_copy(out, sum);
-      else
-        hexi_v3_copy(out, nf);
-    }
-  }
+  for (int i = 0; i < 3 * nt; i++) adj[fill[canon[m->tri[i]]]++] = i;
+  geom_parallel_for(nt, nthread, corner_block, &job);
 done:
   free(angle);
   free(canon);
@@ -218,10 +248,39 @@ static void smooth_normal(const geom_scene *s, int f, double u, double v, double
     u /= sum;
     v /= sum;
   }
-  const double *c = s->corner_n + 9 * f;
+  const float *c = s->corner_n + 9 * f;
   double w = 1 - u - v;
   for (int k = 0; k < 3; k++) n[k] = w * c[k] + u * c[3 + k] + v * c[6 + k];
-  if (hexi_v3_normalize(n) == 0) hexi_v3_copy(n, s->face_n + 3 * f);
+  if (hexi_v3_normalize(n) == 0) face_normal(s, f, n);
+}
+
+/* Complete a hit on triangle f of the ray o + t d (d unit) that Embree found
+ * at (t, u, v) in float: refine in double (Moller-Trumbore on that triangle),
+ * since the frames need the exact plane of the triangle. */
+static void finish_hit(const geom_scene *s, int f, const double o[3], const double d[3], double t, double u, double v,
+                       geom_hit *hit) {
+  const hexi_mesh *m = s->mesh;
+  const double *a = m->vert + 3 * m->tri[3 * f], *b = m->vert + 3 * m->tri[3 * f + 1],
+               *c = m->vert + 3 * m->tri[3 * f + 2];
+  double e1[3], e2[3], pv[3], tv[3], qv[3];
+  hexi_v3_sub(e1, b, a);
+  hexi_v3_sub(e2, c, a);
+  hexi_v3_cross(pv, d, e2);
+  double det = hexi_v3_dot(e1, pv);
+  if (fabs(det) > REFINE_DET_MIN) {
+    hexi_v3_sub(tv, o, a);
+    u = hexi_v3_dot(tv, pv) / det;
+    hexi_v3_cross(qv, tv, e1);
+    v = hexi_v3_dot(d, qv) / det;
+    t = hexi_v3_dot(e2, qv) / det;
+  }
+  hit->dist = t;
+  hit->tri = f;
+  hit->u = u;
+  hit->v = v;
+  hexi_v3_axpy(hit->p, o, t, d);
+  face_normal(s, f, hit->n_face);
+  smooth_normal(s, f, u, v, hit->n);
 }
 
 int geom_ray_first_hit(const geom_scene *s, const double o[3], const double d_in[3], double tmax, geom_hit *hit) {
@@ -247,33 +306,46 @@ int geom_ray_first_hit(const geom_scene *s, const double o[3], const double d_in
   rtcInitIntersectContext(&ctx);
   rtcIntersect1(s->rtc, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0;
-  int f = (int)rh.hit.primID;
-  const hexi_mesh *m = s->mesh;
-  const double *a = m->vert + 3 * m->tri[3 * f], *b = m->vert + 3 * m->tri[3 * f + 1],
-               *c = m->vert + 3 * m->tri[3 * f + 2];
-  /* Refine in double (Moller-Trumbore on the triangle Embree chose): Embree
-   * works in float, the frames need the exact plane of the triangle. */
-  double e1[3], e2[3], pv[3], tv[3], qv[3];
-  hexi_v3_sub(e1, b, a);
-  hexi_v3_sub(e2, c, a);
-  hexi_v3_cross(pv, d, e2);
-  double det = hexi_v3_dot(e1, pv);
-  double t = rh.ray.tfar, u = rh.hit.u, v = rh.hit.v;
-  if (fabs(det) > REFINE_DET_MIN) {
-    hexi_v3_sub(tv, o, a);
-    u = hexi_v3_dot(tv, pv) / det;
-    hexi_v3_cross(qv, tv, e1);
-    v = hexi_v3_dot(d, qv) / det;
-    t = hexi_v3_dot(e2, qv) / det;
-  }
-  hit->dist = t;
-  hit->tri = f;
-  hit->u = u;
-  hit->v = v;
-  hexi_v3_axpy(hit->p, o, t, d);
-  hexi_v3_copy(hit->n_face, s->face_n + 3 * f);
-  smooth_normal(s, f, u, v, hit->n);
+  finish_hit(s, (int)rh.hit.primID, o, d, rh.ray.tfar, rh.hit.u, rh.hit.v, hit);
   return 1;
+}
+
+void geom_ray_packet(const geom_scene *s, int n, const double *orig, const double *dir, double tmax, geom_hit *hits,
+                     int *hit_flag) {
+  struct RTCRayHit16 rh __attribute__((aligned(64)));
+  int valid[GEOM_PACKET] __attribute__((aligned(64)));
+  double d[GEOM_PACKET][3];
+  if (n > GEOM_PACKET) n = GEOM_PACKET;
+  for (int i = 0; i < GEOM_PACKET; i++) {
+    valid[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    if (i >= n) continue;
+    hexi_v3_copy(d[i], dir + 3 * i);
+    if (hexi_v3_normalize(d[i]) == 0) continue;
+    valid[i] = -1;
+    rh.ray.org_x[i] = (float)(orig[3 * i] - s->shift[0]);
+    rh.ray.org_y[i] = (float)(orig[3 * i + 1] - s->shift[1]);
+    rh.ray.org_z[i] = (float)(orig[3 * i + 2] - s->shift[2]);
+    rh.ray.dir_x[i] = (float)d[i][0];
+    rh.ray.dir_y[i] = (float)d[i][1];
+    rh.ray.dir_z[i] = (float)d[i][2];
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tfar[i] = isfinite(tmax) ? (float)tmax : INFINITY;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = (unsigned)i;
+    rh.ray.flags[i] = 0;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  struct RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect16(valid, s->rtc, &ctx, &rh);
+  for (int i = 0; i < n; i++) {
+    hit_flag[i] = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (hit_flag[i])
+      finish_hit(s, (int)rh.hit.primID[i], orig + 3 * i, d[i], rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i], &hits[i]);
+  }
 }
 
 typedef struct rays_job {
@@ -282,18 +354,23 @@ typedef struct rays_job {
   double tmax;
   geom_hit *hits;
   int *flag;
+  int nray;
 } rays_job;
 
+/* Blocks of whole packets, so the packets (and so the results) do not depend on the thread count. */
 static void rays_block(void *ctx, int begin, int end, int worker) {
   rays_job *j = ctx;
-  for (int i = begin; i < end; i++) j->flag[i] = geom_ray_first_hit(j->scene, j->orig + 3 * i, j->dir + 3 * i, j->tmax, &j->hits[i]);
+  for (int p = begin; p < end; p++) {
+    int i = p * GEOM_PACKET, n = j->nray - i < GEOM_PACKET ? j->nray - i : GEOM_PACKET;
+    geom_ray_packet(j->scene, n, j->orig + 3 * i, j->dir + 3 * i, j->tmax, j->hits + i, j->flag + i);
+  }
 }
 
 hexi_status geom_ray_first_hits(const geom_scene *s, int nray, const double *orig, const double *dir, double tmax,
                                 int nthread, geom_hit *hits, int *hit_flag, hexi_error *err) {
   if (nray < 0) return hexi_fail(err, HEXI_EINPUT, "negative ray count %d", nray);
-  rays_job job = {s, orig, dir, tmax, hits, hit_flag};
-  geom_parallel_for(nray, nthread, rays_block, &job);
+  rays_job job = {s, orig, dir, tmax, hits, hit_flag, nray};
+  geom_parallel_for((nray + GEOM_PACKET - 1) / GEOM_PACKET, nthread, rays_block, &job);
   return HEXI_OK;
 }
 
@@ -393,7 +470,7 @@ int geom_closest_point(const geom_scene *s, const double q[3], double max_dist, 
   hit->u = cq.u;
   hit->v = cq.v;
   hexi_v3_copy(hit->p, cq.p);
-  hexi_v3_copy(hit->n_face, s->face_n + 3 * cq.tri);
+  face_normal(s, cq.tri, hit->n_face);
   smooth_normal(s, cq.tri, cq.u, cq.v, hit->n);
   return 1;
 }

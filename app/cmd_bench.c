@@ -1,0 +1,45 @@
+/* hexi bench NAME [options]: run a benchmark from bench/ (a small dispatcher). */
+#include <string.h>
+
+#include "app/cli.h"
+#include "bench/bench.h"
+
+static int bench_frames_cmd(int argc, char **argv) {
+  int json = 0, threads = 2, repeat = 3;
+  const cli_opt opts[] = {
+      {"json", CLI_FLAG, &json, 0, NULL, NULL, NULL, "print one JSON object"},
+      {"threads", CLI_INT, &threads, 0, "N", NULL, "2", "sampling threads"},
+      {"repeat", CLI_INT, &repeat, 0, "N", NULL, "3", "runs; times are medians"},
+      {0}};
+  const char *pos[1];
+  int npos;
+  int rc = cli_parse("bench frames", "[--json]",
+                     "Sample a 204,000-triangle cuff at 2 mm (600,000 frames) with projection onto a limb mesh;\n"
+                     "report the build time, frames per second and the raw ray rate of the same run.",
+                     opts, argc, argv, pos, 0, 0, &npos);
+  if (rc) return rc < 0 ? 0 : rc;
+  hexi_error err;
+  hexi_error_clear(&err);
+  bench_frames_result r;
+  if (bench_frames_run(threads, repeat, &r, &err)) return cli_report("bench frames", &err);
+  bench_frames_print(stdout, &r, json);
+  return 0;
+}
+
+static const cli_command benches[] = {
+    {"frames", "contact frames on a 200,000-triangle cuff with limb projection", bench_frames_cmd},
+};
+
+int cmd_bench(int argc, char **argv) {
+  int n = (int)(sizeof benches / sizeof benches[0]);
+  if (argc >= 2 && strcmp(argv[1], "--help") && strcmp(argv[1], "-h")) {
+    for (int i = 0; i < n; i++)
+      if (!strcmp(argv[1], benches[i].name)) return benches[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "hexi bench: unknown benchmark '%s'; 'hexi bench --help' lists them\n", argv[1]);
+    return 2;
+  }
+  FILE *fp = argc >= 2 ? stdout : stderr;
+  fprintf(fp, "usage: hexi bench NAME [options]\n\nbenchmarks:\n");
+  for (int i = 0; i < n; i++) fprintf(fp, "  %-12s %s\n", benches[i].name, benches[i].summary);
+  return argc >= 2 ? 0 : 2;
+}
