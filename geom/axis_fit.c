@@ -94,9 +94,13 @@ static void axis_from_params(const double p0[3], const double d0[3], const doubl
   hexi_v3_normalize(d);
 }
 
-/* Gauss-Newton on residuals dist(x_i, axis) - r over (tilt, shift, r); updates axis and r. */
-static int cylinder_gauss_newton(const double *pts, int npt, geom_axis *axis, double *r) {
-  double *jac = malloc(sizeof(double) * 5 * (size_t)npt), *res = malloc(sizeof(double) * (size_t)npt);
+/* Gauss-Newton on residuals dist(x_i, axis) - (r + k s_i), s_i = (x_i - p).d,
+ * over (tilt, shift, r, k): a cone fit, which is a cylinder fit when the taper k
+ * comes out 0; a conical thigh cuff fitted as a cylinder would tilt the axis.
+ * Updates axis, r and k. */
+static int cone_gauss_newton(const double *pts, int npt, geom_axis *axis, double *r, double *k) {
+  enum { NPAR = 6 };
+  double *jac = malloc(sizeof(double) * NPAR * (size_t)npt), *res = malloc(sizeof(double) * (size_t)npt);
   if (!jac || !res) {
     free(jac);
     free(res);
@@ -110,17 +114,22 @@ static int cylinder_gauss_newton(const double *pts, int npt, geom_axis *axis, do
     const double h = 1e-7; /* finite-difference step, m and rad (the problem is scaled in metres) */
     for (int i = 0; i < npt; i++) {
       const double *x = pts + 3 * i;
-      double base = axis_distance(x, axis->p, axis->d);
+      double q[3];
+      hexi_v3_sub(q, x, axis->p);
+      double s = hexi_v3_dot(q, axis->d);
+      double base = axis_distance(x, axis->p, axis->d) - *k * s;
       res[i] = -(base - *r);
       for (int j = 0; j < 4; j++) {
         double par[4] = {0, 0, 0, 0}, p[3], d[3];
         par[j] = h;
         axis_from_params(axis->p, axis->d, e1, e2, par, p, d);
-        jac[j * npt + i] = (axis_distance(x, p, d) - base) / h;
+        hexi_v3_sub(q, x, p);
+        jac[j * npt + i] = (axis_distance(x, p, d) - *k * hexi_v3_dot(q, d) - base) / h;
       }
       jac[4 * npt + i] = -1;
+      jac[5 * npt + i] = -s;
     }
-    if (!least_squares(npt, 5, jac, res)) {
+    if (!least_squares(npt, NPAR, jac, res)) {
       ok = 0;
       break;
     }
@@ -129,8 +138,9 @@ static int cylinder_gauss_newton(const double *pts, int npt, geom_axis *axis, do
     hexi_v3_copy(axis->p, p);
     hexi_v3_copy(axis->d, d);
     *r += res[4];
+    *k += res[5];
     double step2 = 0;
-    for (int j = 0; j < 5; j++) step2 += res[j] * res[j];
+    for (int j = 0; j < NPAR; j++) step2 += res[j] * res[j];
     if (step2 < FIT_STEP_TOL * FIT_STEP_TOL) break;
   }
   free(jac);
@@ -174,6 +184,7 @@ hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radi
   double *pts = malloc(sizeof(double) * 3 * FIT_NANGLE * FIT_NAXIAL);
   if (!pts) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
   int npt = 0;
+  double taper = 0; /* dr/ds along the axis */
   for (int outer = 0; outer < FIT_OUTER_ITER; outer++) {
     double lo, hi, e1[3], e2[3];
     geom_axis_extent(m, axis, &lo, &hi);
@@ -196,7 +207,7 @@ hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radi
                        "meet the surface; give --axis PX,PY,PZ,DX,DY,DZ", m->source, npt, FIT_NANGLE * FIT_NAXIAL);
     }
     geom_axis before = *axis;
-    if (!cylinder_gauss_newton(pts, npt, axis, &r)) {
+    if (!cone_gauss_newton(pts, npt, axis, &r, &taper)) {
       free(pts);
       return hexi_fail(err, HEXI_ECOMPUTE, "%s: the cylinder fit failed; give --axis", m->source);
     }
@@ -210,9 +221,13 @@ hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radi
   for (int i = 0; i < npt; i++) hexi_v3_add(cen, cen, pts + 3 * i);
   hexi_v3_scale(cen, cen, 1.0 / npt);
   hexi_v3_sub(q, cen, axis->p);
-  hexi_v3_axpy(axis->p, axis->p, hexi_v3_dot(q, axis->d), axis->d);
+  double s_cen = hexi_v3_dot(q, axis->d);
+  hexi_v3_axpy(axis->p, axis->p, s_cen, axis->d);
+  r += taper * s_cen; /* the radius there */
   for (int i = 0; i < npt; i++) {
     double e = axis_distance(pts + 3 * i, axis->p, axis->d) - r;
+    hexi_v3_sub(q, pts + 3 * i, axis->p);
+    e -= taper * hexi_v3_dot(q, axis->d);
     ss += e * e;
   }
   free(pts);

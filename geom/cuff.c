@@ -9,7 +9,7 @@
 #define CUFF_BISECT_TOL 1e-7        /* edges along a line are located to this, m */
 #define CUFF_EDGE_PROBE 1e-6        /* a line meeting the surface this close to the mesh's end reaches it, m */
 #define CUFF_ANGLE_TOL 1e-8         /* edges across lines are located to this, rad */
-#define CUFF_EDGE_EPS 1e-5          /* a ray that grazes an edge is retried this far to each side, rad */
+#define CUFF_EDGE_FRAC 0.01         /* a line this close to the cuff's edge (fraction of the line step) runs along it */
 #define CUFF_OPENING_BINS 720       /* histogram of vertex angles to find the largest opening */
 #define CUFF_OPENING_MIN_DEG 20.0   /* a smaller angular gap is not an opening */
 #define CUFF_MAX_LINES 1000000
@@ -31,6 +31,7 @@ typedef struct cuff_ctx {
   double zlo, zhi;     /* extent of the mesh along the axis, m */
   int nline, full;
   double step;         /* line spacing, rad */
+  double edge_eps;     /* a ray that misses is retried this far to each side, rad (CUFF_EDGE_FRAC x step) */
   line_info *line;
   hexi_frame *slot;    /* frames by slot; a missed frame has name[0] = 0 */
   int nmiss[GEOM_MAX_THREADS];
@@ -47,11 +48,12 @@ static int ray_at(const cuff_ctx *c, double th, double z, geom_hit *h, double di
 }
 
 /* A ray of a line: retried just beside the line when it misses, so lines that
- * run exactly along the cuff's edge count. */
+ * run along the cuff's edge count (also when the axis is fitted, and so not
+ * exactly parallel to the edge). */
 static int line_ray(const cuff_ctx *c, double th, double z, geom_hit *h, double dir[3]) {
   if (ray_at(c, th, z, h, dir)) return 1;
-  if (ray_at(c, th + CUFF_EDGE_EPS, z, h, dir)) return 1;
-  return ray_at(c, th - CUFF_EDGE_EPS, z, h, dir);
+  if (ray_at(c, th + c->edge_eps, z, h, dir)) return 1;
+  return ray_at(c, th - c->edge_eps, z, h, dir);
 }
 
 /* Edge along a line between z_in (hit) and z_out (miss). */
@@ -127,7 +129,7 @@ static double cell_side(const cuff_ctx *c, int i, double th_nb, int nb_hit) {
   if (nb_hit < 0 && ray_at(c, th_nb, c->line[i].zhit, &h, NULL)) return fabs(th_nb - th);
   double in = th;
   if (!ray_at(c, th, c->line[i].zhit, &h, NULL)) { /* the line runs along the edge */
-    double e = th_nb > th ? CUFF_EDGE_EPS : -CUFF_EDGE_EPS;
+    double e = th_nb > th ? c->edge_eps : -c->edge_eps;
     if (!ray_at(c, th + e, c->line[i].zhit, &h, NULL)) return 0;
     in = th + e;
   }
@@ -286,6 +288,7 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
                      opt->every_deg, nl, CUFF_MAX_LINES);
   c.nline = (int)nl;
   c.step = opt->every_deg * GEOM_DEG;
+  c.edge_eps = CUFF_EDGE_FRAC * c.step;
   /* the axis must run inside the cuff */
   double centre[3], rfit;
   if (geom_circle_fit(m, c.d, centre, &rfit)) {

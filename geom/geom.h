@@ -139,11 +139,13 @@ typedef struct geom_axis {
   double d[3]; /* unit direction, proximal->distal */
 } geom_axis;
 
-/* Least-squares cylinder fit of the cuff's inner surface: an initial axis from
- * the face normals (the axis is the direction most normals are perpendicular to)
- * and a circle fit of the vertices, then Gauss-Newton (LAPACK dgels) on the
- * points where rays from the axis first meet the surface, repeated until the
- * axis settles. The direction is oriented towards -z (distal for a z-up body),
+/* Least-squares fit of the cuff's inner surface by a cylinder that may taper (a
+ * cone; cuffs on thighs are conical): an initial axis from the face normals (the
+ * axis is the direction most normals are perpendicular to) and a circle fit of
+ * the vertices, then Gauss-Newton (LAPACK dgels) on the points where rays from
+ * the axis first meet the surface, repeated until the axis settles. The point is
+ * the axis point nearest the centroid of those points and radius the fitted
+ * radius there. The direction is oriented towards -z (distal for a z-up body),
  * or towards -x/-y when perpendicular to z. rms is the radial residual, m. */
 hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radius, double *rms, hexi_error *err);
 
