@@ -13,6 +13,7 @@
 #define CUFF_OPENING_BINS 720       /* histogram of vertex angles to find the largest opening */
 #define CUFF_OPENING_MIN_DEG 20.0   /* a smaller angular gap is not an opening */
 #define CUFF_MAX_LINES 1000000
+#define CUFF_MIN_FACING 0.25        /* |cos| between ray and face normal below which a hit is not the inner surface */
 #define CUFF_FULL_TOL_DEG 1e-9      /* to - from this close to 360 deg is the full circle */
 
 typedef struct line_info {
@@ -39,12 +40,15 @@ typedef struct cuff_ctx {
 
 static double line_angle(const cuff_ctx *c, int i) { return c->opt->from_deg * GEOM_DEG + i * c->step; }
 
+/* A hit on the inner surface faces the axis; a grazing hit is on a rim or a side wall. */
+static int facing(const geom_hit *h, const double dir[3]) { return fabs(hexi_v3_dot(h->n_face, dir)) >= CUFF_MIN_FACING; }
+
 static int ray_at(const cuff_ctx *c, double th, double z, geom_hit *h, double dir_out[3]) {
   double o[3], dir[3];
   hexi_v3_axpy(o, c->p, z, c->d);
   for (int k = 0; k < 3; k++) dir[k] = cos(th) * c->r0[k] + sin(th) * c->r1[k];
   if (dir_out) hexi_v3_copy(dir_out, dir);
-  return geom_ray_first_hit(c->scene, o, dir, INFINITY, h);
+  return geom_ray_first_hit(c->scene, o, dir, INFINITY, h) && facing(h, dir);
 }
 
 /* A ray of a line: retried just beside the line when it misses, so lines that
@@ -186,13 +190,13 @@ static void frames_block(void *ctx, int begin, int end, int worker) {
         geom_hit *h = &hits[j];
         double hdir[3], n[3];
         hexi_v3_copy(hdir, dir);
-        if (!flag[j] && !line_ray(c, th, z[j], h, hdir)) {
+        if (!(flag[j] && facing(h, dir)) && !line_ray(c, th, z[j], h, hdir)) {
           c->nmiss[worker]++;
           continue;
         }
         hexi_v3_copy(n, h->n);
         if (hexi_v3_dot(n, hdir) > 0) hexi_v3_scale(n, n, -1); /* towards the axis, into the limb */
-        if (!geom_frame_axes(f, n, c->d)) { /* a face across the axis (a rim), not the inner surface */
+        if (!geom_frame_axes(f, n, c->d)) { /* the smoothed normal along the axis: not the inner surface */
           c->nmiss[worker]++;
           continue;
         }

@@ -282,6 +282,37 @@ static void fitted_axis_of_tilted_cylinder(void **state) {
   hexi_mesh_free(m);
 }
 
+/* A conical partial cuff (a thigh cuff) tilted in space: the fitted axis is the
+ * cone's, and sampling from it covers the whole inner surface. */
+static void fitted_axis_of_tilted_cone(void **state) {
+  const double r0 = 0.08, r1 = 0.072, len = 0.16, ext = 150, ax = -15 * DEG, az = 40 * DEG,
+               shift[3] = {-0.1, 0.2, 0.9};
+  geom_cuff_shape c = {r0, r0, r1 / r0, ext, len, 0.004, 0, 80, 16};
+  hexi_mesh *m = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(geom_shape_cuff(&c, &m, &err), HEXI_OK);
+  for (int i = 0; i < m->nvert; i++) place(m->vert + 3 * i, ax, az, shift);
+  double d_true[3] = {0, 0, -1}, origin[3] = {0, 0, 0};
+  place(d_true, ax, az, origin);
+  geom_scene *s = NULL;
+  assert_int_equal(geom_scene_create(m, &s, &err), HEXI_OK);
+  geom_cuff_options o = cuff_opts("thigh");
+  double r = 0, rms = 0;
+  assert_int_equal(geom_fit_axis(s, &o.axis, &r, &rms, &err), HEXI_OK);
+  assert_true(test_angle(o.axis.d, d_true) < 0.2 * DEG);
+  assert_true(rms < 0.1e-3);
+  hexi_frameset set;
+  hexi_frameset_init(&set);
+  geom_sample_stats st;
+  assert_int_equal(geom_cuff_frames(s, &o, &set, &st, &err), HEXI_OK);
+  double area = ext / 360 * PI * (r0 + r1) * hypot(len, r0 - r1);
+  assert_true(fabs(hexi_frameset_area(&set) - area) < 0.01 * area);
+  hexi_frameset_free(&set);
+  geom_scene_destroy(s);
+  hexi_mesh_free(m);
+}
+
 static void seat_flat_plate(void **state) {
   geom_seat_shape sh = {0.4, 0.2, 0, 0, 0, 0.01, 4, 2};
   hexi_mesh *m = NULL;
@@ -508,6 +539,7 @@ int main(void) {
       cmocka_unit_test(cone_cuff),
       cmocka_unit_test(elliptic_cuff),
       cmocka_unit_test(fitted_axis_of_tilted_cylinder),
+      cmocka_unit_test(fitted_axis_of_tilted_cone),
       cmocka_unit_test(seat_flat_plate),
       cmocka_unit_test(seat_curved),
       cmocka_unit_test(limb_gap_on_coaxial_cylinder),
