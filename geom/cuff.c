@@ -60,30 +60,20 @@ static int line_ray(const cuff_ctx *c, double th, double z, geom_hit *h, double 
   return ray_at(c, th - c->edge_eps, z, h, dir);
 }
 
-/* Edge along a line between z_in (hit) and z_out (miss). */
-static double bisect_z(const cuff_ctx *c, double th, double z_in, double z_out) {
+/* Bisect for an edge of the surface between in (a hit) and out (a miss):
+ * along a line (along_z: positions z at angle fixed, rays retried beside the
+ * line) or across lines (angles at position fixed). */
+static double bisect_edge(const cuff_ctx *c, int along_z, double fixed, double in, double out) {
   geom_hit h;
-  while (fabs(z_out - z_in) > CUFF_BISECT_TOL) {
-    double mid = 0.5 * (z_in + z_out);
-    if (line_ray(c, th, mid, &h, NULL))
-      z_in = mid;
+  double tol = along_z ? CUFF_BISECT_TOL : CUFF_ANGLE_TOL;
+  while (fabs(out - in) > tol) {
+    double mid = 0.5 * (in + out);
+    if (along_z ? line_ray(c, fixed, mid, &h, NULL) : ray_at(c, mid, fixed, &h, NULL))
+      in = mid;
     else
-      z_out = mid;
+      out = mid;
   }
-  return 0.5 * (z_in + z_out);
-}
-
-/* Edge across lines at position z between angles th_in (hit) and th_out (miss). */
-static double bisect_angle(const cuff_ctx *c, double z, double th_in, double th_out) {
-  geom_hit h;
-  while (fabs(th_out - th_in) > CUFF_ANGLE_TOL) {
-    double mid = 0.5 * (th_in + th_out);
-    if (ray_at(c, mid, z, &h, NULL))
-      th_in = mid;
-    else
-      th_out = mid;
-  }
-  return 0.5 * (th_in + th_out);
+  return 0.5 * (in + out);
 }
 
 static void extent_block(void *ctx, int begin, int end, int worker) {
@@ -116,8 +106,8 @@ static void extent_block(void *ctx, int begin, int end, int worker) {
     double zf = c->zlo + (first + 0.5) * dz, zl = c->zlo + (last + 0.5) * dz;
     L->zhit = c->zlo + ((first + last) / 2 + 0.5) * dz;
     if (!line_ray(c, th, L->zhit, &h, NULL)) L->zhit = zf;
-    L->z0 = line_ray(c, th, c->zlo, &h, NULL) ? c->zlo : bisect_z(c, th, zf, first ? zf - dz : c->zlo);
-    L->z1 = line_ray(c, th, c->zhi, &h, NULL) ? c->zhi : bisect_z(c, th, zl, last < CUFF_SCAN - 1 ? zl + dz : c->zhi);
+    L->z0 = line_ray(c, th, c->zlo, &h, NULL) ? c->zlo : bisect_edge(c, 1, th, zf, first ? zf - dz : c->zlo);
+    L->z1 = line_ray(c, th, c->zhi, &h, NULL) ? c->zhi : bisect_edge(c, 1, th, zl, last < CUFF_SCAN - 1 ? zl + dz : c->zhi);
     double len = L->z1 - L->z0;
     L->nnode = len < 0.5 * s ? 1 : (int)floor((len - 0.5 * s) / s) + 1;
   }
@@ -137,7 +127,7 @@ static double cell_side(const cuff_ctx *c, int i, double th_nb, int nb_hit) {
     if (!ray_at(c, th + e, c->line[i].zhit, &h, NULL)) return 0;
     in = th + e;
   }
-  return fabs(bisect_angle(c, c->line[i].zhit, in, th_nb) - th);
+  return fabs(bisect_edge(c, 0, c->line[i].zhit, in, th_nb) - th);
 }
 
 static void frames_block(void *ctx, int begin, int end, int worker) {

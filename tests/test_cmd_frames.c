@@ -36,22 +36,34 @@ static void run_bad(const char *args, const char *what, const char *out) {
   free(text);
 }
 
+/* hexi shape SHAPE_ARGS -o stl, then hexi frames stl FRAMES_ARGS -o csv; returns the summary. */
+static char *shape_then_frames(const char *shape_args, const char *stl, const char *frames_args, const char *csv) {
+  char args[16384];
+  snprintf(args, sizeof args, "shape %s -o '%s'", shape_args, stl);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "frames '%s' %s -o '%s'", stl, frames_args, csv);
+  return run_ok(args);
+}
+
+/* Read a frames CSV written by hexi frames into an initialised set. */
+static void read_frames(const char *csv, hexi_frameset *set) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_frameset_init(set);
+  assert_int_equal(cadin_frames_read_csv(csv, set, &err), HEXI_OK);
+}
+
 static void shape_and_cuff_frames(void **state) {
   char args[16384];
   char b1[4096], b2[4096];
   const char *stl = tmp_keep(b1, "cyl.stl"), *csv = tmp_keep(b2, "cyl.csv");
-  snprintf(args, sizeof args, "shape cuff --radius 0.12 --length 0.2 --extent 360 --thickness 0 -o '%s'", stl);
-  free(run_ok(args));
-  snprintf(args, sizeof args, "frames '%s' --cuff --unit mm --axis 0,0,0,0,0,-1 --name shank -o '%s'", stl, csv);
-  char *out = run_ok(args);
+  char *out = shape_then_frames("cuff --radius 0.12 --length 0.2 --extent 360 --thickness 0", stl,
+                                "--cuff --unit mm --axis 0,0,0,0,0,-1 --name shank", csv);
   assert_non_null(strstr(out, "264 on 24 lines"));
   assert_non_null(strstr(out, "cm^2"));
   free(out);
   hexi_frameset set;
-  hexi_frameset_init(&set);
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  read_frames(csv, &set);
   assert_int_equal(set.nframe, 264);
   assert_string_equal(set.frame[0].name, "shank_L0_N0");
   for (int i = 0; i < set.nframe; i++) assert_true(fabs(hypot(set.frame[i].o[0], set.frame[i].o[1]) - 0.12) < 0.5e-3);
@@ -67,8 +79,7 @@ static void shape_and_cuff_frames(void **state) {
   assert_non_null(rad);
   assert_true(fabs(atof(rad + 7) - 120) < 0.5); /* mm */
   free(out);
-  hexi_frameset_init(&set);
-  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  read_frames(csv, &set);
   assert_true(set.has_nodes);
   assert_int_equal(set.nframe, 264);
   assert_string_equal(set.frame[0].name, "cyl_L0_N0");
@@ -77,20 +88,14 @@ static void shape_and_cuff_frames(void **state) {
 }
 
 static void seat_frames(void **state) {
-  char args[16384];
   char b1[4096], b2[4096];
   const char *stl = tmp_keep(b1, "plate.stl"), *csv = tmp_keep(b2, "plate.csv");
-  snprintf(args, sizeof args, "shape seat --length 0.4 --width 0.2 --thickness 0.01 -o '%s'", stl);
-  free(run_ok(args));
-  snprintf(args, sizeof args, "frames '%s' --seat --grid 40x20 --name plate -o '%s'", stl, csv);
-  char *out = run_ok(args);
+  char *out = shape_then_frames("seat --length 0.4 --width 0.2 --thickness 0.01", stl, "--seat --grid 40x20 --name plate",
+                                csv);
   assert_non_null(strstr(out, "800 in 40 rows"));
   free(out);
   hexi_frameset set;
-  hexi_frameset_init(&set);
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(cadin_frames_read_csv(csv, &set, &err), HEXI_OK);
+  read_frames(csv, &set);
   assert_int_equal(set.nframe, 800);
   assert_string_equal(set.frame[21].name, "plate_R1_C1");
   assert_true(isnan(set.frame[0].angle_deg));

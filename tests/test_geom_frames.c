@@ -164,6 +164,18 @@ static void half_cuff(void **state) {
   }
   double total = hexi_frameset_area(&set);
   assert_true(fabs(total - PI * R * LEN) < 0.01 * PI * R * LEN);
+  /* --front +y: 0 deg on the shell's edge, lines 0..180 deg on the shell */
+  hexi_frameset fr;
+  o.has_front = 1;
+  hexi_v3_set(o.front, 0, 1, 0);
+  sample_cuff(m, &o, &fr, &st);
+  assert_int_equal(fr.nframe, 13 * 11);
+  assert_int_equal(fr.frame[0].line, 0);
+  assert_true(fabs(fr.frame[0].o[0]) < 0.5e-3 && fabs(fr.frame[0].o[1] - R) < 0.5e-3);
+  assert_int_equal(fr.frame[fr.nframe - 1].line, 12);
+  assert_true(fabs(fr.frame[fr.nframe - 1].o[1] + R) < 0.5e-3);
+  hexi_frameset_free(&fr);
+  o.has_front = 0;
   /* --from/--to: a quarter of the half cuff */
   hexi_frameset q;
   o.from_deg = 90;
@@ -313,19 +325,31 @@ static void fitted_axis_of_tilted_cone(void **state) {
   hexi_mesh_free(m);
 }
 
+/* Build a seat shape and its scene (caller frees both). */
+static geom_scene *seat_scene(const geom_seat_shape *sh, hexi_mesh **m) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(geom_shape_seat(sh, m, &err), HEXI_OK);
+  geom_scene *s = NULL;
+  assert_int_equal(geom_scene_create(*m, &s, &err), HEXI_OK);
+  return s;
+}
+
+static void sample_seat(const geom_scene *s, const geom_seat_options *o, hexi_frameset *set, geom_sample_stats *st) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_frameset_init(set);
+  assert_int_equal(geom_seat_frames(s, o, set, st, &err), HEXI_OK);
+}
+
 static void seat_flat_plate(void **state) {
   geom_seat_shape sh = {0.4, 0.2, 0, 0, 0, 0.01, 4, 2};
   hexi_mesh *m = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(geom_shape_seat(&sh, &m, &err), HEXI_OK);
-  geom_scene *s = NULL;
-  assert_int_equal(geom_scene_create(m, &s, &err), HEXI_OK);
+  geom_scene *s = seat_scene(&sh, &m);
   geom_seat_options o = {"plate", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60};
   hexi_frameset set;
-  hexi_frameset_init(&set);
   geom_sample_stats st;
-  assert_int_equal(geom_seat_frames(s, &o, &set, &st, &err), HEXI_OK);
+  sample_seat(s, &o, &set, &st);
   assert_int_equal(set.nframe, 800);
   assert_int_equal(st.nmissed, 0);
   double up[3] = {0, 0, 1}, rear[3] = {-1, 0, 0}, right[3] = {0, -1, 0};
@@ -347,16 +371,14 @@ static void seat_flat_plate(void **state) {
   assert_true(fabs(hexi_frameset_area(&set) - 0.08) < 1e-9);
   /* mat-sized cells centred on the seat: 10 x 5 cells of 2 cm */
   hexi_frameset cells;
-  hexi_frameset_init(&cells);
   geom_seat_options oc = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 5, 0.02, 0.02, 60};
-  assert_int_equal(geom_seat_frames(s, &oc, &cells, &st, &err), HEXI_OK);
+  sample_seat(s, &oc, &cells, &st);
   assert_int_equal(cells.nframe, 50);
   assert_true(fabs(cells.frame[0].o[0] - 0.09) < 1e-12 && fabs(cells.frame[0].o[1] - 0.04) < 1e-12);
   /* a grid larger than the seat drops (and counts) the cells beside it */
   geom_seat_options big = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 10, 0.05, 0.05, 60};
   hexi_frameset_free(&cells);
-  hexi_frameset_init(&cells);
-  assert_int_equal(geom_seat_frames(s, &big, &cells, &st, &err), HEXI_OK);
+  sample_seat(s, &big, &cells, &st);
   assert_int_equal(cells.nframe, 8 * 4);
   assert_int_equal(st.nmissed, 100 - 32);
   hexi_frameset_free(&cells);
@@ -371,16 +393,11 @@ static void seat_curved(void **state) {
   const double len = 0.205, wid = 0.115, kappa = 4, conc = 0.01, incl = 10 * DEG;
   geom_seat_shape sh = {len, wid, kappa, conc, 10, 0.01, 82, 46};
   hexi_mesh *m = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(geom_shape_seat(&sh, &m, &err), HEXI_OK);
-  geom_scene *s = NULL;
-  assert_int_equal(geom_scene_create(m, &s, &err), HEXI_OK);
+  geom_scene *s = seat_scene(&sh, &m);
   geom_seat_options o = {"seat", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60};
   hexi_frameset set;
-  hexi_frameset_init(&set);
   geom_sample_stats st;
-  assert_int_equal(geom_seat_frames(s, &o, &set, &st, &err), HEXI_OK);
+  sample_seat(s, &o, &set, &st);
   assert_true(set.nframe > 700);
   for (int i = 0; i < set.nframe; i++) {
     const hexi_frame *f = &set.frame[i];
@@ -400,10 +417,8 @@ static void seat_curved(void **state) {
   hexi_mesh_free(m);
   /* level open top surface: the grid covers it exactly */
   geom_seat_shape top = {len, wid, kappa, conc, 0, 0, 82, 46};
-  assert_int_equal(geom_shape_seat(&top, &m, &err), HEXI_OK);
-  assert_int_equal(geom_scene_create(m, &s, &err), HEXI_OK);
-  hexi_frameset_init(&set);
-  assert_int_equal(geom_seat_frames(s, &o, &set, &st, &err), HEXI_OK);
+  s = seat_scene(&top, &m);
+  sample_seat(s, &o, &set, &st);
   assert_int_equal(set.nframe, 800);
   double area = 0; /* integral of sqrt(1 + zx^2 + zy^2), midpoint rule on a fine grid */
   const int nq = 1000;
