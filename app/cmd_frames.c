@@ -172,7 +172,7 @@ int cmd_frames(int argc, char **argv) {
     if (has_front) hexi_v3_copy(co.front, front);
     if (geom_cuff_frames(scene, &co, &set, &st, &err)) goto fail;
   } else {
-    geom_seat_options so = {iface, {up[0], up[1], up[2]}, {1, 0, 0}, rows, cols, 0, 0, max_tilt};
+    geom_seat_options so = {iface, {up[0], up[1], up[2]}, {1, 0, 0}, rows, cols, 0, 0, max_tilt, nthread};
     if (has_front) hexi_v3_copy(so.front, front);
     if (has_cell) {
       so.cell_w = cell[0];

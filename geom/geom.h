@@ -190,6 +190,7 @@ typedef struct geom_seat_options {
   int rows, cols;      /* grid size; 0,0: from the cell size */
   double cell_w, cell_l; /* cell width (across) and length (along), m; 0: grid spread over the seat's extent */
   double max_tilt_deg; /* surfaces tilted more than this from up are not load-bearing, deg */
+  int nthread;         /* threads (>= 1) */
 } geom_seat_options;
 
 /* Sample a seat's load-bearing surface (what rays cast down along -up first meet,

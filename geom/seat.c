@@ -118,7 +118,7 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
   if (geom_frameset_reserve(set, set->nframe + ncell, err)) return err->status;
   int base = set->nframe;
   c.slot = set->frame + base;
-  geom_parallel_for(ncell, geom_default_threads(), seat_block, &c);
+  geom_parallel_for(ncell, opt->nthread > 0 ? opt->nthread : 1, seat_block, &c);
   int w = 0;
   for (int i = 0; i < ncell; i++)
     if (c.slot[i].name[0]) {

@@ -346,7 +346,7 @@ static void seat_flat_plate(void **state) {
   geom_seat_shape sh = {0.4, 0.2, 0, 0, 0, 0.01, 4, 2};
   hexi_mesh *m = NULL;
   geom_scene *s = seat_scene(&sh, &m);
-  geom_seat_options o = {"plate", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60};
+  geom_seat_options o = {"plate", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60, 2};
   hexi_frameset set;
   geom_sample_stats st;
   sample_seat(s, &o, &set, &st);
@@ -371,12 +371,12 @@ static void seat_flat_plate(void **state) {
   assert_true(fabs(hexi_frameset_area(&set) - 0.08) < 1e-9);
   /* mat-sized cells centred on the seat: 10 x 5 cells of 2 cm */
   hexi_frameset cells;
-  geom_seat_options oc = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 5, 0.02, 0.02, 60};
+  geom_seat_options oc = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 5, 0.02, 0.02, 60, 2};
   sample_seat(s, &oc, &cells, &st);
   assert_int_equal(cells.nframe, 50);
   assert_true(fabs(cells.frame[0].o[0] - 0.09) < 1e-12 && fabs(cells.frame[0].o[1] - 0.04) < 1e-12);
   /* a grid larger than the seat drops (and counts) the cells beside it */
-  geom_seat_options big = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 10, 0.05, 0.05, 60};
+  geom_seat_options big = {"plate", {0, 0, 1}, {1, 0, 0}, 10, 10, 0.05, 0.05, 60, 2};
   hexi_frameset_free(&cells);
   sample_seat(s, &big, &cells, &st);
   assert_int_equal(cells.nframe, 8 * 4);
@@ -394,7 +394,7 @@ static void seat_curved(void **state) {
   geom_seat_shape sh = {len, wid, kappa, conc, 10, 0.01, 82, 46};
   hexi_mesh *m = NULL;
   geom_scene *s = seat_scene(&sh, &m);
-  geom_seat_options o = {"seat", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60};
+  geom_seat_options o = {"seat", {0, 0, 1}, {1, 0, 0}, 40, 20, 0, 0, 60, 2};
   hexi_frameset set;
   geom_sample_stats st;
   sample_seat(s, &o, &set, &st);
