@@ -12,7 +12,7 @@
 #define CUFF_EDGE_FRAC 0.01         /* a line this close to the cuff's edge (fraction of the line step) runs along it */
 #define CUFF_OPENING_BINS 720       /* histogram of vertex angles to find the largest opening */
 #define CUFF_OPENING_MIN_DEG 20.0   /* a smaller angular gap is not an opening */
-#define CUFF_MAX_LINES 1000000
+#define CUFF_MAX_LINES 1000000      /* more lines than this is a typo in --every */
 #define CUFF_MIN_FACING 0.25        /* |cos| between ray and face normal below which a hit is not the inner surface */
 #define CUFF_FULL_TOL_DEG 1e-9      /* to - from this close to 360 deg is the full circle */
 
@@ -76,6 +76,12 @@ static double bisect_edge(const cuff_ctx *c, int along_z, double fixed, double i
   return 0.5 * (in + out);
 }
 
+/* Frame positions on a line from z0 to z1: every s from s/2 in, at least one. */
+static int line_nodes(double z0, double z1, double s) {
+  double len = z1 - z0;
+  return len < 0.5 * s ? 1 : (int)floor((len - 0.5 * s) / s) + 1;
+}
+
 static void extent_block(void *ctx, int begin, int end, int worker) {
   cuff_ctx *c = ctx;
   double s = c->opt->spacing, dz = (c->zhi - c->zlo) / CUFF_SCAN;
@@ -91,8 +97,7 @@ static void extent_block(void *ctx, int begin, int end, int worker) {
       L->z0 = c->zlo;
       L->z1 = c->zhi;
       L->zhit = 0.5 * (c->zlo + c->zhi);
-      double len = L->z1 - L->z0;
-      L->nnode = len < 0.5 * s ? 1 : (int)floor((len - 0.5 * s) / s) + 1;
+      L->nnode = line_nodes(L->z0, L->z1, s);
       continue;
     }
     for (int k = 0; k < CUFF_SCAN; k++)
@@ -108,8 +113,7 @@ static void extent_block(void *ctx, int begin, int end, int worker) {
     if (!line_ray(c, th, L->zhit, &h, NULL)) L->zhit = zf;
     L->z0 = line_ray(c, th, c->zlo, &h, NULL) ? c->zlo : bisect_edge(c, 1, th, zf, first ? zf - dz : c->zlo);
     L->z1 = line_ray(c, th, c->zhi, &h, NULL) ? c->zhi : bisect_edge(c, 1, th, zl, last < CUFF_SCAN - 1 ? zl + dz : c->zhi);
-    double len = L->z1 - L->z0;
-    L->nnode = len < 0.5 * s ? 1 : (int)floor((len - 0.5 * s) / s) + 1;
+    L->nnode = line_nodes(L->z0, L->z1, s);
   }
 }
 
