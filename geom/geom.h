@@ -25,7 +25,8 @@ typedef struct geom_scene geom_scene;
  * Smoothed normals are averages of the face normals around a vertex weighted by
  * the faces' corner angles there, taken over faces within GEOM_CREASE_DEG of the
  * face itself, so sharp
- * edges (a cuff's rim) keep their faces' normals. Vertices at the same position
+ * edges (a cuff's rim) keep their faces' normals; neighbours facing the other
+ * way (flipped triangles) are smoothed with turned round. Vertices at the same position
  * are treated as one for smoothing even when the mesh repeats them.
  * Errors: empty mesh, non-finite coordinates (HEXI_EINPUT, naming mesh->source). */
 hexi_status geom_scene_create(const hexi_mesh *mesh, geom_scene **scene, hexi_error *err);

@@ -134,8 +134,11 @@ static void corner_block(void *ctx, int begin, int end, int worker) {
       double sum[3] = {0, 0, 0};
       for (int a = j->start[c]; a < j->start[c + 1]; a++) {
         const float *ng = fn + 3 * (j->adj[a] / 3);
-        double w = j->angle[j->adj[a]];
-        if ((double)nf[0] * ng[0] + (double)nf[1] * ng[1] + (double)nf[2] * ng[2] >= j->cos_crease)
+        double dot = (double)nf[0] * ng[0] + (double)nf[1] * ng[1] + (double)nf[2] * ng[2];
+        /* a neighbour facing the other way is a flipped triangle, not a crease:
+         * smooth with it turned round, so inconsistent orientation does not spoil normals */
+        double w = dot < 0 ? -j->angle[j->adj[a]] : j->angle[j->adj[a]];
+        if (fabs(dot) >= j->cos_crease)
           for (int q = 0; q < 3; q++) sum[q] += w * ng[q];
       }
       float *out = j->s->corner_n + 9 * f + 3 * k;

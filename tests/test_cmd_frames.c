@@ -142,6 +142,9 @@ static void bad_input(void **state) {
   run_bad(args, "extent", csv);
   assert_int_equal(test_run_hexi("frames --help", NULL), 0);
   assert_int_equal(test_run_hexi("shape --help", NULL), 0);
+  assert_int_equal(test_run_hexi("bench --help", NULL), 0);
+  assert_int_equal(test_run_hexi("bench frames --help", NULL), 0);
+  assert_int_equal(test_run_hexi("bench no-such-benchmark", NULL), 2);
 }
 
 int main(void) {

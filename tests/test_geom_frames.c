@@ -111,6 +111,33 @@ static void open_cylinder_given_axis(void **state) {
   hexi_mesh_free(m);
 }
 
+/* Triangles flipped at random change no frame: normals are turned towards the
+ * axis and smoothing turns flipped neighbours round. */
+static void flipped_triangles(void **state) {
+  hexi_mesh *m = open_cylinder(R, LEN, 360, 0, 96);
+  geom_cuff_options o = cuff_opts("cyl");
+  hexi_frameset a, b;
+  geom_sample_stats st;
+  sample_cuff(m, &o, &a, &st);
+  srand(3);
+  for (int f = 0; f < m->ntri; f++)
+    if (rand() % 2) {
+      int t = m->tri[3 * f + 1];
+      m->tri[3 * f + 1] = m->tri[3 * f + 2];
+      m->tri[3 * f + 2] = t;
+    }
+  sample_cuff(m, &o, &b, &st);
+  check_open_cylinder(&b);
+  assert_int_equal(a.nframe, b.nframe);
+  for (int i = 0; i < a.nframe; i++) {
+    assert_true(test_angle(a.frame[i].n, b.frame[i].n) < 1e-6);
+    for (int k = 0; k < 3; k++) assert_true(fabs(a.frame[i].o[k] - b.frame[i].o[k]) < 1e-12);
+  }
+  hexi_frameset_free(&a);
+  hexi_frameset_free(&b);
+  hexi_mesh_free(m);
+}
+
 /* The same cylinder written in millimetres and read back with --unit mm gives
  * the same frames in metres. */
 static void open_cylinder_in_millimetres(void **state) {
@@ -550,6 +577,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(open_cylinder_given_axis),
       cmocka_unit_test(open_cylinder_in_millimetres),
+      cmocka_unit_test(flipped_triangles),
       cmocka_unit_test(half_cuff),
       cmocka_unit_test(cone_cuff),
       cmocka_unit_test(elliptic_cuff),
