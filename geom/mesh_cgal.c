@@ -507,3 +507,14 @@ hexi_status geom_mesh_clip(const hexi_mesh *mesh, const double point[3], const d
   if (!*out) return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory for the clipped mesh", mesh_name(mesh));
   return HEXI_OK;
 }
+
+hexi_status geom_mesh_prepare(hexi_mesh *mesh, hexi_error *err) {
+  geom_repair_report report;
+  if (geom_mesh_repair(mesh, &report, err)) return err->status;
+  if (report.changed) {
+    char what[512];
+    hexi_warn("%s: repaired before use: %s (see 'hexi mesh-info' for the mesh as given)", mesh->source,
+              geom_repair_report_describe(&report, what, sizeof what));
+  }
+  return HEXI_OK;
+}
