@@ -74,7 +74,7 @@ endif()
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/app/*.c")
 add_executable(hexi ${app_srcs})
 target_link_libraries(hexi PRIVATE ${HEXI_LIBS})
-target_compile_definitions(hexi PRIVATE HEXI_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hexi PRIVATE HEXI_VERSION="${PROJECT_VERSION}" HEXI_DATA_DIR="${HEXI_DATA_DIR}")
 set_target_properties(hexi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 
 enable_testing()

@@ -20,7 +20,8 @@ int cmd_shape(int argc, char **argv) {
   double radius = 0.065, radius_y = 0, radius_distal = 0, distal_scale = 1, extent = 180, length = 0, width = 0.115;
   double thickness = -1, z0 = 0, res = 0.003, axial_res = 0.01, curvature = 0, concavity = 0, inclination = 0,
          aspect = 1;
-  int has_radius_y = 0, has_radius_distal = 0, has_length = 0, has_thickness = 0, has_res = 0;
+  double ends[6];
+  int has_radius_y = 0, has_radius_distal = 0, has_length = 0, has_thickness = 0, has_res = 0, has_ends = 0;
   const cli_opt opts[] = {
       {"output", CLI_STRING, &out, 0, "FILE.stl", NULL, NULL, "STL file to write (required)", NULL, "o"},
       {"unit", CLI_STRING, &stl_unit, 0, "mm|m", NULL, "mm", "unit of the STL coordinates"},
@@ -42,6 +43,8 @@ int cmd_shape(int argc, char **argv) {
       {"concavity", CLI_DOUBLE, &concavity, 0, "M", "m", "0", "seat: rise of the side edges above the centre line"},
       {"inclination", CLI_DOUBLE, &inclination, 0, "DEG", "deg", "0", "seat: front edge up"},
       {"z0", CLI_DOUBLE, &z0, 0, "M", "m", "0", "cuff and limb: z of the proximal end (the shape runs towards -z)"},
+      {"ends", CLI_DOUBLES, ends, 6, "X0,Y0,Z0,X1,Y1,Z1", "m", "0,0,--z0 and 0,0,--z0 - --length",
+       "limb: centres of the proximal and distal sections (any axis; overrides --z0 and --length)", &has_ends},
       {"resolution", CLI_DOUBLE, &res, 0, "M", "m", "0.003 (seat 0.005)",
        "longest triangle edge around (cuff, limb) or over the seat", &has_res},
       {"axial-resolution", CLI_DOUBLE, &axial_res, 0, "M", "m", "0.01",
@@ -83,6 +86,19 @@ int cmd_shape(int argc, char **argv) {
     double len = has_length ? length : 0.4;
     geom_limb_cone l = {{0, 0, z0}, {0, 0, z0 - len}, radius, has_radius_distal ? radius_distal : radius, aspect,
                         {1, 0, 0}};
+    if (has_ends) {
+      double axis[3];
+      hexi_v3_copy(l.p_proximal, ends);
+      hexi_v3_copy(l.p_distal, ends + 3);
+      hexi_v3_sub(axis, l.p_distal, l.p_proximal);
+      len = hexi_v3_normalize(axis);
+      if (len == 0) {
+        fprintf(stderr, "hexi shape: --ends: the proximal and distal centres coincide\n");
+        return 2;
+      }
+      /* Reference direction of the sections: +x, or +z for a limb lying along x. */
+      if (fabs(axis[0]) > 0.9) hexi_v3_set(l.u, 0, 0, 1);
+    }
     double rmax = radius > l.radius_distal ? radius : l.radius_distal;
     if (aspect > 1) rmax *= aspect;
     if (geom_shape_limb(&l, segments(2 * 3.14159265358979323846 * rmax, res, 3), segments(len, axial_res, 1), &mesh,

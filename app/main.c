@@ -13,8 +13,10 @@ int cmd_frames(int argc, char **argv);
 int cmd_shape(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+int cmd_demo(int argc, char **argv);
 
 static const cli_command commands[] = {
+    {"demo", "run the embedded default study on the bundled example interfaces into out/demo/", cmd_demo},
     {"mesh-info", "describe a mesh: units, extents, counts, components, borders, orientation, area", cmd_mesh_info},
     {"frames", "place contact frames on a cuff or seat (and their nodes on the limb)", cmd_frames},
     {"export", "write contact frames for CAD, AnyBody or a viewer (STEP, IGES, AnyScript, CSV, PLY, glTF)", cmd_export},

@@ -1,0 +1,143 @@
+/* hexi demo [-o DIR]: the embedded default study on the bundled example
+ * interfaces (data/examples/): a thigh cuff, a shank cuff, a foot strap and a
+ * Chairless-Chair-like seat, each with its limb. Every interface is sampled into
+ * contact frames with human nodes and exported for CAD and AnyBody. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "app/cli.h"
+#include "app/frames_job.h"
+#include "reports/reports.h"
+
+#ifndef HEXI_DATA_DIR
+#define HEXI_DATA_DIR "data"
+#endif
+
+/* One interface of the default study (sizes in m, angles in deg). */
+typedef struct demo_interface {
+  const char *name;      /* interface name, prefix of its frame names */
+  const char *mesh;      /* interface mesh in data/examples (mm) */
+  const char *limb;      /* matching limb mesh in data/examples (mm) */
+  int seat;              /* 0: cuff, 1: seat */
+  double every, spacing; /* cuff: line step (deg) and frame spacing (m) */
+  int rows, cols;        /* seat: pressure-mat grid */
+  double cell;           /* seat: square mat cell, m */
+  double max_gap;        /* gaps above this are reported, m */
+} demo_interface;
+
+/* The study: cuff lines every 15 deg with frames 18 mm apart as in the thesis'
+ * stair-assist exoskeleton (ch. 5); the foot strap with three frames across its
+ * 40 mm width; the seat with one frame per cell of the 40 x 20 pressure mat of
+ * 0.51 cm cells (ch. 4). */
+static const demo_interface study[] = {
+    {"thigh_cuff", "thigh_cuff.stl", "thigh_limb.stl", 0, 15, 0.018, 0, 0, 0, 0.02},
+    {"shank_cuff", "shank_cuff.stl", "shank_limb.stl", 0, 15, 0.018, 0, 0, 0, 0.02},
+    {"foot_strap", "foot_strap.stl", "foot_limb.stl", 0, 15, 0.0134, 0, 0, 0, 0.02},
+    {"seat", "seat.stl", "seat_thigh.stl", 1, 0, 0, 40, 20, 0.0051, 0.03},
+};
+#define DEMO_NINTERFACE ((int)(sizeof study / sizeof study[0]))
+
+/* Write one interface's frames in every CAD format. */
+static hexi_status export_all(const hexi_frameset *set, const char *dir, const char *name, hexi_error *err) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/%s.csv", dir, name);
+  if (report_frames_csv(set, path, err)) return err->status;
+  snprintf(path, sizeof path, "%s/%s.step", dir, name);
+  if (report_frames_step(set, NULL, path, err)) return err->status;
+  snprintf(path, sizeof path, "%s/%s.igs", dir, name);
+  if (report_frames_iges(set, NULL, path, err)) return err->status;
+  snprintf(path, sizeof path, "%s/%s.any", dir, name);
+  return report_frames_anyscript(set, NULL, path, err);
+}
+
+int cmd_demo(int argc, char **argv) {
+  const char *out_dir = "out/demo";
+  const char *data_dir = getenv("HEXI_DATA") ? getenv("HEXI_DATA") : HEXI_DATA_DIR;
+  int nthread = geom_default_threads();
+  const cli_opt opts[] = {
+      {"output", CLI_STRING, &out_dir, 0, "DIR", NULL, "out/demo", "directory for the results (created)", NULL, "o"},
+      {"data", CLI_STRING, &data_dir, 0, "DIR", NULL, "$HEXI_DATA, else the data/ folder hexi was built from",
+       "hexi's bundled data (examples/ inside)"},
+      {"threads", CLI_INT, &nthread, 0, "N", NULL, "the machine's cores", "threads for sampling"},
+      {0}};
+  const char *pos[1];
+  int npos;
+  int rc = cli_parse("demo", "[-o DIR]",
+                     "Run the embedded default study: sample the bundled example interfaces (thigh cuff,\n"
+                     "shank cuff, foot strap, seat) into contact frames with their nodes on the limb, and\n"
+                     "write each as CSV, STEP, IGES and AnyScript (<interface>.csv/.step/.igs/.any) into DIR.",
+                     opts, argc, argv, pos, 0, 0, &npos);
+  if (rc) return rc < 0 ? 0 : rc;
+  if (nthread < 1) {
+    fprintf(stderr, "hexi demo: --threads must be positive\n");
+    return 2;
+  }
+  hexi_error err;
+  hexi_error_clear(&err);
+  if (hexi_mkdir_p(out_dir, &err)) return cli_report("demo", &err);
+
+  frames_result res[DEMO_NINTERFACE];
+  frames_job job[DEMO_NINTERFACE];
+  char mesh_path[DEMO_NINTERFACE][4096], limb_path[DEMO_NINTERFACE][4096];
+  int ndone = 0;
+  rc = 0;
+  for (int i = 0; i < DEMO_NINTERFACE; i++) {
+    const demo_interface *d = &study[i];
+    snprintf(mesh_path[i], sizeof mesh_path[i], "%s/examples/%s", data_dir, d->mesh);
+    snprintf(limb_path[i], sizeof limb_path[i], "%s/examples/%s", data_dir, d->limb);
+    frames_job *j = &job[i];
+    frames_job_defaults(j);
+    j->mesh_path = mesh_path[i];
+    j->limb_path = limb_path[i];
+    j->unit = j->limb_unit = "mm";
+    j->name = d->name;
+    j->seat = d->seat;
+    j->max_gap = d->max_gap;
+    j->nthread = nthread;
+    if (d->seat) {
+      j->rows = d->rows;
+      j->cols = d->cols;
+      j->has_cell = 1;
+      j->cell[0] = j->cell[1] = d->cell;
+    } else {
+      j->every = d->every;
+      j->spacing = d->spacing;
+    }
+    hexi_note("demo: %s (%s)", d->name, mesh_path[i]);
+    if (frames_job_run(j, &res[i], &err) || export_all(&res[i].set, out_dir, d->name, &err)) {
+      frames_result_free(&res[i]);
+      rc = cli_report("demo", &err);
+      break;
+    }
+    ndone++;
+  }
+  if (rc == 0) {
+    int total = 0;
+    double total_area = 0;
+    printf("hexi demo: contact frames on the bundled example interfaces, written to %s/\n\n", out_dir);
+    printf("%-12s %-5s %7s %14s %9s %12s  %s\n", "interface", "kind", "frames", "lines/rows", "skipped", "area",
+           "gap to limb");
+    for (int i = 0; i < ndone; i++) {
+      const frames_result *r = &res[i];
+      char lines[32], skipped[32];
+      if (study[i].seat) {
+        snprintf(lines, sizeof lines, "%d rows", r->st.nline);
+        snprintf(skipped, sizeof skipped, "%d cells", r->st.nmissed);
+      } else {
+        snprintf(lines, sizeof lines, "%d lines", r->st.nline - r->st.nline_skipped);
+        snprintf(skipped, sizeof skipped, "%d lines", r->st.nline_skipped);
+      }
+      printf("%-12s %-5s %7d %14s %9s %9.2f cm^2  %.1f .. %.1f mm\n", r->iface, study[i].seat ? "seat" : "cuff",
+             r->set.nframe, lines, skipped, 1e4 * r->st.area, 1e3 * r->gap_lo, 1e3 * r->gap_hi);
+      total += r->set.nframe;
+      total_area += r->st.area;
+    }
+    printf("%-12s %-5s %7d %14s %9s %9.2f cm^2\n", "total", "", total, "", "", 1e4 * total_area);
+    printf("\nskipped: cuff lines where the ray from the axis meets no surface (the cuff's opening);\n"
+           "seat cells outside the load-bearing surface. Files per interface: .csv (frames, m),\n"
+           ".step (AP214 assembly, one named component per frame, mm), .igs (IGES 5.3, mm),\n"
+           ".any (AnyScript AnyRefNodes, m).\n");
+  }
+  for (int i = 0; i < ndone; i++) frames_result_free(&res[i]);
+  return rc;
+}

@@ -1,0 +1,101 @@
+/* hexi demo: the default study writes every interface in every format, and the
+ * summary it prints agrees with the files. */
+#include "support.h"
+
+#include <dirent.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cad_in/cad_in.h"
+
+static const char *interfaces[] = {"thigh_cuff", "shank_cuff", "foot_strap", "seat"};
+#define NIFACE 4
+
+static void demo_writes_every_interface(void **state) {
+  char dir[4096], args[8192];
+  snprintf(dir, sizeof dir, "%s", test_tmp("demo-out"));
+  snprintf(args, sizeof args, "demo -o '%s' --quiet", dir);
+  const char *out = test_tmp("demo.txt");
+  assert_int_equal(test_run_hexi_split(args, out, NULL), 0);
+  char *summary = test_read_file(out, NULL);
+  assert_non_null(summary);
+
+  int total = 0;
+  for (int i = 0; i < NIFACE; i++) {
+    const char *ext[] = {"csv", "step", "igs", "any"};
+    char path[4096];
+    for (int k = 0; k < 4; k++) {
+      snprintf(path, sizeof path, "%s/%s.%s", dir, interfaces[i], ext[k]);
+      assert_true(test_file_exists(path));
+    }
+    /* Every frame has a human node, carries the interface's name and a positive area. */
+    snprintf(path, sizeof path, "%s/%s.csv", dir, interfaces[i]);
+    hexi_frameset set;
+    hexi_frameset_init(&set);
+    hexi_error err;
+    hexi_error_clear(&err);
+    assert_int_equal(cadin_frames_read_csv(path, &set, &err), HEXI_OK);
+    assert_true(set.nframe > 0);
+    assert_true(set.has_nodes);
+    for (int f = 0; f < set.nframe; f++) {
+      assert_int_equal(strncmp(set.frame[f].name, interfaces[i], strlen(interfaces[i])), 0);
+      assert_true(set.frame[f].area > 0);
+    }
+    /* The summary line of this interface states its frame count and area. */
+    const char *line = strstr(summary, interfaces[i]);
+    assert_non_null(line);
+    char kind[16];
+    int nframe;
+    assert_int_equal(sscanf(line + strlen(interfaces[i]), "%15s %d", kind, &nframe), 2);
+    assert_int_equal(nframe, set.nframe);
+    const char *area = strstr(line, " cm^2");
+    assert_non_null(area);
+    const char *p = area;
+    while (p > line && p[-1] != ' ') p--;
+    double area_cm2 = strtod(p, NULL);
+    assert_true(fabs(area_cm2 - 1e4 * hexi_frameset_area(&set)) < 0.006);
+    total += set.nframe;
+    hexi_frameset_free(&set);
+  }
+  /* The seat is the 40 x 20 pressure-mat layout, fully on the seat surface. */
+  assert_non_null(strstr(summary, "seat         seat      800"));
+  const char *t = strstr(summary, "total");
+  assert_non_null(t);
+  int ntotal = 0;
+  char word[16];
+  assert_int_equal(sscanf(t, "%15s %d", word, &ntotal), 2);
+  assert_int_equal(ntotal, total);
+  free(summary);
+
+  /* Nothing but the results is left in the directory (no temporaries). */
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  int nfile = 0;
+  for (struct dirent *e; (e = readdir(d));) {
+    if (e->d_name[0] == '.') {
+      assert_true(!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."));
+      continue;
+    }
+    nfile++;
+  }
+  closedir(d);
+  assert_int_equal(nfile, 4 * NIFACE);
+}
+
+static void demo_bad_data_dir(void **state) {
+  char args[8192];
+  snprintf(args, sizeof args, "demo -o '%s' --data /nonexistent-hexi-data", test_tmp("demo-bad"));
+  const char *out = test_tmp("demo-bad.txt");
+  assert_int_equal(test_run_hexi(args, out), 2);
+  char *text = test_read_file(out, NULL);
+  assert_non_null(strstr(text, "/nonexistent-hexi-data/examples/"));
+  free(text);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(demo_writes_every_interface),
+      cmocka_unit_test(demo_bad_data_dir),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
