@@ -1,0 +1,197 @@
+/* solver.h — the inner muscle-recruitment problem of hexi, and its solvers.
+ *
+ * At every time frame:
+ *
+ *     minimise    sum over unilateral i of (f_i / N_i)^p      (polynomial, 1 < p <= 5, default 3)
+ *           or    max over unilateral i of  f_i / N_i         (min/max)
+ *     subject to  C f = d
+ *                 0 <= f_i <= upper_i * N_i                   unilateral unknowns (muscles, contact
+ *                                                             elements, residuals) of strength N_i
+ *                 f_j free and without cost                   joint and kinematic-joint reactions
+ *
+ * C is m x n, stored by columns (CSC, as in CSparse), m is small (tens to ~150 equations),
+ * n large (up to ~10,000 unknowns). Units: forces in N (moments in N·m for rotational
+ * unknowns), strengths in the unit of their force, activations f_i/N_i dimensionless.
+ *
+ * Lifetime (MuJoCo style): fill a solver_problem (create it with its sizes, then write the
+ * arrays), create one solver_workspace for it once, and call solver_solve frame after frame
+ * with the same workspace; the fast polynomial solve allocates nothing. Every _destroy accepts
+ * NULL. Two methods:
+ *   SOLVER_FAST  — Newton on the concave dual in the space of the equations, with the
+ *                  cost-free reactions eliminated; warm-starts from the previous frame.
+ *                  Min/max goes to an LP (GLPK). See docs/solver.md.
+ *   SOLVER_IPOPT — Ipopt through its C interface on the primal problem: the reference.
+ */
+#ifndef HEXI_SOLVER_H
+#define HEXI_SOLVER_H
+
+#include "core/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- problem */
+
+/* Kind of an unknown. */
+typedef enum solver_kind {
+  SOLVER_UNILATERAL = 0, /* 0 <= f_i (<= upper_i N_i), costs (f_i/N_i)^p; strength 0 forces f_i = 0 */
+  SOLVER_FREE = 1        /* any sign, no cost, no strength (reactions) */
+} solver_kind;
+
+typedef enum solver_criterion_type {
+  SOLVER_POLYNOMIAL = 0, /* sum (f_i/N_i)^power */
+  SOLVER_MINMAX = 1      /* max f_i/N_i */
+} solver_criterion_type;
+
+#define SOLVER_POWER_DEFAULT 3.0
+#define SOLVER_POWER_MIN 1.0 /* exclusive: p must be > 1 */
+#define SOLVER_POWER_MAX 5.0 /* inclusive */
+
+typedef struct solver_criterion {
+  solver_criterion_type type;
+  double power; /* p of the polynomial criterion, 1 < p <= 5; ignored for min/max */
+} solver_criterion;
+
+/* A recruitment problem. All arrays are owned by the problem (allocated by
+ * solver_problem_create with the sizes given there) and written by the caller. */
+typedef struct solver_problem {
+  int m;             /* number of equations (rows of C) */
+  int n;             /* number of unknowns (columns of C) */
+  int nnz;           /* number of stored entries of C (capacity given at create) */
+  int *col_start;    /* column pointers: entries of column i are [col_start[i], col_start[i+1]) (n+1) */
+  int *row;          /* row index of each entry, 0-based, in [0, m) (nnz) */
+  double *val;       /* value of each entry: equation coefficient of the unknown (nnz) */
+  double *d;         /* right-hand side: known loads, N or N·m per equation (m) */
+  int *kind;         /* solver_kind of each unknown (n) */
+  double *strength;  /* N_i >= 0, unit of the unknown's force; ignored for free unknowns (n) */
+  double *upper;     /* upper bound on activation f_i/N_i, INFINITY when none; ignored for free (n) */
+  char **name;       /* name of each unknown, malloc'd by the caller or NULL (n); freed by destroy */
+  solver_criterion criterion; /* default polynomial, p = 3 */
+} solver_problem;
+
+/* A problem with m equations, n unknowns and room for nnz entries; every array zeroed
+ * (col_start all 0, i.e. empty columns), kinds unilateral, strengths 1, no upper bounds,
+ * criterion polynomial p = 3. NULL when out of memory or sizes negative. */
+solver_problem *solver_problem_create(int m, int n, int nnz);
+/* Free a problem and its arrays and names. Accepts NULL. */
+void solver_problem_destroy(solver_problem *prob);
+/* Check a problem: sizes, column pointers, rows in range, finite values, strengths finite
+ * and >= 0, upper bounds > 0 or INFINITY, power in (1, 5]. Names the unknown (and its name)
+ * at fault. HEXI_EINPUT on bad input. */
+hexi_status solver_problem_check(const solver_problem *prob, hexi_error *err);
+/* Parse "poly:P", "polynomial:P", "poly" (p = 3) or "minmax" into crit. HEXI_EINPUT if not. */
+hexi_status solver_criterion_parse(const char *text, solver_criterion *crit, hexi_error *err);
+
+/* ---------------------------------------------------------------- solve */
+
+typedef enum solver_method {
+  SOLVER_FAST = 0, /* dual Newton (polynomial) / GLPK LP (min/max) */
+  SOLVER_IPOPT = 1 /* Ipopt on the primal: the reference */
+} solver_method;
+
+/* "fast" or "ipopt"; NULL for an unknown value. */
+const char *solver_method_name(solver_method method);
+hexi_status solver_method_parse(const char *text, solver_method *method, hexi_error *err);
+
+typedef struct solver_options {
+  solver_method method; /* default SOLVER_FAST */
+  int max_iter;         /* iteration limit; default 200 (fast) — Ipopt uses max(max_iter, 3000) */
+  double tol;           /* target scaled primal residual ||Cf-d||/max(1,||d||); default 1e-11 */
+  int warm_start;       /* 1: start from the workspace's previous multipliers (fast path), default 1 */
+} solver_options;
+
+/* Defaults as documented above. */
+solver_options solver_options_default(void);
+
+typedef enum solver_status {
+  SOLVER_OPTIMAL = 0,    /* KKT conditions met to the tolerance */
+  SOLVER_INFEASIBLE = 1, /* no admissible f balances d: see infeasible_row */
+  SOLVER_MAX_ITER = 2,   /* iteration limit reached before convergence */
+  SOLVER_ERROR = 3       /* numerical failure (message in the hexi_error) */
+} solver_status;
+
+/* "optimal", "infeasible", "max_iter", "error". */
+const char *solver_status_name(solver_status status);
+
+/* Solution of one solve. The arrays belong to the workspace and stay valid until its
+ * next solve or its destruction. */
+typedef struct solver_result {
+  solver_status status;
+  solver_method method;      /* which method produced it */
+  int n, m;                  /* sizes of the arrays below */
+  double *f;                 /* unknowns, N (n) */
+  double *activation;        /* f_i/N_i for unilateral unknowns, 0 for free ones and strength 0 (n) */
+  double *multiplier;        /* lambda of C f = d: d(objective)/d(d_j), objective per N (m) */
+  double objective;          /* criterion value at f (sum a^p, or max a) */
+  double kkt_primal;         /* ||C f - d||_2 / max(1, ||d||_2) */
+  double kkt_stationarity;   /* max relative violation of grad objective - C^T lambda - z = 0 (see docs) */
+  double kkt_complementarity;/* max over unilateral of bound multiplier x distance to the bound, activations */
+  double reaction_residual;  /* fast path: ||least-squares residual|| of the reaction recovery, N; else 0 */
+  int iterations;            /* Newton (fast), Ipopt or simplex iterations */
+  int ninfeasible_row;       /* when INFEASIBLE: how many rows cannot be balanced */
+  int *infeasible_row;       /* their indices, 0-based, ascending (ninfeasible_row) */
+  double solve_ms;           /* wall time of the solve alone, ms (for reports, never for tests) */
+} solver_result;
+
+/* Workspace for repeated solves of problems shaped like prob: same m, same n, at most
+ * prob->nnz entries and at most as many free unknowns. Created once, reused frame after
+ * frame; it keeps the last multipliers for warm starts and the factorisation of the
+ * reaction columns while they do not change. NULL with err filled when out of memory. */
+typedef struct solver_workspace solver_workspace;
+solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err);
+/* Free a workspace. Accepts NULL. */
+void solver_workspace_destroy(solver_workspace *ws);
+/* Forget the previous multipliers (the next fast solve starts cold). */
+void solver_workspace_reset(solver_workspace *ws);
+
+/* Solve prob with opt (NULL: defaults) in ws; fills *res (arrays owned by ws).
+ * Returns HEXI_OK whenever res is filled — also for INFEASIBLE and MAX_ITER, which the
+ * caller reads from res->status; HEXI_EINPUT when prob fails solver_problem_check or does
+ * not fit ws; HEXI_ECOMPUTE (and status SOLVER_ERROR) on a numerical or library failure.
+ * The fast polynomial path allocates nothing; min/max, Ipopt and the infeasibility
+ * diagnosis (an LP) allocate. Deterministic: same input, same workspace history, same bits. */
+hexi_status solver_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                         solver_result *res, hexi_error *err);
+
+/* KKT residuals of (f, lambda) for prob, as defined for solver_result (objective too). */
+void solver_kkt(const solver_problem *prob, const double *f, const double *lambda, double *objective,
+                double *primal, double *stationarity, double *complementarity);
+
+/* ---------------------------------------------------------------- JSON */
+
+/* Read a problem in the JSON format of docs/solver.md. Malformed JSON is reported with
+ * line and column; every bad value names the column (index and name). HEXI_EINPUT. */
+hexi_status solver_problem_read_json(const char *path, solver_problem **prob, hexi_error *err);
+/* Same, from a NUL-terminated text; source names it in messages. */
+hexi_status solver_problem_parse_json(const char *text, const char *source, solver_problem **prob, hexi_error *err);
+/* Write a problem as JSON to fp (round-trips bit for bit). */
+hexi_status solver_problem_write_json(const solver_problem *prob, FILE *fp, hexi_error *err);
+/* Write a solution as JSON to fp: status, objective, f, activation, multipliers, kkt,
+ * iterations, solver, time_ms (and infeasible_rows when infeasible). */
+hexi_status solver_result_write_json(const solver_result *res, FILE *fp, hexi_error *err);
+
+/* ---------------------------------------------------------------- examples */
+
+/* Shape of a random problem like hexi's real ones: nmuscle muscle columns touching 12–18
+ * equations, ncontact contact elements touching 12 (6 on a limb segment, 6 on the
+ * exoskeleton or the ground), nfree reaction columns touching 12 (two segments), m
+ * equations in segments of 6. Strengths log-uniform in [strength_min, strength_max] N.
+ * d is C f0 for a random admissible f0, so the problem is feasible. */
+typedef struct solver_example_shape {
+  int m;             /* equations (multiple of 6 is natural; any m >= 6 works) */
+  int nmuscle;       /* muscle columns */
+  int ncontact;      /* contact element columns */
+  int nfree;         /* reaction columns */
+  double strength_min, strength_max; /* N */
+  double activation0; /* typical activation of the generating f0 */
+} solver_example_shape;
+
+/* A random feasible problem of the given shape from seed (deterministic: same seed, same
+ * bits on every machine with IEEE doubles). NULL when out of memory. */
+solver_problem *solver_example_random(const solver_example_shape *shape, unsigned long long seed);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,304 @@
+/* The fast path for the polynomial criterion: Newton on the concave dual in the space of
+ * the equations, with the cost-free reactions eliminated.
+ *
+ * Scaled problem. Rows are scaled by rscale_j (largest |N_i C_ji| of the row becomes 1) and
+ * unilateral unknowns are written as activations a_i = f_i / N_i, so the columns are
+ * b_i = rscale .* (N_i c_i) and the objective is sum a_i^p with 0 <= a_i <= U_i.
+ *
+ * Dual. For multipliers lambda (scaled rows) the Lagrangian separates per unknown; with
+ * t_i = b_i^T lambda its minimiser is a_i(t) = min(U_i, (max(0, t_i)/p)^(1/(p-1))), and the
+ * free reactions force A^T lambda = 0 (A = their scaled columns). So lambda = Z mu with Z an
+ * orthonormal basis of null(A^T) from a pivoted QR of A, and the dual
+ *     g(lambda) = lambda^T d - sum_i (t_i a_i - a_i^p)
+ * is concave, C^1, with gradient d - B a(lambda) and Hessian -B W B^T, W = diag(da_i/dt_i).
+ * Its maximiser gives the primal a; the reactions follow from A f_r = d - B a by least
+ * squares with the same QR, and the least-squares residual is reported.
+ *
+ * Globalisation. da/dt = a^(2-p) / (p (p-1)) is unbounded as an element switches on (p > 2)
+ * and zero while it is off, so the exact Hessian may be singular or arbitrarily large. Each
+ * step solves (Z^T B W~ B^T Z + nu D) x = Z^T grad with W~ the curvature capped at a floor
+ * activation (ACT_FLOOR_REL of the largest activation), D the largest diagonal, and nu a
+ * Levenberg parameter that shrinks after full steps and grows after backtracking; then an
+ * Armijo backtracking line search on g. With the capped, regularised matrices positive
+ * definite and bounded, the directions are gradient-related, so every limit point of the
+ * ascent is a maximiser of the concave dual (Bertsekas, Nonlinear Programming, Prop. 1.2.1).
+ * A dual that grows without bound along a ray means no admissible f balances d: the
+ * iteration stops when lambda diverges and the phase-1 LP names the rows.
+ *
+ * Written by hand because no Debian library solves this dual structure: general NLP/QP
+ * solvers work in the n-dimensional primal and are what this path is measured against. */
+#include "solver/solver_internal.h"
+
+#include <string.h>
+
+void dgeqp3_(const int *m, const int *n, double *a, const int *lda, int *jpvt, double *tau, double *work,
+             const int *lwork, int *info);
+void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda, const double *tau, double *work,
+             const int *lwork, int *info);
+void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
+void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda, double *b,
+             const int *ldb, int *info);
+void dsymm_(const char *side, const char *uplo, const int *m, const int *n, const double *alpha, const double *a,
+            const int *lda, const double *b, const int *ldb, const double *beta, double *c, const int *ldc);
+void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
+            const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
+            const int *ldc);
+void dgemv_(const char *t, const int *m, const int *n, const double *alpha, const double *a, const int *lda,
+            const double *x, const int *incx, const double *beta, double *y, const int *incy);
+void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, const double *a, const int *lda,
+            double *x, const int *incx);
+
+#define RANK_TOL 1e-10        /* |R_kk| <= RANK_TOL |R_11|: reaction column k is redundant */
+#define ACT_FLOOR_REL 1e-3    /* curvature of elements below this fraction of the largest activation is capped */
+#define NU_INIT 1e-6          /* Levenberg parameter, relative to the largest diagonal of the reduced Hessian */
+#define NU_MIN 1e-12
+#define NU_MAX 1e6
+#define ARMIJO 1e-4           /* sufficient increase fraction of the line search */
+#define MAX_BACKTRACK 60      /* halvings before a step is declared failed */
+#define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
+#define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
+
+/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g. */
+static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
+                        double *act, double *grad) {
+  int m = p->m;
+  double pw = p->criterion.power, g = 0;
+  for (int j = 0; j < m; j++) {
+    grad[j] = ws->dsc[j];
+    g += lam[j] * ws->dsc[j];
+  }
+  for (int i = 0; i < p->n; i++) {
+    if (p->kind[i] != SOLVER_UNILATERAL) continue;
+    int k0 = p->col_start[i], k1 = p->col_start[i + 1];
+    double t = 0;
+    for (int k = k0; k < k1; k++) t += ws->bval[k] * lam[p->row[k]];
+    tval[i] = t;
+    double a = 0;
+    if (t > 0) {
+      a = solver_act_of_t(t, pw);
+      if (a > p->upper[i]) a = p->upper[i];
+      g -= t * a - solver_act_pow(a, pw);
+      for (int k = k0; k < k1; k++) grad[p->row[k]] -= ws->bval[k] * a;
+    }
+    act[i] = a;
+  }
+  return g;
+}
+
+static double norm2(const double *v, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++) s += v[i] * v[i];
+  return sqrt(s);
+}
+
+/* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
+static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
+  int m = p->m, n = p->n;
+  for (int j = 0; j < m; j++) ws->rscale[j] = 0;
+  for (int i = 0; i < n; i++) {
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      double v = fabs(p->val[k]) * s;
+      if (v > ws->rscale[p->row[k]]) ws->rscale[p->row[k]] = v;
+    }
+  }
+  for (int j = 0; j < m; j++) {
+    ws->rscale[j] = ws->rscale[j] > 0 ? 1.0 / ws->rscale[j] : 1.0;
+    ws->dsc[j] = ws->rscale[j] * p->d[j];
+  }
+  ws->nfree = 0;
+  for (int i = 0; i < n; i++) {
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * s * p->val[k];
+    if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
+  }
+  int nf = ws->nfree;
+  size_t mf = (size_t)m * nf;
+  if (nf == 0) {
+    if (!ws->qr_valid || ws->rank != 0) {
+      memset(ws->Q, 0, sizeof(double) * (size_t)m * m);
+      for (int j = 0; j < m; j++) ws->Q[(size_t)j * m + j] = 1;
+    }
+    ws->rank = 0;
+    ws->qr_valid = 1;
+    return HEXI_OK;
+  }
+  /* Dense scaled reaction columns; refactor only when they differ from the last solve. */
+  memset(ws->A, 0, sizeof(double) * mf);
+  for (int c = 0; c < nf; c++) {
+    int i = ws->free_col[c];
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->A[(size_t)c * m + p->row[k]] += ws->bval[k];
+  }
+  if (ws->qr_valid && ws->nfree_qr == nf && !memcmp(ws->A, ws->A_prev, sizeof(double) * mf)) return HEXI_OK;
+  memcpy(ws->A_prev, ws->A, sizeof(double) * mf);
+  memcpy(ws->AR, ws->A, sizeof(double) * mf);
+  ws->qr_valid = 0;
+  int info = 0, kref = nf < m ? nf : m;
+  for (int c = 0; c < nf; c++) ws->jpvt[c] = 0;
+  dgeqp3_(&m, &nf, ws->AR, &m, ws->jpvt, ws->tau, ws->work, &ws->lwork, &info);
+  if (info) return hexi_fail(err, HEXI_ECOMPUTE, "QR factorisation of the reaction columns failed (LAPACK info %d)", info);
+  double r11 = fabs(ws->AR[0]);
+  int rank = 0;
+  while (rank < kref && fabs(ws->AR[(size_t)rank * m + rank]) > RANK_TOL * r11) rank++;
+  /* Q (m x m) from the kref reflectors stored below the diagonal of AR. */
+  memset(ws->Q, 0, sizeof(double) * (size_t)m * m);
+  for (int c = 0; c < kref; c++)
+    for (int j = c + 1; j < m; j++) ws->Q[(size_t)c * m + j] = ws->AR[(size_t)c * m + j];
+  dorgqr_(&m, &m, &kref, ws->Q, &m, ws->tau, ws->work, &ws->lwork, &info);
+  if (info) return hexi_fail(err, HEXI_ECOMPUTE, "forming Q of the reaction columns failed (LAPACK info %d)", info);
+  ws->rank = rank;
+  ws->nfree_qr = nf;
+  ws->qr_valid = 1;
+  return HEXI_OK;
+}
+
+/* Reactions by least squares: A f_r = rhs with the pivoted QR (basic solution: redundant
+ * columns, beyond the numerical rank, carry 0). */
+static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
+  int m = p->m, nf = ws->nfree, r = ws->rank, one = 1;
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_FREE) ws->f[i] = 0;
+  if (nf == 0 || r == 0) return;
+  for (int j = 0; j < m; j++) ws->rhs[j] = ws->dsc[j];
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL && ws->activation[i] != 0)
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] -= ws->bval[k] * ws->activation[i];
+  double done = 1, zero = 0;
+  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->rhs, &one, &zero, ws->x, &one);
+  dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
+  for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
+}
+
+hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
+                             solver_result *res, hexi_error *err) {
+  int m = p->m, n = p->n, one = 1;
+  double pw = p->criterion.power, done = 1, zero = 0;
+  hexi_status st = prepare(p, ws, err);
+  if (st) return st;
+  int r = ws->rank, kd = m - r;
+  const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
+  double dnorm = fmax(1.0, norm2(ws->dsc, m));
+  double *lam = ws->lam, *act = ws->activation;
+  /* Start: warm from the previous multipliers projected onto range(Z), or cold along Z Z^T d
+   * with the step that maximises the dual when no upper bound is active (closed form, since
+   * a(alpha t) = alpha^(1/(p-1)) a(t)). */
+  if (kd > 0) {
+    const double *src;
+    if (opt->warm_start && ws->have_prev) {
+      for (int j = 0; j < m; j++) ws->rhs[j] = ws->lambda_prev[j] / ws->rscale[j];
+      src = ws->rhs;
+    } else {
+      src = ws->dsc;
+    }
+    dgemv_("T", &m, &kd, &done, Z, &m, src, &one, &zero, ws->x, &one);
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    if (!(opt->warm_start && ws->have_prev)) {
+      dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+      double vd = 0, s = 0;
+      for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
+      for (int i = 0; i < n; i++)
+        if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
+      double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
+      for (int j = 0; j < m; j++) lam[j] *= alpha;
+    }
+  } else {
+    for (int j = 0; j < m; j++) lam[j] = 0;
+  }
+  double g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+  double resid = 0;
+  if (kd > 0) {
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad, &one, &zero, ws->zg, &one);
+    resid = norm2(ws->zg, kd) / dnorm;
+  }
+  double nu = NU_INIT;
+  int it = 0, converged = resid <= opt->tol;
+  while (!converged && it < opt->max_iter) {
+    it++;
+    /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
+    memset(ws->H, 0, sizeof(double) * (size_t)m * m);
+    double amax = 0;
+    for (int i = 0; i < n; i++)
+      if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
+    double afloor = ACT_FLOOR_REL * amax;
+    for (int i = 0; i < n; i++) {
+      if (p->kind[i] != SOLVER_UNILATERAL || !(act[i] > 0) || act[i] >= p->upper[i]) continue;
+      double a = act[i] > afloor ? act[i] : afloor;
+      double w = solver_act_curv(a, pw);
+      int k0 = p->col_start[i], k1 = p->col_start[i + 1];
+      for (int ka = k0; ka < k1; ka++) {
+        double wa = w * ws->bval[ka];
+        int ra = p->row[ka];
+        for (int kb = ka; kb < k1; kb++) {
+          int rb = p->row[kb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+          /* a repeated row in a column meets itself twice off the diagonal pass */
+          ws->H[(size_t)hi * m + lo] += (kb == ka || ra != rb ? 1.0 : 2.0) * wa * ws->bval[kb];
+        }
+      }
+    }
+    /* Reduced Hessian Z^T H Z (kd x kd). */
+    dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
+    dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+    double dmax = 0;
+    for (int c = 0; c < kd; c++) dmax = fmax(dmax, ws->Hk[(size_t)c * kd + c]);
+    if (!(dmax > 0)) dmax = 1;
+    /* Factor with Levenberg regularisation; keep a copy of the diagonal in x's tail space. */
+    int info = 1;
+    for (int tries = 0; info && tries < 8; tries++) {
+      if (tries) {
+        dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+        nu = fmin(nu * 100, NU_MAX);
+      }
+      for (int c = 0; c < kd; c++) ws->Hk[(size_t)c * kd + c] += nu * dmax;
+      dpotrf_("U", &kd, ws->Hk, &kd, &info);
+    }
+    if (info) break; /* not positive definite even regularised: let the LP judge */
+    memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
+    dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
+    double slope = 0;
+    for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    /* Backtracking line search on the dual. */
+    double alpha = 1, g_try = g, resid_try = resid;
+    int accepted = 0;
+    for (int bt = 0; bt < MAX_BACKTRACK; bt++) {
+      for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+      resid_try = norm2(ws->rhs, kd) / dnorm;
+      if (g_try >= g + ARMIJO * alpha * slope ||
+          (alpha * slope <= ROUNDOFF * (1 + fabs(g)) && resid_try < resid)) {
+        accepted = 1;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted) break; /* no ascent possible at roundoff level: let the LP judge */
+    nu = alpha == 1 ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
+    memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
+    memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+    memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
+    g = g_try;
+    resid = resid_try;
+    converged = resid <= opt->tol;
+    double lmax = 0;
+    for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
+    if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
+  }
+  res->iterations = it;
+  /* Primal: unilateral forces from activations, reactions by least squares, multipliers
+   * back in original units. */
+  for (int i = 0; i < n; i++) ws->f[i] = p->kind[i] == SOLVER_UNILATERAL ? act[i] * p->strength[i] : 0.0;
+  recover_reactions(p, ws);
+  for (int j = 0; j < m; j++) ws->lambda[j] = lam[j] * ws->rscale[j];
+  if (converged) {
+    res->status = SOLVER_OPTIMAL;
+    return HEXI_OK;
+  }
+  /* Not converged: an LP decides between infeasible (and which rows) and max_iter. */
+  int feasible = 1;
+  st = solver_lp_phase1(p, ws, res, &feasible, err);
+  if (st) return st;
+  res->status = feasible ? SOLVER_MAX_ITER : SOLVER_INFEASIBLE;
+  return HEXI_OK;
+}

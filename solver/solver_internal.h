@@ -1,0 +1,86 @@
+/* solver_internal.h — private to solver/: the workspace layout and the entry points of
+ * the individual methods. Not part of the public API. */
+#ifndef HEXI_SOLVER_INTERNAL_H
+#define HEXI_SOLVER_INTERNAL_H
+
+#include "solver/solver.h"
+
+/* The workspace. Every array is allocated by solver_workspace_create; the fast polynomial
+ * path only writes into them. Invariants between solves: have_prev says lambda_prev holds
+ * the multipliers of the last successful solve (original units); qr_valid says A_prev holds
+ * the scaled dense reaction columns whose pivoted QR is in A/tau/jpvt/Q. */
+struct solver_workspace {
+  int m, n, nnz;       /* shape the workspace was made for (nnz: capacity) */
+  int nfree_max;       /* free unknowns of the problem it was made for */
+  /* results (what solver_result points to) */
+  double *f;           /* N (n) */
+  double *activation;  /* (n) */
+  double *lambda;      /* objective per N (m) */
+  int *infeasible_row; /* (m) */
+  /* scaled problem: rows scaled by rscale, unilateral columns by their strength */
+  double *rscale;      /* 1 / largest |N_i C_ji| (or |C_jr|) of row j (m) */
+  double *dsc;         /* rscale .* d (m) */
+  double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free) (nnz) */
+  int *free_col;       /* ids of the free unknowns with at least one entry (nfree_max) */
+  int nfree;           /* how many of them this solve */
+  /* dual Newton iteration, scaled units */
+  double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
+  double *tval, *act_try;                                       /* (n) */
+  double *H, *Hk, *HZ;  /* Hessian of the dual in row space, reduced, and H*Z (m x m) */
+  /* reactions: A = dense scaled reaction columns (m x nfree), pivoted QR A P = Q R */
+  double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree_max), column-major */
+  double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree_max) */
+  int nfree_qr;        /* number of columns of A_prev */
+  double *tau;         /* Householder scalars (m) */
+  int *jpvt;           /* column pivots, 1-based as LAPACK returns them (nfree_max) */
+  double *Q;           /* orthogonal factor, m x m column-major; columns rank..m-1 span null(A^T) */
+  double *work;        /* LAPACK work (lwork) */
+  int lwork;
+  int qr_valid, rank;
+  int have_prev;
+  double *lambda_prev; /* multipliers of the last solve, original units (m) */
+};
+
+/* Powers of the polynomial criterion without pow() for the common integer p (pow is most
+ * of the cost of a dual evaluation otherwise). act_of_t: the minimiser (t/p)^(1/(p-1)) of
+ * a^p - t a for t > 0; act_pow: a^p; act_curv: da/dt = a^(2-p) / (p (p-1)). */
+static inline double solver_act_of_t(double t, double p) {
+  if (p == 2.0) return 0.5 * t;
+  if (p == 3.0) return sqrt(t / 3.0);
+  if (p == 4.0) return cbrt(0.25 * t);
+  if (p == 5.0) return sqrt(sqrt(0.2 * t));
+  return pow(t / p, 1.0 / (p - 1.0));
+}
+static inline double solver_act_pow(double a, double p) {
+  if (p == 2.0) return a * a;
+  if (p == 3.0) return a * a * a;
+  if (p == 4.0) return (a * a) * (a * a);
+  if (p == 5.0) return (a * a) * (a * a) * a;
+  return pow(a, p);
+}
+static inline double solver_act_curv(double a, double p) {
+  if (p == 2.0) return 0.5;
+  if (p == 3.0) return 1.0 / (6.0 * a);
+  if (p == 4.0) return 1.0 / (12.0 * a * a);
+  if (p == 5.0) return 1.0 / (20.0 * a * a * a);
+  return pow(a, 2.0 - p) / (p * (p - 1.0));
+}
+
+/* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
+hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                             solver_result *res, hexi_error *err);
+/* Ipopt path (solver_ipopt.c), polynomial and min/max. */
+hexi_status solver_ipopt_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                               solver_result *res, hexi_error *err);
+/* LP paths (solver_lp.c, GLPK): min/max, and the phase-1 LP that names the rows that
+ * cannot be balanced (fills ws->infeasible_row, res->ninfeasible_row and, as the closest
+ * admissible forces, ws->f). *feasible = 1 when C f = d can be met. */
+hexi_status solver_lp_minmax(const solver_problem *prob, solver_workspace *ws, solver_result *res, hexi_error *err);
+hexi_status solver_lp_phase1(const solver_problem *prob, solver_workspace *ws, solver_result *res, int *feasible,
+                             hexi_error *err);
+
+/* Tolerance of the phase-1 LP: a row is unbalanced when its scaled residual exceeds this
+ * times max(1, |scaled d_j|). */
+#define SOLVER_INFEASIBLE_TOL 1e-7
+
+#endif

@@ -1,0 +1,345 @@
+/* Problem objects: create, destroy, check; criterion and method names; KKT residuals;
+ * random example problems shaped like hexi's real ones. */
+#include "solver/solver_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+solver_problem *solver_problem_create(int m, int n, int nnz) {
+  if (m < 0 || n < 0 || nnz < 0) return NULL;
+  solver_problem *p = calloc(1, sizeof *p);
+  if (!p) return NULL;
+  p->m = m;
+  p->n = n;
+  p->nnz = nnz;
+  p->col_start = calloc((size_t)n + 1, sizeof *p->col_start);
+  p->row = calloc((size_t)nnz + 1, sizeof *p->row);
+  p->val = calloc((size_t)nnz + 1, sizeof *p->val);
+  p->d = calloc((size_t)m + 1, sizeof *p->d);
+  p->kind = calloc((size_t)n + 1, sizeof *p->kind);
+  p->strength = calloc((size_t)n + 1, sizeof *p->strength);
+  p->upper = calloc((size_t)n + 1, sizeof *p->upper);
+  p->name = calloc((size_t)n + 1, sizeof *p->name);
+  if (!p->col_start || !p->row || !p->val || !p->d || !p->kind || !p->strength || !p->upper || !p->name) {
+    solver_problem_destroy(p);
+    return NULL;
+  }
+  for (int i = 0; i < n; i++) {
+    p->kind[i] = SOLVER_UNILATERAL;
+    p->strength[i] = 1.0;
+    p->upper[i] = INFINITY;
+  }
+  p->criterion.type = SOLVER_POLYNOMIAL;
+  p->criterion.power = SOLVER_POWER_DEFAULT;
+  return p;
+}
+
+void solver_problem_destroy(solver_problem *p) {
+  if (!p) return;
+  if (p->name)
+    for (int i = 0; i < p->n; i++) free(p->name[i]);
+  free(p->name);
+  free(p->col_start);
+  free(p->row);
+  free(p->val);
+  free(p->d);
+  free(p->kind);
+  free(p->strength);
+  free(p->upper);
+  free(p);
+}
+
+static const char *unknown_name(const solver_problem *p, int i) {
+  return p->name && p->name[i] ? p->name[i] : "(unnamed)";
+}
+
+hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
+  if (!p) return hexi_fail(err, HEXI_EINPUT, "no problem given");
+  if (p->m < 1 || p->n < 1)
+    return hexi_fail(err, HEXI_EINPUT, "problem has m = %d equations and n = %d unknowns; both must be >= 1", p->m,
+                     p->n);
+  if (p->col_start[0] != 0 || p->col_start[p->n] > p->nnz)
+    return hexi_fail(err, HEXI_EINPUT, "column pointers must start at 0 and end at most at nnz = %d (end %d)", p->nnz,
+                     p->col_start[p->n]);
+  for (int j = 0; j < p->m; j++)
+    if (!isfinite(p->d[j]))
+      return hexi_fail(err, HEXI_EINPUT, "d[%d] is %g; every load must be a finite number (N or N·m)", j, p->d[j]);
+  for (int i = 0; i < p->n; i++) {
+    if (p->col_start[i + 1] < p->col_start[i])
+      return hexi_fail(err, HEXI_EINPUT, "column pointers of unknown %d '%s' decrease", i, unknown_name(p, i));
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      if (p->row[k] < 0 || p->row[k] >= p->m)
+        return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has row %d out of range [0, %d)", i, unknown_name(p, i),
+                         p->row[k], p->m);
+      if (!isfinite(p->val[k]))
+        return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has coefficient %g in row %d; coefficients must be finite",
+                         i, unknown_name(p, i), p->val[k], p->row[k]);
+    }
+    if (p->kind[i] != SOLVER_UNILATERAL && p->kind[i] != SOLVER_FREE)
+      return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has kind %d; use unilateral or free", i, unknown_name(p, i),
+                       p->kind[i]);
+    if (p->kind[i] == SOLVER_UNILATERAL) {
+      if (!isfinite(p->strength[i]) || p->strength[i] < 0)
+        return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has strength %g; strengths must be finite and >= 0 N", i,
+                         unknown_name(p, i), p->strength[i]);
+      if (isnan(p->upper[i]) || p->upper[i] <= 0)
+        return hexi_fail(err, HEXI_EINPUT,
+                         "unknown %d '%s' has upper activation bound %g; it must be > 0 (omit it for none)", i,
+                         unknown_name(p, i), p->upper[i]);
+    }
+  }
+  if (p->criterion.type == SOLVER_POLYNOMIAL &&
+      !(p->criterion.power > SOLVER_POWER_MIN && p->criterion.power <= SOLVER_POWER_MAX))
+    return hexi_fail(err, HEXI_EINPUT, "criterion power p = %g is outside (1, 5]; use e.g. 2 or 3", p->criterion.power);
+  if (p->criterion.type != SOLVER_POLYNOMIAL && p->criterion.type != SOLVER_MINMAX)
+    return hexi_fail(err, HEXI_EINPUT, "unknown criterion type %d", (int)p->criterion.type);
+  return HEXI_OK;
+}
+
+hexi_status solver_criterion_parse(const char *text, solver_criterion *crit, hexi_error *err) {
+  if (!text) return hexi_fail(err, HEXI_EINPUT, "no criterion given; use poly:P or minmax");
+  if (!strcmp(text, "minmax")) {
+    crit->type = SOLVER_MINMAX;
+    crit->power = SOLVER_POWER_DEFAULT;
+    return HEXI_OK;
+  }
+  const char *num = NULL;
+  if (!strcmp(text, "poly") || !strcmp(text, "polynomial")) {
+    crit->type = SOLVER_POLYNOMIAL;
+    crit->power = SOLVER_POWER_DEFAULT;
+    return HEXI_OK;
+  }
+  if (!strncmp(text, "poly:", 5)) num = text + 5;
+  else if (!strncmp(text, "polynomial:", 11)) num = text + 11;
+  if (!num) return hexi_fail(err, HEXI_EINPUT, "criterion '%s' is not poly:P or minmax", text);
+  char *end;
+  double p = strtod(num, &end);
+  if (end == num || *end || !(p > SOLVER_POWER_MIN && p <= SOLVER_POWER_MAX))
+    return hexi_fail(err, HEXI_EINPUT, "criterion '%s': the power must be a number in (1, 5], e.g. poly:3", text);
+  crit->type = SOLVER_POLYNOMIAL;
+  crit->power = p;
+  return HEXI_OK;
+}
+
+const char *solver_method_name(solver_method method) {
+  switch (method) {
+  case SOLVER_FAST: return "fast";
+  case SOLVER_IPOPT: return "ipopt";
+  }
+  return NULL;
+}
+
+hexi_status solver_method_parse(const char *text, solver_method *method, hexi_error *err) {
+  if (text && !strcmp(text, "fast")) *method = SOLVER_FAST;
+  else if (text && !strcmp(text, "ipopt")) *method = SOLVER_IPOPT;
+  else return hexi_fail(err, HEXI_EINPUT, "solver '%s' is not fast or ipopt", text ? text : "");
+  return HEXI_OK;
+}
+
+const char *solver_status_name(solver_status status) {
+  switch (status) {
+  case SOLVER_OPTIMAL: return "optimal";
+  case SOLVER_INFEASIBLE: return "infeasible";
+  case SOLVER_MAX_ITER: return "max_iter";
+  case SOLVER_ERROR: return "error";
+  }
+  return "error";
+}
+
+#define SOLVER_DEFAULT_MAX_ITER 200
+#define SOLVER_DEFAULT_TOL 1e-11
+
+solver_options solver_options_default(void) {
+  solver_options o = {SOLVER_FAST, SOLVER_DEFAULT_MAX_ITER, SOLVER_DEFAULT_TOL, 1};
+  return o;
+}
+
+/* ---------------------------------------------------------------- KKT */
+
+#define KKT_AT_BOUND 1e-9 /* relative distance under which an activation counts as at its upper bound */
+
+/* Residuals in activation units. For a unilateral unknown with strength N > 0 and
+ * activation a, the activation-space gradient of the Lagrangian is
+ *   g = dphi/da - N c^T lambda,
+ * and the best bound multiplier of the right sign takes it: g >= 0 goes to the lower
+ * bound (complementarity g a), g < 0 to the upper bound when there is one (complementarity
+ * -g (upper - a)), else it is a stationarity violation. Each is relative to the size of
+ * the terms, 1 + |dphi/da| + N |c|^T |lambda|. A free unknown must have c^T lambda = 0,
+ * relative to 1 + |c|^T |lambda|. For min/max, dphi/da is not defined per unknown: an
+ * unknown with N c^T lambda > 0 must sit at the largest activation and one with < 0 at 0
+ * (complementarity), and sum over unknowns of (N c^T lambda)^+ must be 1 (stationarity). */
+void solver_kkt(const solver_problem *p, const double *f, const double *lambda, double *objective, double *primal,
+                double *stationarity, double *complementarity) {
+  double r2 = 0, d2 = 0;
+  int minmax = p->criterion.type == SOLVER_MINMAX;
+  double pw = p->criterion.power;
+  double amax = 0, obj = 0;
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL && p->strength[i] > 0) {
+      double a = f[i] / p->strength[i];
+      if (a > amax) amax = a;
+      obj += solver_act_pow(fabs(a), pw);
+    }
+  *objective = minmax ? amax : obj;
+  double stat = 0, comp = 0, tsum = 0, tscale = 0;
+  for (int j = 0; j < p->m; j++) d2 += p->d[j] * p->d[j];
+  {
+    /* residual C f - d, accumulated per row without allocation: two passes over columns would
+     * need an m-vector; use the caller-visible order (rows) by scanning columns per row is
+     * O(m nnz), so accumulate into a small stack buffer in chunks of rows instead. */
+    enum { CHUNK = 256 };
+    double buf[CHUNK];
+    for (int r0 = 0; r0 < p->m; r0 += CHUNK) {
+      int r1 = r0 + CHUNK < p->m ? r0 + CHUNK : p->m;
+      for (int j = r0; j < r1; j++) buf[j - r0] = -p->d[j];
+      for (int i = 0; i < p->n; i++)
+        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++)
+          if (p->row[k] >= r0 && p->row[k] < r1) buf[p->row[k] - r0] += p->val[k] * f[i];
+      for (int j = r0; j < r1; j++) r2 += buf[j - r0] * buf[j - r0];
+    }
+  }
+  for (int i = 0; i < p->n; i++) {
+    double ctl = 0, actl = 0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      ctl += p->val[k] * lambda[p->row[k]];
+      actl += fabs(p->val[k] * lambda[p->row[k]]);
+    }
+    if (p->kind[i] == SOLVER_FREE) {
+      double v = fabs(ctl) / (1 + actl);
+      if (v > stat) stat = v;
+      continue;
+    }
+    double N = p->strength[i];
+    if (!(N > 0)) continue;
+    double a = f[i] / N, up = p->upper[i];
+    if (minmax) {
+      double t = N * ctl;
+      /* an unknown held at its own upper bound below the maximum does not take part */
+      if (t > 0 && !(up < amax && a >= up * (1 - KKT_AT_BOUND))) tsum += t;
+      tscale += N * actl;
+      /* t > 0: the unknown must be at the largest activation or at its own upper bound */
+      double c = t > 0 ? t * (fmin(amax, up) - a) : -t * a;
+      c = fabs(c) / (1 + N * actl);
+      if (c > comp) comp = c;
+      continue;
+    }
+    double dphi = a != 0 ? pw * solver_act_pow(fabs(a), pw) / fabs(a) : 0.0;
+    double g = dphi - N * ctl, scale = 1 + dphi + N * actl;
+    double c, s = 0;
+    if (g >= 0) c = g * fabs(a);
+    else if (isfinite(up)) c = -g * fabs(up - a);
+    else { c = 0; s = -g; }
+    c /= scale;
+    s /= scale;
+    if (c > comp) comp = c;
+    if (s > stat) stat = s;
+  }
+  if (minmax) {
+    double v = fabs(tsum - 1) / (1 + tscale);
+    if (v > stat) stat = v;
+  }
+  *primal = sqrt(r2) / fmax(1.0, sqrt(d2));
+  *stationarity = stat;
+  *complementarity = comp;
+}
+
+/* ---------------------------------------------------------------- examples */
+
+/* splitmix64: a tiny, well-known generator with the same output everywhere. */
+static unsigned long long rng_next(unsigned long long *s) {
+  unsigned long long z = (*s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+static double rng_uniform(unsigned long long *s) { return (double)(rng_next(s) >> 11) * 0x1.0p-53; }
+static double rng_range(unsigned long long *s, double lo, double hi) { return lo + (hi - lo) * rng_uniform(s); }
+static void rng_unit(unsigned long long *s, double u[3]) {
+  for (;;) {
+    hexi_v3_set(u, rng_range(s, -1, 1), rng_range(s, -1, 1), rng_range(s, -1, 1));
+    double l = hexi_v3_norm(u);
+    if (l > 0.1 && l <= 1) { hexi_v3_scale(u, u, 1 / l); return; }
+  }
+}
+
+/* Typical lever arm of a force about a segment's reference point, m. */
+#define EXAMPLE_LEVER_MIN 0.02
+#define EXAMPLE_LEVER_MAX 0.25
+
+/* Append the 6 entries of a force of direction u (times sign) applied at a random point of
+ * segment seg: force rows then moment rows r x u. Rows past m are dropped. */
+static void put_wrench(solver_problem *p, int *k, int seg, const double u[3], double sign, unsigned long long *s) {
+  double r[3], mom[3];
+  rng_unit(s, r);
+  hexi_v3_scale(r, r, rng_range(s, EXAMPLE_LEVER_MIN, EXAMPLE_LEVER_MAX));
+  hexi_v3_cross(mom, r, u);
+  double w[6] = {u[0], u[1], u[2], mom[0], mom[1], mom[2]};
+  for (int c = 0; c < 6; c++) {
+    int row = 6 * seg + c;
+    if (row >= p->m) break;
+    p->row[*k] = row;
+    p->val[*k] = sign * w[c];
+    (*k)++;
+  }
+}
+
+solver_problem *solver_example_random(const solver_example_shape *sh, unsigned long long seed) {
+  int nseg = sh->m / 6 > 1 ? sh->m / 6 : 1;
+  int n = sh->nmuscle + sh->ncontact + sh->nfree;
+  solver_problem *p = solver_problem_create(sh->m, n, 18 * n);
+  if (!p) return NULL;
+  double *f0 = calloc((size_t)n + 1, sizeof *f0);
+  if (!f0) {
+    solver_problem_destroy(p);
+    return NULL;
+  }
+  unsigned long long s = seed * 0x2545F4914F6CDD1DULL + 1;
+  int k = 0;
+  double lmin = log(sh->strength_min), lmax = log(sh->strength_max);
+  for (int i = 0; i < n; i++) {
+    p->col_start[i] = k;
+    double u[3];
+    rng_unit(&s, u);
+    int s1 = (int)(rng_uniform(&s) * nseg) % nseg;
+    int s2 = nseg > 1 ? (s1 + 1 + (int)(rng_uniform(&s) * (nseg - 1)) % (nseg - 1)) % nseg : s1;
+    char nm[48];
+    if (i < sh->nmuscle) {
+      /* a muscle spans two or three segments: origin, optional via segment, insertion */
+      put_wrench(p, &k, s1, u, 1, &s);
+      if (nseg > 2 && rng_uniform(&s) < 0.5) {
+        int s3 = (s2 + 1) % nseg == s1 ? (s2 + 2) % nseg : (s2 + 1) % nseg;
+        if (s3 != s1 && s3 != s2) {
+          double v[3];
+          rng_unit(&s, v);
+          put_wrench(p, &k, s3, v, 0.5, &s);
+        }
+      }
+      if (s2 != s1) put_wrench(p, &k, s2, u, -1, &s);
+      snprintf(nm, sizeof nm, "muscle_%d", i);
+      p->kind[i] = SOLVER_UNILATERAL;
+    } else if (i < sh->nmuscle + sh->ncontact) {
+      put_wrench(p, &k, s1, u, 1, &s);
+      if (s2 != s1) put_wrench(p, &k, s2, u, -1, &s);
+      snprintf(nm, sizeof nm, "contact_%d", i - sh->nmuscle);
+      p->kind[i] = SOLVER_UNILATERAL;
+    } else {
+      put_wrench(p, &k, s1, u, 1, &s);
+      if (s2 != s1) put_wrench(p, &k, s2, u, -1, &s);
+      snprintf(nm, sizeof nm, "reaction_%d", i - sh->nmuscle - sh->ncontact);
+      p->kind[i] = SOLVER_FREE;
+    }
+    p->name[i] = strdup(nm);
+    if (p->kind[i] == SOLVER_UNILATERAL) {
+      p->strength[i] = exp(rng_range(&s, lmin, lmax));
+      f0[i] = p->strength[i] * sh->activation0 * rng_uniform(&s);
+    } else {
+      p->strength[i] = 0;
+      f0[i] = rng_range(&s, -100, 100);
+    }
+  }
+  p->col_start[n] = k;
+  for (int i = 0; i < n; i++)
+    for (int q = p->col_start[i]; q < p->col_start[i + 1]; q++) p->d[p->row[q]] += p->val[q] * f0[i];
+  free(f0);
+  return p;
+}

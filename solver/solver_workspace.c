@@ -1,0 +1,147 @@
+/* Workspaces and the solve entry point: dispatch to the fast path, Ipopt or the LP, then
+ * fill the KKT residuals the same way for every method. */
+#include "solver/solver_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void dgeqp3_(const int *m, const int *n, double *a, const int *lda, int *jpvt, double *tau, double *work,
+             const int *lwork, int *info);
+void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda, const double *tau, double *work,
+             const int *lwork, int *info);
+
+void solver_workspace_destroy(solver_workspace *ws) {
+  if (!ws) return;
+  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale,  ws->dsc,     ws->bval,  ws->lam,
+                   ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
+                   ws->tval,  ws->act_try,    ws->H,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
+                   ws->tau,   ws->Q,          ws->work,   ws->lambda_prev};
+  for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
+  free(ws->infeasible_row);
+  free(ws->free_col);
+  free(ws->jpvt);
+  free(ws);
+}
+
+static double *dalloc(size_t count, int *ok) {
+  double *p = calloc(count ? count : 1, sizeof *p);
+  if (!p) *ok = 0;
+  return p;
+}
+
+solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err) {
+  if (!prob || prob->m < 1 || prob->n < 1) {
+    hexi_fail(err, HEXI_EINPUT, "a workspace needs a problem with m >= 1 equations and n >= 1 unknowns");
+    return NULL;
+  }
+  solver_workspace *ws = calloc(1, sizeof *ws);
+  if (!ws) goto oom;
+  int m = prob->m, n = prob->n, nnz = prob->nnz, ok = 1;
+  int nfree = 0;
+  for (int i = 0; i < n; i++) nfree += prob->kind[i] == SOLVER_FREE;
+  ws->m = m;
+  ws->n = n;
+  ws->nnz = nnz;
+  ws->nfree_max = nfree;
+  size_t mm = (size_t)m * m, mf = (size_t)m * (nfree ? nfree : 1);
+  ws->f = dalloc(n, &ok);
+  ws->activation = dalloc(n, &ok);
+  ws->lambda = dalloc(m, &ok);
+  ws->rscale = dalloc(m, &ok);
+  ws->dsc = dalloc(m, &ok);
+  ws->bval = dalloc(nnz, &ok);
+  ws->lam = dalloc(m, &ok);
+  ws->lam_try = dalloc(m, &ok);
+  ws->dlam = dalloc(m, &ok);
+  ws->grad = dalloc(m, &ok);
+  ws->grad_try = dalloc(m, &ok);
+  ws->zg = dalloc(m, &ok);
+  ws->x = dalloc(m, &ok);
+  ws->rhs = dalloc(m, &ok);
+  ws->tval = dalloc(n, &ok);
+  ws->act_try = dalloc(n, &ok);
+  ws->H = dalloc(mm, &ok);
+  ws->Hk = dalloc(mm, &ok);
+  ws->HZ = dalloc(mm, &ok);
+  ws->A = dalloc(mf, &ok);
+  ws->A_prev = dalloc(mf, &ok);
+  ws->AR = dalloc(mf, &ok);
+  ws->tau = dalloc(m, &ok);
+  ws->Q = dalloc(mm, &ok);
+  ws->lambda_prev = dalloc(m, &ok);
+  ws->infeasible_row = calloc((size_t)m, sizeof *ws->infeasible_row);
+  ws->free_col = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->free_col);
+  ws->jpvt = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->jpvt);
+  if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt) goto oom;
+  /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
+  {
+    int info, lq = -1, nf = nfree ? nfree : 1;
+    double q1 = 0, q2 = 0;
+    dgeqp3_(&m, &nf, ws->A, &m, ws->jpvt, ws->tau, &q1, &lq, &info);
+    dorgqr_(&m, &m, &m, ws->Q, &m, ws->tau, &q2, &lq, &info);
+    ws->lwork = (int)fmax(fmax(q1, q2), 3.0 * (m + nf) + 1);
+    ws->work = dalloc((size_t)ws->lwork, &ok);
+    if (!ok) goto oom;
+  }
+  return ws;
+oom:
+  solver_workspace_destroy(ws);
+  hexi_fail(err, HEXI_ECOMPUTE, "out of memory creating a solver workspace for %d equations and %d unknowns",
+            prob->m, prob->n);
+  return NULL;
+}
+
+void solver_workspace_reset(solver_workspace *ws) {
+  if (ws) ws->have_prev = 0;
+}
+
+hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                         solver_result *res, hexi_error *err) {
+  solver_options opt = opt_in ? *opt_in : solver_options_default();
+  memset(res, 0, sizeof *res);
+  res->status = SOLVER_ERROR;
+  if (!ws) return hexi_fail(err, HEXI_EINPUT, "no solver workspace given");
+  hexi_status st = solver_problem_check(prob, err);
+  if (st) return st;
+  int nfree = 0;
+  for (int i = 0; i < prob->n; i++) nfree += prob->kind[i] == SOLVER_FREE;
+  if (prob->m != ws->m || prob->n != ws->n || prob->col_start[prob->n] > ws->nnz || nfree > ws->nfree_max)
+    return hexi_fail(err, HEXI_EINPUT,
+                     "problem (m %d, n %d, %d entries, %d free) does not fit the workspace (m %d, n %d, %d entries, "
+                     "%d free); create a workspace for it",
+                     prob->m, prob->n, prob->col_start[prob->n], nfree, ws->m, ws->n, ws->nnz, ws->nfree_max);
+  if (opt.max_iter < 1) opt.max_iter = 1;
+  if (!(opt.tol > 0)) opt.tol = solver_options_default().tol;
+  res->n = prob->n;
+  res->m = prob->m;
+  res->f = ws->f;
+  res->activation = ws->activation;
+  res->multiplier = ws->lambda;
+  res->infeasible_row = ws->infeasible_row;
+  res->method = opt.method;
+  double t0 = hexi_now();
+  if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, res, err);
+  else if (prob->criterion.type == SOLVER_MINMAX) st = solver_lp_minmax(prob, ws, res, err);
+  else st = solver_fast_poly(prob, &opt, ws, res, err);
+  if (st) {
+    res->status = SOLVER_ERROR;
+    ws->have_prev = 0;
+    return st;
+  }
+  for (int i = 0; i < prob->n; i++)
+    ws->activation[i] =
+        prob->kind[i] == SOLVER_UNILATERAL && prob->strength[i] > 0 ? ws->f[i] / prob->strength[i] : 0.0;
+  solver_kkt(prob, ws->f, ws->lambda, &res->objective, &res->kkt_primal, &res->kkt_stationarity,
+             &res->kkt_complementarity);
+  double dn = 0;
+  for (int j = 0; j < prob->m; j++) dn += prob->d[j] * prob->d[j];
+  res->reaction_residual = opt.method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
+  res->solve_ms = 1e3 * (hexi_now() - t0);
+  if (res->status == SOLVER_OPTIMAL) {
+    memcpy(ws->lambda_prev, ws->lambda, sizeof(double) * (size_t)prob->m);
+    ws->have_prev = 1;
+  } else {
+    ws->have_prev = 0;
+  }
+  return HEXI_OK;
+}
