@@ -87,6 +87,7 @@ static int lp_begin(const solver_problem *p, solver_workspace *ws, lp_build *b, 
 }
 
 static int lp_run(lp_build *b, int *iterations) {
+  glp_term_out(GLP_OFF); /* GLPK's scaler prints otherwise; errors come back as codes */
   glp_load_matrix(b->lp, b->ne, b->ia, b->ja, b->ar);
   glp_smcp parm;
   glp_init_smcp(&parm);
