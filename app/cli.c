@@ -8,11 +8,12 @@
 static void print_help(const char *command, const char *synopsis, const char *description, const cli_opt *opts) {
   printf("usage: hexi %s %s\n\n%s\n\noptions:\n", command, synopsis, description);
   for (const cli_opt *o = opts; o && o->name; o++) {
-    char lhs[96];
+    char lhs[96], shortform[16] = "";
+    if (o->alias) snprintf(shortform, sizeof shortform, "-%s, ", o->alias);
     if (o->type == CLI_FLAG)
-      snprintf(lhs, sizeof lhs, "--%s", o->name);
+      snprintf(lhs, sizeof lhs, "%s--%s", shortform, o->name);
     else
-      snprintf(lhs, sizeof lhs, "--%s %s", o->name, o->meta ? o->meta : "VALUE");
+      snprintf(lhs, sizeof lhs, "%s--%s %s", shortform, o->name, o->meta ? o->meta : "VALUE");
     printf("  %-28s %s", lhs, o->help);
     if (o->unit) printf(" [%s]", o->unit);
     if (o->defval) printf(" (default: %s)", o->defval);
@@ -42,7 +43,12 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       hexi_log_set_quiet(1);
       continue;
     }
-    if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
+    /* -ALIAS: the short form of an option that declares one */
+    const cli_opt *short_opt = NULL;
+    if (a[0] == '-' && a[1] && a[1] != '-')
+      for (const cli_opt *o = opts; o && o->name; o++)
+        if (o->alias && strcmp(o->alias, a + 1) == 0) short_opt = o;
+    if (!short_opt && (strncmp(a, "--", 2) != 0 || a[2] == '\0')) {
       if (*npos >= max_pos) {
         fprintf(stderr, "hexi %s: unexpected argument '%s'; see 'hexi %s --help'\n", command, a, command);
         return 2;
@@ -50,8 +56,8 @@ int cli_parse(const char *command, const char *synopsis, const char *description
       pos[(*npos)++] = a;
       continue;
     }
-    /* --name or --name=value */
-    const char *name = a + 2, *eq = strchr(name, '=');
+    /* --name or --name=value (or -ALIAS value) */
+    const char *name = short_opt ? short_opt->name : a + 2, *eq = short_opt ? NULL : strchr(name, '=');
     size_t len = eq ? (size_t)(eq - name) : strlen(name);
     const cli_opt *o = opts;
     for (; o && o->name; o++)

@@ -24,10 +24,11 @@ typedef struct cli_opt {
   const char *defval; /* default as shown in --help, NULL when none / required */
   const char *help;   /* one-line meaning */
   int *seen;          /* optional: set to 1 when the option was given */
+  const char *alias;  /* optional one-letter short form without "-" ("o" for -o), NULL when none */
 } cli_opt;
 
-/* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
- * against opts (terminated by an entry with name NULL); --quiet and --help are
+/* Parse argv[1..argc-1] (argv[0] is the command name). Options (--name, --name=VALUE,
+ * or -ALIAS VALUE for options with an alias) are matched against opts (terminated by an entry with name NULL); --quiet and --help are
  * always accepted. Remaining arguments go to pos (at most max_pos); fewer than
  * min_pos is a usage error. Returns 0 to go on, 2 after printing a usage error,
  * or -1 after printing help (the caller then exits 0). */

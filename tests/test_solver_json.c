@@ -1,0 +1,189 @@
+/* JSON problems and solutions, and `hexi solve`: round trip, the solution's keys, both
+ * solvers from the command line, and every bad-input case (exit 2, nothing written). */
+#include "support.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/solver.h"
+
+static void write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "wb");
+  assert_non_null(fp);
+  fputs(text, fp);
+  fclose(fp);
+}
+
+static void write_problem(const char *path, const solver_problem *p) {
+  FILE *fp = fopen(path, "wb");
+  assert_non_null(fp);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_write_json(p, fp, &err), HEXI_OK);
+  fclose(fp);
+}
+
+static void round_trip(void **state) {
+  solver_example_shape sh = {36, 20, 60, 12, 1e-3, 1e5, 0.3};
+  solver_problem *p = solver_example_random(&sh, 5);
+  p->upper[3] = 0.25;
+  p->criterion.power = 2.5;
+  const char *path = test_tmp("roundtrip.json");
+  write_problem(path, p);
+  solver_problem *q = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_read_json(path, &q, &err), HEXI_OK);
+  assert_int_equal(q->m, p->m);
+  assert_int_equal(q->n, p->n);
+  assert_memory_equal(q->col_start, p->col_start, sizeof(int) * (size_t)(p->n + 1));
+  assert_memory_equal(q->row, p->row, sizeof(int) * (size_t)p->col_start[p->n]);
+  assert_memory_equal(q->val, p->val, sizeof(double) * (size_t)p->col_start[p->n]);
+  assert_memory_equal(q->d, p->d, sizeof(double) * (size_t)p->m);
+  assert_memory_equal(q->kind, p->kind, sizeof(int) * (size_t)p->n);
+  for (int i = 0; i < p->n; i++) {
+    if (p->kind[i] == SOLVER_UNILATERAL) assert_true(q->strength[i] == p->strength[i]);
+    assert_string_equal(q->name[i], p->name[i]);
+  }
+  assert_true(q->upper[3] == 0.25);
+  assert_true(isinf(q->upper[4]));
+  assert_true(q->criterion.power == 2.5);
+  solver_problem_destroy(p);
+  solver_problem_destroy(q);
+}
+
+static cJSON *read_json(const char *path) {
+  char *text = test_read_file(path, NULL);
+  assert_non_null(text);
+  cJSON *j = cJSON_Parse(text);
+  free(text);
+  assert_non_null(j);
+  return j;
+}
+
+static double num(const cJSON *o, const char *key) {
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+  assert_true(cJSON_IsNumber(v));
+  return v->valuedouble;
+}
+
+static void cli_both_solvers(void **state) {
+  solver_example_shape sh = {36, 40, 120, 20, 10, 5000, 0.3};
+  solver_problem *p = solver_example_random(&sh, 6);
+  const char *prob = test_tmp("cli.json"), *fast = test_tmp("cli-fast.json"), *ip = test_tmp("cli-ipopt.json");
+  write_problem(prob, p);
+  char args[8192];
+  snprintf(args, sizeof args, "solve '%s' -o '%s' --quiet", prob, fast);
+  assert_int_equal(test_run_hexi(args, NULL), 0);
+  snprintf(args, sizeof args, "solve '%s' --solver ipopt --output '%s' --quiet", prob, ip);
+  assert_int_equal(test_run_hexi(args, NULL), 0);
+  cJSON *a = read_json(fast), *b = read_json(ip);
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(a, "status")->valuestring, "optimal");
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(a, "solver")->valuestring, "fast");
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(b, "solver")->valuestring, "ipopt");
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(a, "f")), p->n);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(a, "activation")), p->n);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(a, "multipliers")), p->m);
+  const cJSON *kkt = cJSON_GetObjectItemCaseSensitive(a, "kkt");
+  assert_true(num(kkt, "primal") < 1e-8);
+  assert_true(num(kkt, "stationarity") < 1e-8);
+  assert_true(num(kkt, "complementarity") < 1e-8);
+  assert_true(num(a, "iterations") >= 0);
+  assert_true(num(a, "time_ms") >= 0);
+  double oa = num(a, "objective"), ob = num(b, "objective");
+  assert_true(fabs(oa - ob) <= 1e-6 * ob);
+  /* the forces balance the loads: C f = d, recomputed here from the file */
+  const cJSON *f = cJSON_GetObjectItemCaseSensitive(a, "f");
+  double *r = calloc((size_t)p->m, sizeof(double));
+  for (int i = 0; i < p->n; i++) {
+    double fi = cJSON_GetArrayItem(f, i)->valuedouble;
+    if (p->kind[i] == SOLVER_UNILATERAL) assert_true(fi >= 0);
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) r[p->row[k]] += p->val[k] * fi;
+  }
+  for (int j = 0; j < p->m; j++) assert_true(fabs(r[j] - p->d[j]) <= 1e-8 * fmax(1, fabs(p->d[j])) + 1e-7);
+  free(r);
+  double amax = 0;
+  const cJSON *act = cJSON_GetObjectItemCaseSensitive(a, "activation");
+  for (int i = 0; i < p->n; i++) amax = fmax(amax, cJSON_GetArrayItem(act, i)->valuedouble);
+  cJSON_Delete(a);
+  cJSON_Delete(b);
+  /* min/max from the command line */
+  snprintf(args, sizeof args, "solve '%s' --criterion minmax -o '%s' --quiet", prob, fast);
+  assert_int_equal(test_run_hexi(args, NULL), 0);
+  a = read_json(fast);
+  /* the least largest activation is no larger than the polynomial solution's largest */
+  assert_true(num(a, "objective") <= amax * (1 + 1e-9));
+  assert_true(num(a, "objective") > 0);
+  cJSON_Delete(a);
+  solver_problem_destroy(p);
+}
+
+/* Run hexi solve on text; expect exit 2, no output, and the message to contain needle. */
+static void expect_bad(const char *text, const char *extra, const char *needle) {
+  const char *in = test_tmp("bad.json"), *out = test_tmp("bad-out.json"), *log = test_tmp("bad.log");
+  write_text(in, text);
+  remove(out);
+  char args[8192];
+  snprintf(args, sizeof args, "solve '%s' -o '%s' %s", in, out, extra ? extra : "");
+  int rc = test_run_hexi(args, log);
+  char *msg = test_read_file(log, NULL);
+  if (rc != 2) fail_msg("exit %d for %s: %s", rc, text, msg ? msg : "");
+  assert_false(test_file_exists(out));
+  if (!strstr(msg, needle)) fail_msg("message '%s' does not mention '%s'", msg, needle);
+  free(msg);
+}
+
+#define COL_OK "{\"name\":\"vastus\",\"kind\":\"unilateral\",\"strength\":100,\"rows\":[0,1],\"vals\":[1,0.5]}"
+
+static void bad_input(void **state) {
+  expect_bad("{\"m\": 2, \"n\": 1,\n \"d\": [1, 2],\n \"columns\": [" COL_OK ",]}\n", NULL, ":3:");
+  expect_bad("{\"m\": 2, \"n\": 1,\n \"d\": [1, NaN],\n \"columns\": [" COL_OK "]}\n", NULL, ":2:");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 1e999], \"columns\": [" COL_OK "]}", NULL, "d[1]");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"kind\":\"unilateral\",\"strength\":100,"
+             "\"rows\":[0,1],\"vals\":[1,-1e999]}]}",
+             NULL, "vals[1]");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"name\":\"soleus\",\"strength\":-5,"
+             "\"rows\":[0],\"vals\":[1]}]}",
+             NULL, "soleus");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"name\":\"soleus\",\"strength\":\"lots\","
+             "\"rows\":[0],\"vals\":[1]}]}",
+             NULL, "strength");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"strength\":5,\"rows\":[2],\"vals\":[1]}]}", NULL,
+             "rows[0]");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2, 3], \"columns\": [" COL_OK "]}", NULL, "m = 2");
+  expect_bad("{\"m\": 2, \"n\": 2, \"d\": [1, 2], \"columns\": [" COL_OK "]}", NULL, "n = 2");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"strength\":5,\"rows\":[0,1],\"vals\":[1]}]}", NULL,
+             "same length");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "], \"criterion\": {\"type\": \"polynomial\", "
+             "\"power\": 7}}",
+             NULL, "power");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--criterion poly:1", "power");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--solver simplex", "simplex");
+}
+
+/* An infeasible problem from the command line: exit 1, the solution file names the row. */
+static void cli_infeasible(void **state) {
+  const char *in = test_tmp("inf.json"), *out = test_tmp("inf-out.json");
+  write_text(in, "{\"m\": 2, \"n\": 2, \"d\": [-3, 1], \"columns\": [" COL_OK
+                 ", {\"name\":\"r\",\"kind\":\"free\",\"rows\":[1],\"vals\":[1]}]}");
+  char args[8192];
+  snprintf(args, sizeof args, "solve '%s' -o '%s' --quiet", in, out);
+  assert_int_equal(test_run_hexi(args, NULL), 1);
+  cJSON *j = read_json(out);
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "status")->valuestring, "infeasible");
+  const cJSON *rows = cJSON_GetObjectItemCaseSensitive(j, "infeasible_rows");
+  assert_int_equal(cJSON_GetArraySize(rows), 1);
+  assert_int_equal(cJSON_GetArrayItem(rows, 0)->valueint, 0);
+  cJSON_Delete(j);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(round_trip),
+      cmocka_unit_test(cli_both_solvers),
+      cmocka_unit_test(bad_input),
+      cmocka_unit_test(cli_infeasible),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
