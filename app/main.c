@@ -10,9 +10,11 @@
 
 int cmd_mesh_info(int argc, char **argv);
 int cmd_solve(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
 
 static const cli_command commands[] = {
     {"mesh-info", "describe a mesh: units, extents, counts, components, borders, orientation, area", cmd_mesh_info},
+    {"bench", "run a benchmark: hexi bench recruit --json", cmd_bench},
     {"solve", "solve one muscle recruitment problem given in JSON (fast dual Newton or Ipopt)", cmd_solve},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

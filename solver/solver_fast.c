@@ -18,8 +18,11 @@
  * and zero while it is off, so the exact Hessian may be singular or arbitrarily large. Each
  * step solves (Z^T B W~ B^T Z + nu D) x = Z^T grad with W~ the curvature capped at a floor
  * activation (ACT_FLOOR_REL of the largest activation), D the largest diagonal, and nu a
- * Levenberg parameter that shrinks after full steps and grows after backtracking; then an
- * Armijo backtracking line search on g. With the capped, regularised matrices positive
+ * Levenberg parameter that shrinks after near-full steps and grows after short ones; then a
+ * line search on the concave phi(alpha) = g(lambda + alpha step) that asks for sufficient
+ * increase (Armijo) and a halved slope (weak Wolfe), extending the step when the model was too
+ * stiff (elements locked near their switching point) and taking safeguarded secant steps on
+ * phi' when it was too soft (elements switching). With the capped, regularised matrices positive
  * definite and bounded, the directions are gradient-related, so every limit point of the
  * ascent is a maximiser of the concave dual (Bertsekas, Nonlinear Programming, Prop. 1.2.1).
  * A dual that grows without bound along a ray means no admissible f balances d: the
@@ -49,12 +52,17 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
             double *x, const int *incx);
 
 #define RANK_TOL 1e-10        /* |R_kk| <= RANK_TOL |R_11|: reaction column k is redundant */
-#define ACT_FLOOR_REL 1e-3    /* curvature of elements below this fraction of the largest activation is capped */
+#define ACT_FLOOR_REL 1e-9    /* curvature of elements below this fraction of the largest activation is capped */
 #define NU_INIT 1e-6          /* Levenberg parameter, relative to the largest diagonal of the reduced Hessian */
 #define NU_MIN 1e-12
 #define NU_MAX 1e6
 #define ARMIJO 1e-4           /* sufficient increase fraction of the line search */
-#define MAX_BACKTRACK 60      /* halvings before a step is declared failed */
+#define MAX_BACKTRACK 60      /* line-search evaluations before a step is declared failed */
+#define LS_CURV 0.5           /* accept when |phi'(alpha)| <= LS_CURV phi'(0) */
+#define LS_EXTEND 4.0         /* growth of alpha while phi still rises steeply */
+#define LS_ALPHA_MAX 1e6      /* longest step tried, in Newton steps */
+#define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
+#define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
@@ -257,23 +265,55 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     double slope = 0;
     for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
     dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
-    /* Backtracking line search on the dual. */
-    double alpha = 1, g_try = g, resid_try = resid;
-    int accepted = 0;
-    for (int bt = 0; bt < MAX_BACKTRACK; bt++) {
+    /* Line search on the concave phi(alpha) = g(lam + alpha dlam): sufficient increase
+     * (Armijo) and a slope reduced to at most LS_CURV of the initial one (weak Wolfe), by
+     * extension (model too stiff: elements locked near their switching point) or by a
+     * safeguarded secant on phi' (model too soft: elements switching on or off). */
+    double alpha = 1, g_try = g, resid_try = resid, lo = 0, hi = -1, dlo = slope, dhi = 0, best = -1;
+    for (int ls = 0; ls < MAX_BACKTRACK; ls++) {
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
       g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
-      dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
-      resid_try = norm2(ws->rhs, kd) / dnorm;
-      if (g_try >= g + ARMIJO * alpha * slope ||
-          (alpha * slope <= ROUNDOFF * (1 + fabs(g)) && resid_try < resid)) {
-        accepted = 1;
+      double dphi = 0;
+      for (int j = 0; j < m; j++) dphi += ws->grad_try[j] * ws->dlam[j];
+      int armijo = g_try >= g + ARMIJO * alpha * slope;
+      if (!armijo && alpha * slope <= ROUNDOFF * (1 + fabs(g))) {
+        /* increase below roundoff: judge by the gradient norm */
+        dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+        armijo = norm2(ws->rhs, kd) / dnorm < resid;
+      }
+      if (armijo && fabs(dphi) <= LS_CURV * slope) {
+        best = alpha;
         break;
       }
-      alpha *= 0.5;
+      if (armijo && dphi > 0) {
+        lo = alpha;
+        dlo = dphi;
+        best = alpha;
+        if (hi < 0) {
+          if (alpha * LS_EXTEND > LS_ALPHA_MAX) break;
+          alpha *= LS_EXTEND;
+          continue;
+        }
+      } else {
+        hi = alpha;
+        dhi = dphi;
+      }
+      /* the maximiser is in (lo, hi): secant on phi', kept away from the ends */
+      double a = hi > lo && dlo - dhi > 0 ? lo + (hi - lo) * dlo / (dlo - dhi) : 0.5 * (lo + hi);
+      double margin = LS_SAFEGUARD * (hi - lo);
+      if (!(a >= lo + margin)) a = lo + margin;
+      if (!(a <= hi - margin)) a = hi - margin;
+      alpha = a;
     }
-    if (!accepted) break; /* no ascent possible at roundoff level: let the LP judge */
-    nu = alpha == 1 ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
+    if (best < 0) break; /* no ascent possible at roundoff level: let the LP judge */
+    if (best != alpha) {
+      alpha = best;
+      for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+    }
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    resid_try = norm2(ws->rhs, kd) / dnorm;
+    nu = alpha >= LS_NEAR_FULL ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
     memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
     memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
     memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);

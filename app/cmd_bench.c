@@ -1,0 +1,46 @@
+/* hexi bench NAME [options]: the benchmarks of bench/ (sub-dispatcher, one entry per NAME). */
+#include "app/cli.h"
+#include "bench/bench.h"
+
+#include <string.h>
+
+static int bench_recruit_cmd(int argc, char **argv) {
+  bench_recruit_options bo = bench_recruit_defaults();
+  int json = 0;
+  const cli_opt opts[] = {
+      {"json", CLI_FLAG, &json, 0, NULL, NULL, NULL, "print one JSON object instead of a table"},
+      {"max-n", CLI_INT, &bo.max_n, 0, "N", NULL, "10000", "largest number of unknowns to run"},
+      {"frames", CLI_INT, &bo.frames, 0, "K", NULL, "100", "frames of the warm-start sequence"},
+      {0}};
+  const char *pos[1];
+  int npos;
+  int rc = cli_parse("bench recruit", "[--json] [options]",
+                     "Time the recruitment solver: Ipopt against the fast path cold and warm on problems shaped like\n"
+                     "hexi's (n = 100, 1000, 4500, 10000 unknowns; m = 36, 100 equations); the ratio is the point.",
+                     opts, argc, argv, pos, 0, 0, &npos);
+  if (rc) return rc < 0 ? 0 : rc;
+  bench_recruit_row rows[8];
+  int nrow = 0;
+  hexi_error err;
+  hexi_error_clear(&err);
+  if (bench_recruit_run(&bo, rows, &nrow, &err)) return cli_report("bench recruit", &err);
+  if (json) bench_recruit_print_json(stdout, rows, nrow);
+  else bench_recruit_print_table(stdout, rows, nrow);
+  return 0;
+}
+
+static const cli_command benches[] = {
+    {"recruit", "recruitment solver: Ipopt vs fast path, cold and warm", bench_recruit_cmd},
+};
+
+int cmd_bench(int argc, char **argv) {
+  int nb = (int)(sizeof benches / sizeof benches[0]);
+  if (argc >= 2)
+    for (int i = 0; i < nb; i++)
+      if (!strcmp(argv[1], benches[i].name)) return benches[i].run(argc - 1, argv + 1);
+  FILE *fp = argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) ? stdout : stderr;
+  if (argc >= 2 && fp == stderr) fprintf(stderr, "hexi bench: unknown benchmark '%s'\n", argv[1]);
+  fprintf(fp, "usage: hexi bench NAME [options]\n\nbenchmarks:\n");
+  for (int i = 0; i < nb; i++) fprintf(fp, "  %-10s %s\n", benches[i].name, benches[i].summary);
+  return fp == stdout ? 0 : 2;
+}
