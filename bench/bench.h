@@ -19,6 +19,8 @@ typedef struct bench_recruit_row {
   int ipopt_iter, fast_cold_iter; /* iterations of those solves */
   double fast_warm_iter; /* mean iterations of the warm solves */
   int warm_not_optimal;  /* warm solves that did not end optimal (should be 0) */
+  int cold_fallback;     /* 1 when the cold fast solve stalled and fell back to Ipopt */
+  int warm_fallback;     /* warm solves that fell back to Ipopt */
 } bench_recruit_row;
 
 typedef struct bench_recruit_options {

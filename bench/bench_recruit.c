@@ -105,6 +105,7 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
         times[rep] = 1e3 * (hexi_now() - t0);
         obj_fast = res.objective;
         r->fast_cold_iter = res.iterations;
+        r->cold_fallback = res.method == SOLVER_IPOPT;
       }
       if (!st) r->fast_cold_ms = median(times, opt.cold_reps);
       r->ratio = r->ipopt_ms / r->fast_cold_ms;
@@ -118,6 +119,7 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
         times[k - 1] = 1e3 * (hexi_now() - t0);
         iters += res.iterations;
         r->warm_not_optimal += res.status != SOLVER_OPTIMAL;
+        r->warm_fallback += res.method == SOLVER_IPOPT;
       }
       if (!st) {
         r->fast_warm_ms = median(times, opt.frames);
@@ -143,19 +145,21 @@ void bench_recruit_print_json(FILE *fp, const bench_recruit_row *rows, int nrow)
     fprintf(fp,
             "  {\"n\": %d, \"m\": %d, \"nfree\": %d, \"ipopt_ms\": %.4g, \"fast_cold_ms\": %.4g, \"fast_warm_ms\": %.4g, "
             "\"ratio\": %.4g, \"obj_rel_diff\": %.3g, \"ipopt_iter\": %d, \"fast_cold_iter\": %d, "
-            "\"fast_warm_iter\": %.3g, \"warm_not_optimal\": %d}%s\n",
+            "\"fast_warm_iter\": %.3g, \"warm_not_optimal\": %d, \"cold_fallback\": %d, \"warm_fallback\": %d}%s\n",
             r->n, r->m, r->nfree, r->ipopt_ms, r->fast_cold_ms, r->fast_warm_ms, r->ratio, r->obj_rel_diff,
-            r->ipopt_iter, r->fast_cold_iter, r->fast_warm_iter, r->warm_not_optimal, k + 1 < nrow ? "," : "");
+            r->ipopt_iter, r->fast_cold_iter, r->fast_warm_iter, r->warm_not_optimal, r->cold_fallback,
+            r->warm_fallback, k + 1 < nrow ? "," : "");
   }
   fprintf(fp, "]}\n");
 }
 
 void bench_recruit_print_table(FILE *fp, const bench_recruit_row *rows, int nrow) {
-  fprintf(fp, "%7s %4s %5s %11s %13s %13s %9s %12s %10s\n", "n", "m", "free", "ipopt [ms]", "fast cold [ms]",
-          "fast warm [ms]", "ratio", "obj rel diff", "warm iter");
+  fprintf(fp, "%7s %4s %5s %11s %15s %15s %9s %12s %10s %9s\n", "n", "m", "free", "ipopt [ms]", "fast cold [ms]",
+          "fast warm [ms]", "ratio", "obj rel diff", "warm iter", "fallback");
   for (int k = 0; k < nrow; k++) {
     const bench_recruit_row *r = &rows[k];
-    fprintf(fp, "%7d %4d %5d %11.2f %13.3f %13.3f %9.0f %12.2e %10.2f\n", r->n, r->m, r->nfree, r->ipopt_ms,
-            r->fast_cold_ms, r->fast_warm_ms, r->ratio, r->obj_rel_diff, r->fast_warm_iter);
+    fprintf(fp, "%7d %4d %5d %11.2f %15.3f %15.3f %9.0f %12.2e %10.2f %5s/%-3d\n", r->n, r->m, r->nfree, r->ipopt_ms,
+            r->fast_cold_ms, r->fast_warm_ms, r->ratio, r->obj_rel_diff, r->fast_warm_iter,
+            r->cold_fallback ? "cold" : "-", r->warm_fallback);
   }
 }

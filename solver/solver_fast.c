@@ -32,6 +32,7 @@
  * solvers work in the n-dimensional primal and are what this path is measured against. */
 #include "solver/solver_internal.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 void dgeqp3_(const int *m, const int *n, double *a, const int *lda, int *jpvt, double *tau, double *work,
@@ -64,31 +65,103 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
 #define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
+#define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
+#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
-/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g. */
+static int key_cmp(const void *a, const void *b) {
+  const struct solver_colkey *x = a, *y = b;
+  if (x->hash != y->hash) return x->hash < y->hash ? -1 : 1;
+  return (x->col > y->col) - (x->col < y->col);
+}
+
+static int same_rows(const solver_problem *p, int i, int j) {
+  int li = p->col_start[i + 1] - p->col_start[i], lj = p->col_start[j + 1] - p->col_start[j];
+  return li == lj && !memcmp(p->row + p->col_start[i], p->row + p->col_start[j], sizeof(int) * (size_t)li);
+}
+
+/* Group the non-empty unilateral columns by row pattern (rebuilt only when the pattern
+ * changed since the last solve). Deterministic: groups ordered by pattern hash, columns by id. */
+static void build_groups(const solver_problem *p, solver_workspace *ws) {
+  int n = p->n, nnz = p->col_start[n];
+  if (ws->pat_valid && !memcmp(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1)) &&
+      !memcmp(ws->pat_kind, p->kind, sizeof(int) * (size_t)n) &&
+      !memcmp(ws->pat_row, p->row, sizeof(int) * (size_t)nnz))
+    return;
+  memcpy(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1));
+  memcpy(ws->pat_kind, p->kind, sizeof(int) * (size_t)n);
+  memcpy(ws->pat_row, p->row, sizeof(int) * (size_t)nnz);
+  int nk = 0;
+  for (int i = 0; i < n; i++) {
+    if (p->kind[i] != SOLVER_UNILATERAL || p->col_start[i + 1] == p->col_start[i]) continue;
+    unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the length and rows */
+    h = (h ^ (unsigned long long)(p->col_start[i + 1] - p->col_start[i])) * 1099511628211ULL;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) h = (h ^ (unsigned long long)p->row[k]) * 1099511628211ULL;
+    ws->keys[nk].hash = h;
+    ws->keys[nk].col = i;
+    nk++;
+  }
+  qsort(ws->keys, (size_t)nk, sizeof *ws->keys, key_cmp);
+  ws->ngroup = 0;
+  for (int q = 0; q < nk; q++) {
+    int c = ws->keys[q].col;
+    int first = ws->ngroup ? ws->group_col[ws->group_start[ws->ngroup - 1]] : -1;
+    int len = p->col_start[c + 1] - p->col_start[c];
+    if (first < 0 || len > SOLVER_GROUP_MAX_LEN || ws->keys[q].hash != ws->keys[q - 1].hash || !same_rows(p, c, first))
+      ws->group_start[ws->ngroup++] = q;
+    ws->group_col[q] = c;
+  }
+  ws->group_start[ws->ngroup] = nk;
+  ws->pat_valid = 1;
+}
+
+/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g.
+ * Works group by group: the multipliers of the group's rows are gathered once, the
+ * group's contribution to the gradient is scattered once. */
 static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
                         double *act, double *grad) {
   int m = p->m;
   double pw = p->criterion.power, g = 0;
+  double *lg = ws->gbuf, *ag = ws->gbuf + SOLVER_GROUP_MAX_LEN;
   for (int j = 0; j < m; j++) {
     grad[j] = ws->dsc[j];
     g += lam[j] * ws->dsc[j];
   }
-  for (int i = 0; i < p->n; i++) {
-    if (p->kind[i] != SOLVER_UNILATERAL) continue;
-    int k0 = p->col_start[i], k1 = p->col_start[i + 1];
-    double t = 0;
-    for (int k = k0; k < k1; k++) t += ws->bval[k] * lam[p->row[k]];
-    tval[i] = t;
-    double a = 0;
-    if (t > 0) {
-      a = solver_act_of_t(t, pw);
-      if (a > p->upper[i]) a = p->upper[i];
-      g -= t * a - solver_act_pow(a, pw);
-      for (int k = k0; k < k1; k++) grad[p->row[k]] -= ws->bval[k] * a;
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+    int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+    const int *rows = p->row + k00;
+    if (len > SOLVER_GROUP_MAX_LEN) { /* a long column: entry by entry */
+      double t = 0, a = 0;
+      for (int e = 0; e < len; e++) t += ws->bval[k00 + e] * lam[rows[e]];
+      tval[c0] = t;
+      if (t > 0) {
+        a = fmin(solver_act_of_t(t, pw), p->upper[c0]);
+        g -= t * a - solver_act_pow(a, pw);
+        for (int e = 0; e < len; e++) grad[rows[e]] -= ws->bval[k00 + e] * a;
+      }
+      act[c0] = a;
+      continue;
     }
-    act[i] = a;
+    for (int e = 0; e < len; e++) {
+      lg[e] = lam[rows[e]];
+      ag[e] = 0;
+    }
+    for (int q = q0; q < q1; q++) {
+      int i = ws->group_col[q];
+      const double *b = ws->bval + p->col_start[i];
+      double t = 0, a = 0;
+      for (int e = 0; e < len; e++) t += b[e] * lg[e];
+      tval[i] = t;
+      if (t > 0) {
+        a = solver_act_of_t(t, pw);
+        if (a > p->upper[i]) a = p->upper[i];
+        g -= t * a - solver_act_pow(a, pw);
+        for (int e = 0; e < len; e++) ag[e] += b[e] * a;
+      }
+      act[i] = a;
+    }
+    for (int e = 0; e < len; e++) grad[rows[e]] -= ag[e];
   }
   return g;
 }
@@ -120,6 +193,12 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
     for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * s * p->val[k];
     if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
   }
+  build_groups(p, ws);
+  for (int i = 0; i < n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL && p->col_start[i + 1] == p->col_start[i]) {
+      ws->tval[i] = 0;
+      ws->activation[i] = ws->act_try[i] = 0;
+    }
   int nf = ws->nfree;
   size_t mf = (size_t)m * nf;
   if (nf == 0) {
@@ -220,28 +299,54 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   }
   double nu = NU_INIT;
   int it = 0, converged = resid <= opt->tol;
+  double resid_mark = resid;
   while (!converged && it < opt->max_iter) {
     it++;
+    if (it % STALL_WINDOW == 0) {
+      if (resid > STALL_FACTOR * resid_mark) break; /* no real progress: stalled */
+      resid_mark = resid;
+    }
     /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
     memset(ws->H, 0, sizeof(double) * (size_t)m * m);
     double amax = 0;
     for (int i = 0; i < n; i++)
       if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
     double afloor = ACT_FLOOR_REL * amax;
-    for (int i = 0; i < n; i++) {
-      if (p->kind[i] != SOLVER_UNILATERAL || !(act[i] > 0) || act[i] >= p->upper[i]) continue;
-      double a = act[i] > afloor ? act[i] : afloor;
-      double w = solver_act_curv(a, pw);
-      int k0 = p->col_start[i], k1 = p->col_start[i + 1];
-      for (int ka = k0; ka < k1; ka++) {
-        double wa = w * ws->bval[ka];
-        int ra = p->row[ka];
-        for (int kb = ka; kb < k1; kb++) {
-          int rb = p->row[kb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
-          /* a repeated row in a column meets itself twice off the diagonal pass */
-          ws->H[(size_t)hi * m + lo] += (kb == ka || ra != rb ? 1.0 : 2.0) * wa * ws->bval[kb];
+    double *G = ws->gbuf + 2 * SOLVER_GROUP_MAX_LEN;
+    for (int gi = 0; gi < ws->ngroup; gi++) {
+      int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+      int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+      const int *rows = p->row + k00;
+      int big = len > SOLVER_GROUP_MAX_LEN, any = 0;
+      if (!big) memset(G, 0, sizeof(double) * (size_t)len * len);
+      for (int q = q0; q < q1; q++) {
+        int i = ws->group_col[q];
+        if (!(act[i] > 0) || act[i] >= p->upper[i]) continue;
+        double a = act[i] > afloor ? act[i] : afloor;
+        double w = solver_act_curv(a, pw);
+        const double *b = ws->bval + p->col_start[i];
+        any = 1;
+        for (int ea = 0; ea < len; ea++) {
+          double wa = w * b[ea];
+          if (big) { /* long column: straight into H */
+            for (int eb = ea; eb < len; eb++) {
+              int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+              ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * wa * b[eb];
+            }
+          } else {
+            double *Grow = G + (size_t)ea * len;
+            for (int eb = ea; eb < len; eb++) Grow[eb] += wa * b[eb];
+          }
         }
       }
+      if (big || !any) continue;
+      /* scatter the group's block into the upper triangle of H; a row repeated within the
+       * pattern meets itself twice off the diagonal of the block */
+      for (int ea = 0; ea < len; ea++)
+        for (int eb = ea; eb < len; eb++) {
+          int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+          ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * G[(size_t)ea * len + eb];
+        }
     }
     /* Reduced Hessian Z^T H Z (kd x kd). */
     dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
@@ -335,10 +440,20 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     res->status = SOLVER_OPTIMAL;
     return HEXI_OK;
   }
-  /* Not converged: an LP decides between infeasible (and which rows) and max_iter. */
+  /* Not converged: an LP decides whether the problem is infeasible (and which rows). */
   int feasible = 1;
   st = solver_lp_phase1(p, ws, res, &feasible, err);
   if (st) return st;
-  res->status = feasible ? SOLVER_MAX_ITER : SOLVER_INFEASIBLE;
+  if (!feasible) {
+    res->status = SOLVER_INFEASIBLE;
+    return HEXI_OK;
+  }
+  /* Feasible but the dual Newton stalled (nearly square, ill-conditioned reduced problems):
+   * fall back to Ipopt so that the caller still gets the optimum; res->method says so. */
+  int fast_iter = it;
+  st = solver_ipopt_solve(p, opt, ws, res, err);
+  if (st) return st;
+  res->method = SOLVER_IPOPT;
+  res->iterations += fast_iter;
   return HEXI_OK;
 }

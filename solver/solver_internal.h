@@ -37,6 +37,15 @@ struct solver_workspace {
   double *work;        /* LAPACK work (lwork) */
   int lwork;
   int qr_valid, rank;
+  /* unilateral columns grouped by identical row pattern (contact elements between the same two
+   * segments share one), so the dual and its Hessian work on small dense blocks */
+  int ngroup;
+  int *group_start;    /* group g is group_col[group_start[g] .. group_start[g+1]) (n+1) */
+  int *group_col;      /* column ids, grouped (n) */
+  struct solver_colkey *keys; /* sort scratch (n) */
+  int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
+  int pat_valid;
+  double *gbuf;        /* dense block and row vectors of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
 };
@@ -65,6 +74,14 @@ static inline double solver_act_curv(double a, double p) {
   if (p == 5.0) return 1.0 / (20.0 * a * a * a);
   return pow(a, 2.0 - p) / (p * (p - 1.0));
 }
+
+/* Longest column handled as a dense block; longer columns are treated entry by entry. */
+#define SOLVER_GROUP_MAX_LEN 48
+
+struct solver_colkey {
+  unsigned long long hash; /* of the column's length and rows */
+  int col;
+};
 
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

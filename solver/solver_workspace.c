@@ -18,6 +18,13 @@ void solver_workspace_destroy(solver_workspace *ws) {
                    ws->tau,   ws->Q,          ws->work,   ws->lambda_prev};
   for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
   free(ws->infeasible_row);
+  free(ws->group_start);
+  free(ws->group_col);
+  free(ws->keys);
+  free(ws->pat_col_start);
+  free(ws->pat_kind);
+  free(ws->pat_row);
+  free(ws->gbuf);
   free(ws->free_col);
   free(ws->jpvt);
   free(ws);
@@ -72,7 +79,16 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->infeasible_row = calloc((size_t)m, sizeof *ws->infeasible_row);
   ws->free_col = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->free_col);
   ws->jpvt = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->jpvt);
-  if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt) goto oom;
+  ws->group_start = calloc((size_t)n + 1, sizeof(int));
+  ws->group_col = calloc((size_t)n, sizeof(int));
+  ws->keys = calloc((size_t)n, sizeof *ws->keys);
+  ws->pat_col_start = calloc((size_t)n + 1, sizeof(int));
+  ws->pat_kind = calloc((size_t)n, sizeof(int));
+  ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
+  ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
+  if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
+      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row)
+    goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
     int info, lq = -1, nf = nfree ? nfree : 1;

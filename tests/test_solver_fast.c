@@ -102,6 +102,13 @@ static void random_large(void **state) {
   random_agree_impl(120, 400, 4520, 80, 3, 10, 6000, 31);
 }
 
+/* As many unilateral unknowns as equations left after the reactions (30 for 30): the
+ * fast path may stall here and falls back to Ipopt; either way the result is the optimum. */
+static void square_reduced_problem(void **state) {
+  random_agree_impl(100, 3, 27, 70, 3, 10, 6000, 20260102);
+  random_agree_impl(36, 2, 10, 24, 3, 10, 6000, 7);
+}
+
 /* Strengths from 1e-3 N to 1e5 N in one problem: both paths meet KKT, agree on the objective,
  * and on the activations of every unknown whose activation matters (Ipopt's interior point
  * leaves ~sqrt(barrier) on elements that are almost exactly at their switching point). */
@@ -341,6 +348,7 @@ int main(void) {
       cmocka_unit_test(random_medium),
       cmocka_unit_test(random_large),
       cmocka_unit_test(strength_range),
+      cmocka_unit_test(square_reduced_problem),
       cmocka_unit_test(warm_equals_cold),
       cmocka_unit_test(strength_zero_and_untouched),
       cmocka_unit_test(reactions_least_squares),

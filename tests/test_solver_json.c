@@ -178,12 +178,35 @@ static void cli_infeasible(void **state) {
   cJSON_Delete(j);
 }
 
+/* `hexi bench recruit --json` prints one JSON object with the keys of the issue (times are
+ * not asserted; the objective agreement is). */
+static void bench_json(void **state) {
+  const char *out = test_tmp("bench.json");
+  assert_int_equal(test_run_hexi("bench recruit --json --max-n 100 --frames 3 --quiet", out), 0);
+  cJSON *j = read_json(out);
+  const cJSON *inst = cJSON_GetObjectItemCaseSensitive(j, "instances");
+  assert_int_equal(cJSON_GetArraySize(inst), 2);
+  const cJSON *row;
+  cJSON_ArrayForEach(row, inst) {
+    assert_int_equal((int)num(row, "n"), 100);
+    assert_true(num(row, "m") == 36 || num(row, "m") == 100);
+    assert_true(num(row, "ipopt_ms") > 0);
+    assert_true(num(row, "fast_cold_ms") > 0);
+    assert_true(num(row, "fast_warm_ms") > 0);
+    assert_true(num(row, "ratio") > 0);
+    assert_true(num(row, "obj_rel_diff") < 1e-6);
+    assert_int_equal((int)num(row, "warm_not_optimal"), 0);
+  }
+  cJSON_Delete(j);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(round_trip),
       cmocka_unit_test(cli_both_solvers),
       cmocka_unit_test(bad_input),
       cmocka_unit_test(cli_infeasible),
+      cmocka_unit_test(bench_json),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
