@@ -65,6 +65,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
 #define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
+#define CHORD_RATE 0.2        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
@@ -175,18 +176,8 @@ static double norm2(const double *v, int n) {
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
   int m = p->m, n = p->n;
-  for (int j = 0; j < m; j++) ws->rscale[j] = 0;
-  for (int i = 0; i < n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      double v = fabs(p->val[k]) * s;
-      if (v > ws->rscale[p->row[k]]) ws->rscale[p->row[k]] = v;
-    }
-  }
-  for (int j = 0; j < m; j++) {
-    ws->rscale[j] = ws->rscale[j] > 0 ? 1.0 / ws->rscale[j] : 1.0;
-    ws->dsc[j] = ws->rscale[j] * p->d[j];
-  }
+  solver_row_scales(p, ws->rscale);
+  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
   ws->nfree = 0;
   for (int i = 0; i < n; i++) {
     double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
@@ -218,6 +209,7 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
   }
   if (ws->qr_valid && ws->nfree_qr == nf && !memcmp(ws->A, ws->A_prev, sizeof(double) * mf)) return HEXI_OK;
   memcpy(ws->A_prev, ws->A, sizeof(double) * mf);
+  ws->chol_valid = 0;
   memcpy(ws->AR, ws->A, sizeof(double) * mf);
   ws->qr_valid = 0;
   int info = 0, kref = nf < m ? nf : m;
@@ -300,71 +292,82 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   double nu = NU_INIT;
   int it = 0, converged = resid <= opt->tol;
   double resid_mark = resid;
+  int chord_ok = 1;
   while (!converged && it < opt->max_iter) {
     it++;
     if (it % STALL_WINDOW == 0) {
       if (resid > STALL_FACTOR * resid_mark) break; /* no real progress: stalled */
       resid_mark = resid;
     }
-    /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
-    memset(ws->H, 0, sizeof(double) * (size_t)m * m);
-    double amax = 0;
-    for (int i = 0; i < n; i++)
-      if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
-    double afloor = ACT_FLOOR_REL * amax;
-    double *G = ws->gbuf + 2 * SOLVER_GROUP_MAX_LEN;
-    for (int gi = 0; gi < ws->ngroup; gi++) {
-      int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
-      int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
-      const int *rows = p->row + k00;
-      int big = len > SOLVER_GROUP_MAX_LEN, any = 0;
-      if (!big) memset(G, 0, sizeof(double) * (size_t)len * len);
-      for (int q = q0; q < q1; q++) {
-        int i = ws->group_col[q];
-        if (!(act[i] > 0) || act[i] >= p->upper[i]) continue;
-        double a = act[i] > afloor ? act[i] : afloor;
-        double w = solver_act_curv(a, pw);
-        const double *b = ws->bval + p->col_start[i];
-        any = 1;
-        for (int ea = 0; ea < len; ea++) {
-          double wa = w * b[ea];
-          if (big) { /* long column: straight into H */
-            for (int eb = ea; eb < len; eb++) {
-              int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
-              ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * wa * b[eb];
+    /* Newton step with a fresh Hessian, or a chord step with the last factorisation
+     * (from this solve or the previous frame) while those keep cutting the residual fast. */
+    int chord = chord_ok && ws->chol_valid && ws->chol_kd == kd;
+    if (!chord) {
+      /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
+      memset(ws->H, 0, sizeof(double) * (size_t)m * m);
+      double amax = 0;
+      for (int i = 0; i < n; i++)
+        if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
+      double afloor = ACT_FLOOR_REL * amax;
+      double *G = ws->gbuf + 2 * SOLVER_GROUP_MAX_LEN;
+      for (int gi = 0; gi < ws->ngroup; gi++) {
+        int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+        int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+        const int *rows = p->row + k00;
+        int big = len > SOLVER_GROUP_MAX_LEN, any = 0;
+        if (!big) memset(G, 0, sizeof(double) * (size_t)len * len);
+        for (int q = q0; q < q1; q++) {
+          int i = ws->group_col[q];
+          if (!(act[i] > 0) || act[i] >= p->upper[i]) continue;
+          double a = act[i] > afloor ? act[i] : afloor;
+          double w = solver_act_curv(a, pw);
+          const double *b = ws->bval + p->col_start[i];
+          any = 1;
+          for (int ea = 0; ea < len; ea++) {
+            double wa = w * b[ea];
+            if (big) { /* long column: straight into H */
+              for (int eb = ea; eb < len; eb++) {
+                int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+                ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * wa * b[eb];
+              }
+            } else {
+              double *Grow = G + (size_t)ea * len;
+              for (int eb = ea; eb < len; eb++) Grow[eb] += wa * b[eb];
             }
-          } else {
-            double *Grow = G + (size_t)ea * len;
-            for (int eb = ea; eb < len; eb++) Grow[eb] += wa * b[eb];
           }
         }
+        if (big || !any) continue;
+        /* scatter the group's block into the upper triangle of H; a row repeated within the
+         * pattern meets itself twice off the diagonal of the block */
+        for (int ea = 0; ea < len; ea++)
+          for (int eb = ea; eb < len; eb++) {
+            int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+            ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * G[(size_t)ea * len + eb];
+          }
       }
-      if (big || !any) continue;
-      /* scatter the group's block into the upper triangle of H; a row repeated within the
-       * pattern meets itself twice off the diagonal of the block */
-      for (int ea = 0; ea < len; ea++)
-        for (int eb = ea; eb < len; eb++) {
-          int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
-          ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * G[(size_t)ea * len + eb];
+      /* Reduced Hessian Z^T H Z (kd x kd). */
+      dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
+      dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+      double dmax = 0;
+      for (int c = 0; c < kd; c++) dmax = fmax(dmax, ws->Hk[(size_t)c * kd + c]);
+      if (!(dmax > 0)) dmax = 1;
+      /* Factor with Levenberg regularisation, more of it while not positive definite. */
+      int info = 1;
+      for (int tries = 0; info && tries < 8; tries++) {
+        if (tries) {
+          dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+          nu = fmin(nu * 100, NU_MAX);
         }
-    }
-    /* Reduced Hessian Z^T H Z (kd x kd). */
-    dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
-    dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
-    double dmax = 0;
-    for (int c = 0; c < kd; c++) dmax = fmax(dmax, ws->Hk[(size_t)c * kd + c]);
-    if (!(dmax > 0)) dmax = 1;
-    /* Factor with Levenberg regularisation; keep a copy of the diagonal in x's tail space. */
-    int info = 1;
-    for (int tries = 0; info && tries < 8; tries++) {
-      if (tries) {
-        dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
-        nu = fmin(nu * 100, NU_MAX);
+        for (int c = 0; c < kd; c++) ws->Hk[(size_t)c * kd + c] += nu * dmax;
+        dpotrf_("U", &kd, ws->Hk, &kd, &info);
       }
-      for (int c = 0; c < kd; c++) ws->Hk[(size_t)c * kd + c] += nu * dmax;
-      dpotrf_("U", &kd, ws->Hk, &kd, &info);
+      ws->chol_valid = 0;
+      if (info) break; /* not positive definite even regularised: let the LP judge */
+      ws->chol_valid = 1;
+      ws->chol_kd = kd;
     }
-    if (info) break; /* not positive definite even regularised: let the LP judge */
+    double resid_before = resid;
+    int info = 0;
     memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
     dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
     double slope = 0;
@@ -425,6 +428,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
     g = g_try;
     resid = resid_try;
+    chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
     converged = resid <= opt->tol;
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));

@@ -46,6 +46,7 @@ struct solver_workspace {
   int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
   int pat_valid;
   double *gbuf;        /* dense block and row vectors of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
+  int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
 };
@@ -82,6 +83,11 @@ struct solver_colkey {
   unsigned long long hash; /* of the column's length and rows */
   int col;
 };
+
+/* Row scales: rscale[j] is the power of two nearest to 1 / (largest |N_i C_ji| of row j, with
+ * N = 1 for free unknowns), 1 for an empty row. Powers of two scale exactly and do not move
+ * when the coefficients change a little from frame to frame. */
+void solver_row_scales(const solver_problem *p, double *rscale);
 
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

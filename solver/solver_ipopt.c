@@ -12,6 +12,8 @@
 #define IPOPT_MIN_ITER 3000  /* Ipopt iteration limit at least this */
 #define IPOPT_START_ACT 0.1  /* starting activation (or half the upper bound when smaller) */
 #define IPOPT_MU_MIN 1e-20  /* let the barrier go far below the default for exact complementarity */
+#define IPOPT_ACCEPT_KKT 1e-9 /* KKT residuals (solver_kkt) that make any Ipopt stop an optimum */
+#define IPOPT_ACCEPTABLE_TOL 1e-12 /* Ipopt's acceptable_tol (its default 1e-6 is too loose for a reference) */
 #define IPOPT_INF 2e19       /* Ipopt's infinity */
 
 typedef struct ipopt_data {
@@ -118,14 +120,7 @@ hexi_status solver_ipopt_solve(const solver_problem *p, const solver_options *op
   hexi_status st = HEXI_OK;
   IpoptProblem ip = NULL;
   double *xl = NULL, *xu = NULL, *gl = NULL, *gu = NULL, *x = NULL, *mult = NULL;
-  /* row scales as in the fast path */
-  for (int j = 0; j < p->m; j++) ws->rscale[j] = 0;
-  for (int i = 0; i < p->n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++)
-      ws->rscale[p->row[k]] = fmax(ws->rscale[p->row[k]], fabs(p->val[k]) * s);
-  }
-  for (int j = 0; j < p->m; j++) ws->rscale[j] = ws->rscale[j] > 0 ? 1.0 / ws->rscale[j] : 1.0;
+  solver_row_scales(p, ws->rscale); /* as in the fast path */
   D.var_col = malloc(sizeof(int) * ((size_t)p->n + 1));
   D.scale = malloc(sizeof(double) * ((size_t)p->n + 1));
   if (!D.var_col || !D.scale) goto oom;
@@ -182,6 +177,7 @@ hexi_status solver_ipopt_solve(const solver_problem *p, const solver_options *op
   AddIpoptNumOption(ip, "constr_viol_tol", IPOPT_TOL);
   AddIpoptNumOption(ip, "dual_inf_tol", IPOPT_TOL);
   AddIpoptNumOption(ip, "compl_inf_tol", IPOPT_TOL);
+  AddIpoptNumOption(ip, "acceptable_tol", IPOPT_ACCEPTABLE_TOL);
   AddIpoptNumOption(ip, "bound_relax_factor", 0.0);
   AddIpoptNumOption(ip, "mu_min", IPOPT_MU_MIN);
   AddIpoptIntOption(ip, "max_iter", opt->max_iter > IPOPT_MIN_ITER ? opt->max_iter : IPOPT_MIN_ITER);
@@ -204,8 +200,13 @@ hexi_status solver_ipopt_solve(const solver_problem *p, const solver_options *op
     ws->f[D.var_col[v]] = val;
   }
   for (int j = 0; j < p->m; j++) ws->lambda[j] = -mult[j] * ws->rscale[j];
-  if (rs == Solve_Succeeded || rs == Solved_To_Acceptable_Level) {
-    res->status = SOLVER_OPTIMAL;
+  double kkt_obj, kkt_p, kkt_s, kkt_c;
+  solver_kkt(p, ws->f, ws->lambda, &kkt_obj, &kkt_p, &kkt_s, &kkt_c);
+  int kkt_met = kkt_p <= IPOPT_ACCEPT_KKT && kkt_s <= IPOPT_ACCEPT_KKT && kkt_c <= IPOPT_ACCEPT_KKT;
+  if (rs == Solve_Succeeded || rs == Solved_To_Acceptable_Level || kkt_met) {
+    /* tol is set beyond what double precision always reaches: Ipopt may stop short of it
+     * (search direction too small, restoration) at a point that meets the KKT conditions */
+    res->status = kkt_met || rs == Solve_Succeeded ? SOLVER_OPTIMAL : SOLVER_MAX_ITER;
   } else if (rs == Maximum_Iterations_Exceeded || rs == Infeasible_Problem_Detected || rs == Diverging_Iterates ||
              rs == Restoration_Failed || rs == Search_Direction_Becomes_Too_Small) {
     int feasible = 1;

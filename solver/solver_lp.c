@@ -8,19 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Row scales into ws->rscale. */
-static void row_scales(const solver_problem *p, solver_workspace *ws) {
-  for (int j = 0; j < p->m; j++) ws->rscale[j] = 0;
-  for (int i = 0; i < p->n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      double v = fabs(p->val[k]) * s;
-      if (v > ws->rscale[p->row[k]]) ws->rscale[p->row[k]] = v;
-    }
-  }
-  for (int j = 0; j < p->m; j++) ws->rscale[j] = ws->rscale[j] > 0 ? 1.0 / ws->rscale[j] : 1.0;
-}
-
 static int is_active_unknown(const solver_problem *p, int i) {
   return p->kind[i] == SOLVER_FREE || p->strength[i] > 0;
 }
@@ -54,7 +41,7 @@ static int lp_push(lp_build *b, int i, int j, double v) {
 
 static int lp_begin(const solver_problem *p, solver_workspace *ws, lp_build *b, int extra) {
   memset(b, 0, sizeof *b);
-  row_scales(p, ws);
+  solver_row_scales(p, ws->rscale);
   b->cap = p->col_start[p->n] + extra + 2;
   b->colid = calloc((size_t)p->n + 1, sizeof *b->colid);
   b->ia = malloc(sizeof(int) * (size_t)b->cap);

@@ -154,6 +154,28 @@ solver_options solver_options_default(void) {
   return o;
 }
 
+#define SQRT_HALF 0.70710678118654752440 /* the nearest power of two switches here */
+
+void solver_row_scales(const solver_problem *p, double *rscale) {
+  for (int j = 0; j < p->m; j++) rscale[j] = 0;
+  for (int i = 0; i < p->n; i++) {
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      double v = fabs(p->val[k]) * s;
+      if (v > rscale[p->row[k]]) rscale[p->row[k]] = v;
+    }
+  }
+  for (int j = 0; j < p->m; j++) {
+    if (!(rscale[j] > 0)) {
+      rscale[j] = 1.0;
+      continue;
+    }
+    int e;
+    double mant = frexp(rscale[j], &e); /* rscale = mant 2^e, mant in [0.5, 1) */
+    rscale[j] = ldexp(1.0, mant < SQRT_HALF ? 1 - e : -e);
+  }
+}
+
 /* ---------------------------------------------------------------- KKT */
 
 #define KKT_AT_BOUND 1e-9 /* relative distance under which an activation counts as at its upper bound */

@@ -108,7 +108,7 @@ oom:
 }
 
 void solver_workspace_reset(solver_workspace *ws) {
-  if (ws) ws->have_prev = 0;
+  if (ws) ws->have_prev = ws->chol_valid = 0;
 }
 
 hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
