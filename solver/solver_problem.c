@@ -205,24 +205,25 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
   *objective = minmax ? amax : obj;
   double stat = 0, comp = 0, tsum = 0, tscale = 0;
   for (int j = 0; j < p->m; j++) d2 += p->d[j] * p->d[j];
-  {
-    /* residual C f - d, accumulated per row without allocation: two passes over columns would
-     * need an m-vector; use the caller-visible order (rows) by scanning columns per row is
-     * O(m nnz), so accumulate into a small stack buffer in chunks of rows instead. */
-    enum { CHUNK = 256 };
-    double buf[CHUNK];
-    for (int r0 = 0; r0 < p->m; r0 += CHUNK) {
-      int r1 = r0 + CHUNK < p->m ? r0 + CHUNK : p->m;
-      for (int j = r0; j < r1; j++) buf[j - r0] = -p->d[j];
-      for (int i = 0; i < p->n; i++)
-        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++)
-          if (p->row[k] >= r0 && p->row[k] < r1) buf[p->row[k] - r0] += p->val[k] * f[i];
-      for (int j = r0; j < r1; j++) r2 += buf[j - r0] * buf[j - r0];
-    }
+  /* residual C f - d without allocation: rows in chunks of a stack buffer; the first chunk
+   * is accumulated in the main pass over the columns below, further ones (m > CHUNK) here */
+  enum { CHUNK = 256 };
+  double buf[CHUNK];
+  int r1 = p->m < CHUNK ? p->m : CHUNK;
+  for (int j = 0; j < r1; j++) buf[j] = -p->d[j];
+  for (int r0 = CHUNK; r0 < p->m; r0 += CHUNK) {
+    double more[CHUNK];
+    int re = r0 + CHUNK < p->m ? r0 + CHUNK : p->m;
+    for (int j = r0; j < re; j++) more[j - r0] = -p->d[j];
+    for (int i = 0; i < p->n; i++)
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++)
+        if (p->row[k] >= r0 && p->row[k] < re) more[p->row[k] - r0] += p->val[k] * f[i];
+    for (int j = r0; j < re; j++) r2 += more[j - r0] * more[j - r0];
   }
   for (int i = 0; i < p->n; i++) {
     double ctl = 0, actl = 0;
     for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      if (p->row[k] < r1) buf[p->row[k]] += p->val[k] * f[i];
       ctl += p->val[k] * lambda[p->row[k]];
       actl += fabs(p->val[k] * lambda[p->row[k]]);
     }
@@ -256,6 +257,7 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
     if (c > comp) comp = c;
     if (s > stat) stat = s;
   }
+  for (int j = 0; j < r1; j++) r2 += buf[j] * buf[j];
   if (minmax) {
     double v = fabs(tsum - 1) / (1 + tscale);
     if (v > stat) stat = v;
