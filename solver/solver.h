@@ -118,7 +118,7 @@ const char *solver_status_name(solver_status status);
  * next solve or its destruction. */
 typedef struct solver_result {
   solver_status status;
-  solver_method method;      /* which method produced it */
+  solver_method method;      /* which method produced it (SOLVER_IPOPT also when the fast path fell back to it) */
   int n, m;                  /* sizes of the arrays below */
   double *f;                 /* unknowns, N (n) */
   double *activation;        /* f_i/N_i for unilateral unknowns, 0 for free ones and strength 0 (n) */
@@ -128,7 +128,7 @@ typedef struct solver_result {
   double kkt_stationarity;   /* max relative violation of grad objective - C^T lambda - z = 0 (see docs) */
   double kkt_complementarity;/* max over unilateral of bound multiplier x distance to the bound, activations */
   double reaction_residual;  /* fast path: ||least-squares residual|| of the reaction recovery, N; else 0 */
-  int iterations;            /* Newton (fast), Ipopt or simplex iterations */
+  int iterations;            /* Newton and chord steps (fast), Ipopt or simplex iterations (a fallback adds both) */
   int ninfeasible_row;       /* when INFEASIBLE: how many rows cannot be balanced */
   int *infeasible_row;       /* their indices, 0-based, ascending (ninfeasible_row) */
   double solve_ms;           /* wall time of the solve alone, ms (for reports, never for tests) */
@@ -142,7 +142,7 @@ typedef struct solver_workspace solver_workspace;
 solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err);
 /* Free a workspace. Accepts NULL. */
 void solver_workspace_destroy(solver_workspace *ws);
-/* Forget the previous multipliers (the next fast solve starts cold). */
+/* Forget the previous multipliers and the kept factorisation (the next fast solve starts cold). */
 void solver_workspace_reset(solver_workspace *ws);
 
 /* Solve prob with opt (NULL: defaults) in ws; fills *res (arrays owned by ws).

@@ -1,6 +1,7 @@
 /* The fast recruitment path against Ipopt and against hand-derived solutions:
  * agreement on random problems shaped like hexi's, KKT residuals, p = 2 by hand, warm
- * starts, strength 0, untouched unknowns, reactions by least squares, determinism. */
+ * starts, strength 0, untouched unknowns, reactions by least squares, determinism,
+ * infeasibility, and the min/max criterion (GLPK against Ipopt and by hand). */
 #include "support.h"
 
 #include <stdlib.h>
@@ -296,6 +297,19 @@ static void deterministic(void **state) {
   assert_memory_equal(a.f, b.f, sizeof(double) * (size_t)p->n);
   assert_memory_equal(a.lambda, b.lambda, sizeof(double) * (size_t)p->m);
   assert_true(memcmp(&a.res.objective, &b.res.objective, sizeof(double)) == 0);
+  /* a workspace that solved something else, then was reset, gives the same bits again */
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_workspace *ws = solver_workspace_create(p, &err);
+  solver_options opt = solver_options_default();
+  solver_result r;
+  for (int j = 0; j < p2->m; j++) p2->d[j] *= 1.01;
+  assert_int_equal(solver_solve(p2, &opt, ws, &r, &err), HEXI_OK);
+  solver_workspace_reset(ws);
+  assert_int_equal(solver_solve(p, &opt, ws, &r, &err), HEXI_OK);
+  assert_memory_equal(r.f, a.f, sizeof(double) * (size_t)p->n);
+  assert_memory_equal(r.multiplier, a.lambda, sizeof(double) * (size_t)p->m);
+  solver_workspace_destroy(ws);
   solved_free(&a);
   solved_free(&b);
   solver_problem_destroy(p);
@@ -340,6 +354,134 @@ static void infeasible_rows(void **state) {
   solver_problem_destroy(p);
 }
 
+/* Rank-deficient C: a row repeated (with its load) changes nothing — the same forces, the
+ * multipliers of the two copies sum to the original one. */
+static void repeated_row(void **state) {
+  solver_example_shape sh = {36, 50, 200, 24, 10, 5000, 0.3};
+  solver_problem *p = solver_example_random(&sh, 111);
+  int dup = 7, nnz = p->col_start[p->n], extra = 0;
+  for (int k = 0; k < nnz; k++) extra += p->row[k] == dup;
+  solver_problem *q = solver_problem_create(p->m + 1, p->n, nnz + extra);
+  int k2 = 0;
+  for (int i = 0; i < p->n; i++) {
+    q->col_start[i] = k2;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      q->row[k2] = p->row[k];
+      q->val[k2++] = p->val[k];
+      if (p->row[k] == dup) {
+        q->row[k2] = p->m;
+        q->val[k2++] = p->val[k];
+      }
+    }
+    q->kind[i] = p->kind[i];
+    q->strength[i] = p->strength[i];
+  }
+  q->col_start[p->n] = k2;
+  memcpy(q->d, p->d, sizeof(double) * (size_t)p->m);
+  q->d[p->m] = p->d[dup];
+  solved a = solve_copy(p, SOLVER_FAST), b = solve_copy(q, SOLVER_FAST);
+  assert_int_equal(b.res.status, SOLVER_OPTIMAL);
+  assert_kkt(&b.res);
+  assert_true(fabs(a.res.objective - b.res.objective) <= 1e-9 * a.res.objective);
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) assert_true(fabs(a.act[i] - b.act[i]) <= 1e-8);
+  assert_true(fabs(b.lambda[dup] + b.lambda[p->m] - a.lambda[dup]) <= 1e-6 * fmax(1e-3, fabs(a.lambda[dup])));
+  solved_free(&a);
+  solved_free(&b);
+  solver_problem_destroy(q);
+  solver_problem_destroy(p);
+}
+
+/* The API refuses what JSON cannot even express: NaN strength, NaN coefficient, Inf load. */
+static void check_refuses_nan(void **state) {
+  solver_problem *p = hand_problem();
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_OK);
+  p->strength[1] = NAN;
+  assert_int_equal(solver_problem_check(p, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "strength"));
+  p->strength[1] = 20;
+  p->val[2] = NAN;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_EINPUT);
+  p->val[2] = 1;
+  p->d[1] = INFINITY;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_EINPUT);
+  p->d[1] = 5;
+  p->criterion.power = 1;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_EINPUT);
+  solver_problem_destroy(p);
+}
+
+/* ---------------------------------------------------------------- min/max */
+
+/* f1 + f2 + f3 = 10 with N = 10, 20, 30 N and a3 <= 0.1: the largest activation is least when
+ * the unbounded two share it, 10 t + 20 t + 3 = 10, t = 7/30; f = (7/3, 14/3, 3) N. */
+static void minmax_by_hand(void **state) {
+  solver_problem *p = solver_problem_create(1, 3, 3);
+  for (int i = 0; i < 3; i++) {
+    p->col_start[i + 1] = i + 1;
+    p->row[i] = 0;
+    p->val[i] = 1;
+    p->strength[i] = 10.0 * (i + 1);
+  }
+  p->upper[2] = 0.1;
+  p->d[0] = 10;
+  p->criterion.type = SOLVER_MINMAX;
+  for (int method = 0; method < 2; method++) {
+    solved s = solve_copy(p, (solver_method)method);
+    assert_int_equal(s.res.status, SOLVER_OPTIMAL);
+    assert_true(fabs(s.res.objective - 7.0 / 30) < 1e-8);
+    assert_true(fabs(s.f[0] - 7.0 / 3) < 1e-6);
+    assert_true(fabs(s.f[1] - 14.0 / 3) < 1e-6);
+    assert_true(fabs(s.f[2] - 3) < 1e-6);
+    assert_true(s.res.kkt_primal < 1e-9);
+    solved_free(&s);
+  }
+  solver_problem_destroy(p);
+}
+
+/* Random problems: the LP optimum from GLPK's simplex equals the one Ipopt finds with its
+ * interior point, both balance C f = d, and no activation exceeds the optimum. The
+ * polynomial optimum can only have a larger (or equal) largest activation. */
+static void minmax_against_ipopt(void **state) {
+  const int shapes[3][4] = {{12, 10, 20, 4}, {36, 60, 200, 24}, {60, 150, 600, 40}};
+  for (int s = 0; s < 3; s++) {
+    solver_example_shape sh = {shapes[s][0], shapes[s][1], shapes[s][2], shapes[s][3], 10, 5000, 0.3};
+    solver_problem *p = solver_example_random(&sh, 100 + s);
+    p->criterion.type = SOLVER_MINMAX;
+    solved sa = solve_copy(p, SOLVER_FAST), sb = solve_copy(p, SOLVER_IPOPT);
+    solver_result a = sa.res, b = sb.res;
+    const double *f = sa.f;
+    assert_int_equal(a.status, SOLVER_OPTIMAL);
+    assert_int_equal(b.status, SOLVER_OPTIMAL);
+    if (fabs(a.objective - b.objective) > 1e-6 * b.objective)
+      fail_msg("min/max optimum GLPK %.12g Ipopt %.12g", a.objective, b.objective);
+    assert_true(a.kkt_primal < 1e-9);
+    assert_true(b.kkt_primal < 1e-8);
+    assert_true(a.kkt_stationarity < 1e-8);
+    assert_true(a.kkt_complementarity < 1e-8);
+    for (int i = 0; i < p->n; i++)
+      if (p->kind[i] == SOLVER_UNILATERAL) assert_true(f[i] / p->strength[i] <= a.objective * (1 + 1e-9));
+    p->criterion.type = SOLVER_POLYNOMIAL;
+    solved sc = solve_copy(p, SOLVER_FAST);
+    solver_result c = sc.res;
+    const double *fp = sc.f;
+    double amax = 0;
+    for (int i = 0; i < p->n; i++)
+      if (p->kind[i] == SOLVER_UNILATERAL) amax = fmax(amax, fp[i] / p->strength[i]);
+    assert_true(amax >= a.objective * (1 - 1e-9));
+    assert_int_equal(c.status, SOLVER_OPTIMAL);
+    solved_free(&sa);
+    solved_free(&sb);
+    solved_free(&sc);
+    solver_problem_destroy(p);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(quadratic_by_hand),
@@ -354,6 +496,10 @@ int main(void) {
       cmocka_unit_test(reactions_least_squares),
       cmocka_unit_test(deterministic),
       cmocka_unit_test(infeasible_rows),
+      cmocka_unit_test(repeated_row),
+      cmocka_unit_test(check_refuses_nan),
+      cmocka_unit_test(minmax_by_hand),
+      cmocka_unit_test(minmax_against_ipopt),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
