@@ -65,7 +65,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
 #define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
-#define CHORD_RATE 0.2        /* a chord step must cut the residual at least this much to be repeated */
+#define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
@@ -231,19 +231,16 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
   return HEXI_OK;
 }
 
-/* Reactions by least squares: A f_r = rhs with the pivoted QR (basic solution: redundant
+/* Reactions by least squares: A f_r = d - B a with the pivoted QR (basic solution: redundant
  * columns, beyond the numerical rank, carry 0). */
 static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   int m = p->m, nf = ws->nfree, r = ws->rank, one = 1;
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] == SOLVER_FREE) ws->f[i] = 0;
   if (nf == 0 || r == 0) return;
-  for (int j = 0; j < m; j++) ws->rhs[j] = ws->dsc[j];
-  for (int i = 0; i < p->n; i++)
-    if (p->kind[i] == SOLVER_UNILATERAL && ws->activation[i] != 0)
-      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] -= ws->bval[k] * ws->activation[i];
+  /* ws->grad = d - B a at the final activations: what the reactions must balance */
   double done = 1, zero = 0;
-  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->rhs, &one, &zero, ws->x, &one);
+  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->grad, &one, &zero, ws->x, &one);
   dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
@@ -258,32 +255,44 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
   double dnorm = fmax(1.0, norm2(ws->dsc, m));
   double *lam = ws->lam, *act = ws->activation;
-  /* Start: warm from the previous multipliers projected onto range(Z), or cold along Z Z^T d
-   * with the step that maximises the dual when no upper bound is active (closed form, since
-   * a(alpha t) = alpha^(1/(p-1)) a(t)). */
-  if (kd > 0) {
-    const double *src;
-    if (opt->warm_start && ws->have_prev) {
-      for (int j = 0; j < m; j++) ws->rhs[j] = ws->lambda_prev[j] / ws->rscale[j];
-      src = ws->rhs;
-    } else {
-      src = ws->dsc;
-    }
-    dgemv_("T", &m, &kd, &done, Z, &m, src, &one, &zero, ws->x, &one);
+  /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear
+   * extrapolation over the last two frames when that has the higher dual value — or cold
+   * along Z Z^T d with the step that maximises the dual when no upper bound is active (closed
+   * form, since a(alpha t) = alpha^(1/(p-1)) a(t)). */
+  int warm = opt->warm_start && ws->have_prev;
+  double g;
+  if (kd > 0 && warm) {
+    for (int j = 0; j < m; j++) ws->rhs[j] = ws->lambda_prev[j] / ws->rscale[j];
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
     dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
-    if (!(opt->warm_start && ws->have_prev)) {
-      dual_eval(p, ws, lam, ws->tval, act, ws->grad);
-      double vd = 0, s = 0;
-      for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
-      for (int i = 0; i < n; i++)
-        if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
-      double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
-      for (int j = 0; j < m; j++) lam[j] *= alpha;
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    if (ws->have_prev2) {
+      for (int j = 0; j < m; j++) ws->rhs[j] = (2 * ws->lambda_prev[j] - ws->lambda_prev2[j]) / ws->rscale[j];
+      dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
+      dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->lam_try, &one);
+      double g2 = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      if (g2 > g) {
+        g = g2;
+        memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
+        memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+        memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+      }
     }
+  } else if (kd > 0) {
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->dsc, &one, &zero, ws->x, &one);
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    double vd = 0, s = 0;
+    for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
+    for (int i = 0; i < n; i++)
+      if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
+    double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
+    for (int j = 0; j < m; j++) lam[j] *= alpha;
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   } else {
     for (int j = 0; j < m; j++) lam[j] = 0;
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   }
-  double g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   double resid = 0;
   if (kd > 0) {
     dgemv_("T", &m, &kd, &done, Z, &m, ws->grad, &one, &zero, ws->zg, &one);

@@ -49,6 +49,8 @@ struct solver_workspace {
   int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
+  int have_prev2;
+  double *lambda_prev2; /* multipliers of the solve before, original units (m) */
 };
 
 /* Powers of the polynomial criterion without pow() for the common integer p (pow is most

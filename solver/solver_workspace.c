@@ -15,7 +15,7 @@ void solver_workspace_destroy(solver_workspace *ws) {
   double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale,  ws->dsc,     ws->bval,  ws->lam,
                    ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
                    ws->tval,  ws->act_try,    ws->H,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
-                   ws->tau,   ws->Q,          ws->work,   ws->lambda_prev};
+                   ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
   for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
   free(ws->infeasible_row);
   free(ws->group_start);
@@ -76,6 +76,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->tau = dalloc(m, &ok);
   ws->Q = dalloc(mm, &ok);
   ws->lambda_prev = dalloc(m, &ok);
+  ws->lambda_prev2 = dalloc(m, &ok);
   ws->infeasible_row = calloc((size_t)m, sizeof *ws->infeasible_row);
   ws->free_col = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->free_col);
   ws->jpvt = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->jpvt);
@@ -108,7 +109,7 @@ oom:
 }
 
 void solver_workspace_reset(solver_workspace *ws) {
-  if (ws) ws->have_prev = ws->chol_valid = 0;
+  if (ws) ws->have_prev = ws->have_prev2 = ws->chol_valid = 0;
 }
 
 hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
@@ -141,7 +142,7 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   else st = solver_fast_poly(prob, &opt, ws, res, err);
   if (st) {
     res->status = SOLVER_ERROR;
-    ws->have_prev = 0;
+    ws->have_prev = ws->have_prev2 = 0;
     return st;
   }
   for (int i = 0; i < prob->n; i++)
@@ -154,10 +155,12 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   res->reaction_residual = opt.method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
   res->solve_ms = 1e3 * (hexi_now() - t0);
   if (res->status == SOLVER_OPTIMAL) {
+    ws->have_prev2 = ws->have_prev;
+    if (ws->have_prev) memcpy(ws->lambda_prev2, ws->lambda_prev, sizeof(double) * (size_t)prob->m);
     memcpy(ws->lambda_prev, ws->lambda, sizeof(double) * (size_t)prob->m);
     ws->have_prev = 1;
   } else {
-    ws->have_prev = 0;
+    ws->have_prev = ws->have_prev2 = 0;
   }
   return HEXI_OK;
 }
