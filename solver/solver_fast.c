@@ -70,6 +70,21 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
+/* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
+ * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. */
+static inline double dot4(const double *x, const double *y, int len) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int e = 0;
+  for (; e + 4 <= len; e += 4) {
+    s0 += x[e] * y[e];
+    s1 += x[e + 1] * y[e + 1];
+    s2 += x[e + 2] * y[e + 2];
+    s3 += x[e + 3] * y[e + 3];
+  }
+  for (; e < len; e++) s0 += x[e] * y[e];
+  return (s0 + s1) + (s2 + s3);
+}
+
 static int key_cmp(const void *a, const void *b) {
   const struct solver_colkey *x = a, *y = b;
   if (x->hash != y->hash) return x->hash < y->hash ? -1 : 1;
@@ -151,8 +166,7 @@ static double dual_eval(const solver_problem *p, const solver_workspace *ws, con
     for (int q = q0; q < q1; q++) {
       int i = ws->group_col[q];
       const double *b = ws->bval + p->col_start[i];
-      double t = 0, a = 0;
-      for (int e = 0; e < len; e++) t += b[e] * lg[e];
+      double t = dot4(b, lg, len), a = 0;
       tval[i] = t;
       if (t > 0) {
         a = solver_act_of_t(t, pw);
