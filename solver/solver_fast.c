@@ -1,7 +1,8 @@
 /* The fast path for the polynomial criterion: Newton on the concave dual in the space of
  * the equations, with the cost-free reactions eliminated.
  *
- * Scaled problem. Rows are scaled by rscale_j (largest |N_i C_ji| of the row becomes 1) and
+ * Scaled problem. Rows are scaled by rscale_j (largest |N_i C_ji| of the row becomes about 1,
+ * by a power of two, see solver_row_scales) and
  * unilateral unknowns are written as activations a_i = f_i / N_i, so the columns are
  * b_i = rscale .* (N_i c_i) and the objective is sum a_i^p with 0 <= a_i <= U_i.
  *
@@ -25,8 +26,10 @@
  * phi' when it was too soft (elements switching). With the capped, regularised matrices positive
  * definite and bounded, the directions are gradient-related, so every limit point of the
  * ascent is a maximiser of the concave dual (Bertsekas, Nonlinear Programming, Prop. 1.2.1).
- * A dual that grows without bound along a ray means no admissible f balances d: the
- * iteration stops when lambda diverges and the phase-1 LP names the rows.
+ * Between Newton steps, chord steps reuse the last factorisation (kept across frames) while
+ * they cut the residual tenfold. A dual that grows without bound along a ray means no
+ * admissible f balances d: the iteration stops when lambda diverges and the phase-1 LP
+ * names the rows; a feasible problem on which the iteration stalls goes to Ipopt.
  *
  * Written by hand because no Debian library solves this dual structure: general NLP/QP
  * solvers work in the n-dimensional primal and are what this path is measured against. */
