@@ -50,6 +50,23 @@ static void solved_free(solved *s) {
   free(s->lambda);
 }
 
+/* p copied into a problem with extra_m more (empty) rows, extra_n more (empty, unilateral)
+ * columns and room for extra_nnz more entries; the new columns start at p's end. */
+static solver_problem *grown_copy(const solver_problem *p, int extra_m, int extra_n, int extra_nnz) {
+  int n = p->n, nnz = p->col_start[n];
+  solver_problem *q = solver_problem_create(p->m + extra_m, n + extra_n, nnz + extra_nnz);
+  assert_non_null(q);
+  memcpy(q->col_start, p->col_start, sizeof(int) * (size_t)(n + 1));
+  for (int i = n + 1; i <= n + extra_n; i++) q->col_start[i] = nnz;
+  memcpy(q->row, p->row, sizeof(int) * (size_t)nnz);
+  memcpy(q->val, p->val, sizeof(double) * (size_t)nnz);
+  memcpy(q->d, p->d, sizeof(double) * (size_t)p->m);
+  memcpy(q->kind, p->kind, sizeof(int) * (size_t)n);
+  memcpy(q->strength, p->strength, sizeof(double) * (size_t)n);
+  memcpy(q->upper, p->upper, sizeof(double) * (size_t)n);
+  return q;
+}
+
 static void assert_kkt(const solver_result *r) {
   if (r->kkt_primal > KKT_TOL || r->kkt_stationarity > KKT_TOL || r->kkt_complementarity > KKT_TOL)
     fail_msg("%s: KKT primal %.3g stationarity %.3g complementarity %.3g above %.0e", solver_method_name(r->method),
@@ -262,17 +279,10 @@ static void reactions_least_squares(void **state) {
     if (p->kind[i] == SOLVER_FREE) assert_true(fabs(a.f[i] - b.f[i]) <= 1e-6 * fmax(1, fabs(b.f[i])));
   /* duplicate the last reaction column */
   int n = p->n, last = n - 1, len = p->col_start[n] - p->col_start[last];
-  solver_problem *q = solver_problem_create(p->m, n + 1, p->col_start[n] + len);
-  memcpy(q->col_start, p->col_start, sizeof(int) * (size_t)(n + 1));
-  memcpy(q->row, p->row, sizeof(int) * (size_t)p->col_start[n]);
-  memcpy(q->val, p->val, sizeof(double) * (size_t)p->col_start[n]);
+  solver_problem *q = grown_copy(p, 0, 1, len);
   memcpy(q->row + p->col_start[n], p->row + p->col_start[last], sizeof(int) * (size_t)len);
   memcpy(q->val + p->col_start[n], p->val + p->col_start[last], sizeof(double) * (size_t)len);
   q->col_start[n + 1] = p->col_start[n] + len;
-  memcpy(q->d, p->d, sizeof(double) * (size_t)p->m);
-  memcpy(q->kind, p->kind, sizeof(int) * (size_t)n);
-  memcpy(q->strength, p->strength, sizeof(double) * (size_t)n);
-  memcpy(q->upper, p->upper, sizeof(double) * (size_t)n);
   q->kind[n] = SOLVER_FREE;
   solved c = solve_copy(q, SOLVER_FAST);
   assert_int_equal(c.res.status, SOLVER_OPTIMAL);
@@ -321,14 +331,7 @@ static void deterministic(void **state) {
 static void infeasible_rows(void **state) {
   solver_example_shape sh = {36, 60, 200, 24, 10, 5000, 0.3};
   solver_problem *p = solver_example_random(&sh, 91);
-  int m = p->m + 2, n = p->n + 3, nnz = p->col_start[p->n] + 3;
-  solver_problem *q = solver_problem_create(m, n, nnz);
-  memcpy(q->col_start, p->col_start, sizeof(int) * (size_t)(p->n + 1));
-  memcpy(q->row, p->row, sizeof(int) * (size_t)p->col_start[p->n]);
-  memcpy(q->val, p->val, sizeof(double) * (size_t)p->col_start[p->n]);
-  memcpy(q->d, p->d, sizeof(double) * (size_t)p->m);
-  memcpy(q->kind, p->kind, sizeof(int) * (size_t)p->n);
-  memcpy(q->strength, p->strength, sizeof(double) * (size_t)p->n);
+  solver_problem *q = grown_copy(p, 2, 3, 3);
   int k = p->col_start[p->n];
   double vals[3] = {-1, -0.5, 1};
   int rows[3] = {p->m, p->m, p->m + 1};
