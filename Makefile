@@ -36,6 +36,7 @@ demo: build
 
 bench: build
 	@$(BUILD)/hexi bench frames --json
+	@$(BUILD)/hexi bench recruit --json
 
 clean:
 	rm -rf build build-san

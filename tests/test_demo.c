@@ -23,7 +23,7 @@ static void demo_writes_every_interface(void **state) {
   int total = 0;
   for (int i = 0; i < NIFACE; i++) {
     const char *ext[] = {"csv", "step", "igs", "any"};
-    char path[4096];
+    char path[8192 + 64];
     for (int k = 0; k < 4; k++) {
       snprintf(path, sizeof path, "%s/%s.%s", dir, interfaces[i], ext[k]);
       assert_true(test_file_exists(path));

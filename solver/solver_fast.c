@@ -1,0 +1,489 @@
+/* The fast path for the polynomial criterion: Newton on the concave dual in the space of
+ * the equations, with the cost-free reactions eliminated.
+ *
+ * Scaled problem. Rows are scaled by rscale_j (largest |N_i C_ji| of the row becomes about 1,
+ * by a power of two, see solver_row_scales) and
+ * unilateral unknowns are written as activations a_i = f_i / N_i, so the columns are
+ * b_i = rscale .* (N_i c_i) and the objective is sum a_i^p with 0 <= a_i <= U_i.
+ *
+ * Dual. For multipliers lambda (scaled rows) the Lagrangian separates per unknown; with
+ * t_i = b_i^T lambda its minimiser is a_i(t) = min(U_i, (max(0, t_i)/p)^(1/(p-1))), and the
+ * free reactions force A^T lambda = 0 (A = their scaled columns). So lambda = Z mu with Z an
+ * orthonormal basis of null(A^T) from a pivoted QR of A, and the dual
+ *     g(lambda) = lambda^T d - sum_i (t_i a_i - a_i^p)
+ * is concave, C^1, with gradient d - B a(lambda) and Hessian -B W B^T, W = diag(da_i/dt_i).
+ * Its maximiser gives the primal a; the reactions follow from A f_r = d - B a by least
+ * squares with the same QR, and the least-squares residual is reported.
+ *
+ * Globalisation. da/dt = a^(2-p) / (p (p-1)) is unbounded as an element switches on (p > 2)
+ * and zero while it is off, so the exact Hessian may be singular or arbitrarily large. Each
+ * step solves (Z^T B W~ B^T Z + nu D) x = Z^T grad with W~ the curvature capped at a floor
+ * activation (ACT_FLOOR_REL of the largest activation), D the largest diagonal, and nu a
+ * Levenberg parameter that shrinks after near-full steps and grows after short ones; then a
+ * line search on the concave phi(alpha) = g(lambda + alpha step) that asks for sufficient
+ * increase (Armijo) and a halved slope (weak Wolfe), extending the step when the model was too
+ * stiff (elements locked near their switching point) and taking safeguarded secant steps on
+ * phi' when it was too soft (elements switching). With the capped, regularised matrices positive
+ * definite and bounded, the directions are gradient-related, so every limit point of the
+ * ascent is a maximiser of the concave dual (Bertsekas, Nonlinear Programming, Prop. 1.2.1).
+ * Between Newton steps, chord steps reuse the last factorisation (kept across frames) while
+ * they cut the residual tenfold. A dual that grows without bound along a ray means no
+ * admissible f balances d: the iteration stops when lambda diverges and the phase-1 LP
+ * names the rows; a feasible problem on which the iteration stalls goes to Ipopt.
+ *
+ * Written by hand because no Debian library solves this dual structure: general NLP/QP
+ * solvers work in the n-dimensional primal and are what this path is measured against. */
+#include "solver/solver_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void dgeqp3_(const int *m, const int *n, double *a, const int *lda, int *jpvt, double *tau, double *work,
+             const int *lwork, int *info);
+void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda, const double *tau, double *work,
+             const int *lwork, int *info);
+void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
+void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda, double *b,
+             const int *ldb, int *info);
+void dsymm_(const char *side, const char *uplo, const int *m, const int *n, const double *alpha, const double *a,
+            const int *lda, const double *b, const int *ldb, const double *beta, double *c, const int *ldc);
+void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
+            const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
+            const int *ldc);
+void dgemv_(const char *t, const int *m, const int *n, const double *alpha, const double *a, const int *lda,
+            const double *x, const int *incx, const double *beta, double *y, const int *incy);
+void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, const double *a, const int *lda,
+            double *x, const int *incx);
+
+#define RANK_TOL 1e-10        /* |R_kk| <= RANK_TOL |R_11|: reaction column k is redundant */
+#define ACT_FLOOR_REL 1e-9    /* curvature of elements below this fraction of the largest activation is capped */
+#define NU_INIT 1e-6          /* Levenberg parameter, relative to the largest diagonal of the reduced Hessian */
+#define NU_MIN 1e-12
+#define NU_MAX 1e6
+#define ARMIJO 1e-4           /* sufficient increase fraction of the line search */
+#define MAX_BACKTRACK 60      /* line-search evaluations before a step is declared failed */
+#define LS_CURV 0.5           /* accept when |phi'(alpha)| <= LS_CURV phi'(0) */
+#define LS_EXTEND 4.0         /* growth of alpha while phi still rises steeply */
+#define LS_ALPHA_MAX 1e6      /* longest step tried, in Newton steps */
+#define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
+#define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
+#define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
+#define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
+#define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
+#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
+#define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
+
+/* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
+ * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. */
+static inline double dot4(const double *x, const double *y, int len) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int e = 0;
+  for (; e + 4 <= len; e += 4) {
+    s0 += x[e] * y[e];
+    s1 += x[e + 1] * y[e + 1];
+    s2 += x[e + 2] * y[e + 2];
+    s3 += x[e + 3] * y[e + 3];
+  }
+  for (; e < len; e++) s0 += x[e] * y[e];
+  return (s0 + s1) + (s2 + s3);
+}
+
+static int key_cmp(const void *a, const void *b) {
+  const struct solver_colkey *x = a, *y = b;
+  if (x->hash != y->hash) return x->hash < y->hash ? -1 : 1;
+  return (x->col > y->col) - (x->col < y->col);
+}
+
+static int same_rows(const solver_problem *p, int i, int j) {
+  int li = p->col_start[i + 1] - p->col_start[i], lj = p->col_start[j + 1] - p->col_start[j];
+  return li == lj && !memcmp(p->row + p->col_start[i], p->row + p->col_start[j], sizeof(int) * (size_t)li);
+}
+
+/* Group the non-empty unilateral columns by row pattern (rebuilt only when the pattern
+ * changed since the last solve). Deterministic: groups ordered by pattern hash, columns by id. */
+static void build_groups(const solver_problem *p, solver_workspace *ws) {
+  int n = p->n, nnz = p->col_start[n];
+  if (ws->pat_valid && !memcmp(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1)) &&
+      !memcmp(ws->pat_kind, p->kind, sizeof(int) * (size_t)n) &&
+      !memcmp(ws->pat_row, p->row, sizeof(int) * (size_t)nnz))
+    return;
+  memcpy(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1));
+  memcpy(ws->pat_kind, p->kind, sizeof(int) * (size_t)n);
+  memcpy(ws->pat_row, p->row, sizeof(int) * (size_t)nnz);
+  int nk = 0;
+  for (int i = 0; i < n; i++) {
+    if (p->kind[i] != SOLVER_UNILATERAL || p->col_start[i + 1] == p->col_start[i]) continue;
+    unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the length and rows */
+    h = (h ^ (unsigned long long)(p->col_start[i + 1] - p->col_start[i])) * 1099511628211ULL;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) h = (h ^ (unsigned long long)p->row[k]) * 1099511628211ULL;
+    ws->keys[nk].hash = h;
+    ws->keys[nk].col = i;
+    nk++;
+  }
+  qsort(ws->keys, (size_t)nk, sizeof *ws->keys, key_cmp);
+  ws->ngroup = 0;
+  for (int q = 0; q < nk; q++) {
+    int c = ws->keys[q].col;
+    int first = ws->ngroup ? ws->group_col[ws->group_start[ws->ngroup - 1]] : -1;
+    int len = p->col_start[c + 1] - p->col_start[c];
+    if (first < 0 || len > SOLVER_GROUP_MAX_LEN || ws->keys[q].hash != ws->keys[q - 1].hash || !same_rows(p, c, first))
+      ws->group_start[ws->ngroup++] = q;
+    ws->group_col[q] = c;
+  }
+  ws->group_start[ws->ngroup] = nk;
+  ws->pat_valid = 1;
+}
+
+/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g.
+ * Works group by group: the multipliers of the group's rows are gathered once, the
+ * group's contribution to the gradient is scattered once. */
+static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
+                        double *act, double *grad) {
+  int m = p->m;
+  double pw = p->criterion.power, g = 0;
+  double *lg = ws->gbuf, *ag = ws->gbuf + SOLVER_GROUP_MAX_LEN;
+  for (int j = 0; j < m; j++) {
+    grad[j] = ws->dsc[j];
+    g += lam[j] * ws->dsc[j];
+  }
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+    int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+    const int *rows = p->row + k00;
+    if (len > SOLVER_GROUP_MAX_LEN) { /* a long column: entry by entry */
+      double t = 0, a = 0;
+      for (int e = 0; e < len; e++) t += ws->bval[k00 + e] * lam[rows[e]];
+      tval[c0] = t;
+      if (t > 0) {
+        a = fmin(solver_act_of_t(t, pw), p->upper[c0]);
+        g -= t * a - solver_act_pow(a, pw);
+        for (int e = 0; e < len; e++) grad[rows[e]] -= ws->bval[k00 + e] * a;
+      }
+      act[c0] = a;
+      continue;
+    }
+    for (int e = 0; e < len; e++) {
+      lg[e] = lam[rows[e]];
+      ag[e] = 0;
+    }
+    for (int q = q0; q < q1; q++) {
+      int i = ws->group_col[q];
+      const double *b = ws->bval + p->col_start[i];
+      double t = dot4(b, lg, len), a = 0;
+      tval[i] = t;
+      if (t > 0) {
+        a = solver_act_of_t(t, pw);
+        if (a > p->upper[i]) a = p->upper[i];
+        g -= t * a - solver_act_pow(a, pw);
+        for (int e = 0; e < len; e++) ag[e] += b[e] * a;
+      }
+      act[i] = a;
+    }
+    for (int e = 0; e < len; e++) grad[rows[e]] -= ag[e];
+  }
+  return g;
+}
+
+static double norm2(const double *v, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++) s += v[i] * v[i];
+  return sqrt(s);
+}
+
+/* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
+static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
+  int m = p->m, n = p->n;
+  solver_row_scales(p, ws->rscale);
+  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
+  ws->nfree = 0;
+  for (int i = 0; i < n; i++) {
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * s * p->val[k];
+    if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
+  }
+  build_groups(p, ws);
+  for (int i = 0; i < n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL && p->col_start[i + 1] == p->col_start[i]) {
+      ws->tval[i] = 0;
+      ws->activation[i] = ws->act_try[i] = 0;
+    }
+  int nf = ws->nfree;
+  size_t mf = (size_t)m * nf;
+  if (nf == 0) {
+    if (!ws->qr_valid || ws->rank != 0) {
+      memset(ws->Q, 0, sizeof(double) * (size_t)m * m);
+      for (int j = 0; j < m; j++) ws->Q[(size_t)j * m + j] = 1;
+    }
+    ws->rank = 0;
+    ws->qr_valid = 1;
+    return HEXI_OK;
+  }
+  /* Dense scaled reaction columns; refactor only when they differ from the last solve. */
+  memset(ws->A, 0, sizeof(double) * mf);
+  for (int c = 0; c < nf; c++) {
+    int i = ws->free_col[c];
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->A[(size_t)c * m + p->row[k]] += ws->bval[k];
+  }
+  if (ws->qr_valid && ws->nfree_qr == nf && !memcmp(ws->A, ws->A_prev, sizeof(double) * mf)) return HEXI_OK;
+  memcpy(ws->A_prev, ws->A, sizeof(double) * mf);
+  ws->chol_valid = 0;
+  memcpy(ws->AR, ws->A, sizeof(double) * mf);
+  ws->qr_valid = 0;
+  int info = 0, kref = nf < m ? nf : m;
+  for (int c = 0; c < nf; c++) ws->jpvt[c] = 0;
+  dgeqp3_(&m, &nf, ws->AR, &m, ws->jpvt, ws->tau, ws->work, &ws->lwork, &info);
+  if (info) return hexi_fail(err, HEXI_ECOMPUTE, "QR factorisation of the reaction columns failed (LAPACK info %d)", info);
+  double r11 = fabs(ws->AR[0]);
+  int rank = 0;
+  while (rank < kref && fabs(ws->AR[(size_t)rank * m + rank]) > RANK_TOL * r11) rank++;
+  /* Q (m x m) from the kref reflectors stored below the diagonal of AR. */
+  memset(ws->Q, 0, sizeof(double) * (size_t)m * m);
+  for (int c = 0; c < kref; c++)
+    for (int j = c + 1; j < m; j++) ws->Q[(size_t)c * m + j] = ws->AR[(size_t)c * m + j];
+  dorgqr_(&m, &m, &kref, ws->Q, &m, ws->tau, ws->work, &ws->lwork, &info);
+  if (info) return hexi_fail(err, HEXI_ECOMPUTE, "forming Q of the reaction columns failed (LAPACK info %d)", info);
+  ws->rank = rank;
+  ws->nfree_qr = nf;
+  ws->qr_valid = 1;
+  return HEXI_OK;
+}
+
+/* Reactions by least squares: A f_r = d - B a with the pivoted QR (basic solution: redundant
+ * columns, beyond the numerical rank, carry 0). */
+static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
+  int m = p->m, nf = ws->nfree, r = ws->rank, one = 1;
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_FREE) ws->f[i] = 0;
+  if (nf == 0 || r == 0) return;
+  /* ws->grad = d - B a at the final activations: what the reactions must balance */
+  double done = 1, zero = 0;
+  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->grad, &one, &zero, ws->x, &one);
+  dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
+  for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
+}
+
+hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
+                             solver_result *res, hexi_error *err) {
+  int m = p->m, n = p->n, one = 1;
+  double pw = p->criterion.power, done = 1, zero = 0;
+  hexi_status st = prepare(p, ws, err);
+  if (st) return st;
+  int r = ws->rank, kd = m - r;
+  const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
+  double dnorm = fmax(1.0, norm2(ws->dsc, m));
+  double *lam = ws->lam, *act = ws->activation;
+  /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear
+   * extrapolation over the last two frames when that has the higher dual value — or cold
+   * along Z Z^T d with the step that maximises the dual when no upper bound is active (closed
+   * form, since a(alpha t) = alpha^(1/(p-1)) a(t)). */
+  int warm = opt->warm_start && ws->have_prev;
+  double g;
+  if (kd > 0 && warm) {
+    for (int j = 0; j < m; j++) ws->rhs[j] = ws->lambda_prev[j] / ws->rscale[j];
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    if (ws->have_prev2) {
+      for (int j = 0; j < m; j++) ws->rhs[j] = (2 * ws->lambda_prev[j] - ws->lambda_prev2[j]) / ws->rscale[j];
+      dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
+      dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->lam_try, &one);
+      double g2 = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      if (g2 > g) {
+        g = g2;
+        memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
+        memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+        memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+      }
+    }
+  } else if (kd > 0) {
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->dsc, &one, &zero, ws->x, &one);
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    double vd = 0, s = 0;
+    for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
+    for (int i = 0; i < n; i++)
+      if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
+    double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
+    for (int j = 0; j < m; j++) lam[j] *= alpha;
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+  } else {
+    for (int j = 0; j < m; j++) lam[j] = 0;
+    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+  }
+  double resid = 0;
+  if (kd > 0) {
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad, &one, &zero, ws->zg, &one);
+    resid = norm2(ws->zg, kd) / dnorm;
+  }
+  double nu = NU_INIT;
+  int it = 0, converged = resid <= opt->tol;
+  double resid_mark = resid;
+  int chord_ok = 1;
+  while (!converged && it < opt->max_iter) {
+    it++;
+    if (it % STALL_WINDOW == 0) {
+      if (resid > STALL_FACTOR * resid_mark) break; /* no real progress: stalled */
+      resid_mark = resid;
+    }
+    /* Newton step with a fresh Hessian, or a chord step with the last factorisation
+     * (from this solve or the previous frame) while those keep cutting the residual fast. */
+    int chord = chord_ok && ws->chol_valid && ws->chol_kd == kd;
+    if (!chord) {
+      /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
+      memset(ws->H, 0, sizeof(double) * (size_t)m * m);
+      double amax = 0;
+      for (int i = 0; i < n; i++)
+        if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
+      double afloor = ACT_FLOOR_REL * amax;
+      double *G = ws->gbuf + 2 * SOLVER_GROUP_MAX_LEN;
+      for (int gi = 0; gi < ws->ngroup; gi++) {
+        int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+        int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+        const int *rows = p->row + k00;
+        int big = len > SOLVER_GROUP_MAX_LEN, any = 0;
+        if (!big) memset(G, 0, sizeof(double) * (size_t)len * len);
+        for (int q = q0; q < q1; q++) {
+          int i = ws->group_col[q];
+          if (!(act[i] > 0) || act[i] >= p->upper[i]) continue;
+          double a = act[i] > afloor ? act[i] : afloor;
+          double w = solver_act_curv(a, pw);
+          const double *b = ws->bval + p->col_start[i];
+          any = 1;
+          for (int ea = 0; ea < len; ea++) {
+            double wa = w * b[ea];
+            if (big) { /* long column: straight into H */
+              for (int eb = ea; eb < len; eb++) {
+                int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+                ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * wa * b[eb];
+              }
+            } else {
+              double *Grow = G + (size_t)ea * len;
+              for (int eb = ea; eb < len; eb++) Grow[eb] += wa * b[eb];
+            }
+          }
+        }
+        if (big || !any) continue;
+        /* scatter the group's block into the upper triangle of H; a row repeated within the
+         * pattern meets itself twice off the diagonal of the block */
+        for (int ea = 0; ea < len; ea++)
+          for (int eb = ea; eb < len; eb++) {
+            int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+            ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * G[(size_t)ea * len + eb];
+          }
+      }
+      /* Reduced Hessian Z^T H Z (kd x kd). */
+      dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
+      dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+      double dmax = 0;
+      for (int c = 0; c < kd; c++) dmax = fmax(dmax, ws->Hk[(size_t)c * kd + c]);
+      if (!(dmax > 0)) dmax = 1;
+      /* Factor with Levenberg regularisation, more of it while not positive definite. */
+      int info = 1;
+      for (int tries = 0; info && tries < 8; tries++) {
+        if (tries) {
+          dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+          nu = fmin(nu * 100, NU_MAX);
+        }
+        for (int c = 0; c < kd; c++) ws->Hk[(size_t)c * kd + c] += nu * dmax;
+        dpotrf_("U", &kd, ws->Hk, &kd, &info);
+      }
+      ws->chol_valid = 0;
+      if (info) break; /* not positive definite even regularised: let the LP judge */
+      ws->chol_valid = 1;
+      ws->chol_kd = kd;
+    }
+    double resid_before = resid;
+    int info = 0;
+    memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
+    dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
+    double slope = 0;
+    for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    /* Line search on the concave phi(alpha) = g(lam + alpha dlam): sufficient increase
+     * (Armijo) and a slope reduced to at most LS_CURV of the initial one (weak Wolfe), by
+     * extension (model too stiff: elements locked near their switching point) or by a
+     * safeguarded secant on phi' (model too soft: elements switching on or off). */
+    double alpha = 1, g_try = g, resid_try = resid, lo = 0, hi = -1, dlo = slope, dhi = 0, best = -1;
+    for (int ls = 0; ls < MAX_BACKTRACK; ls++) {
+      for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      double dphi = 0;
+      for (int j = 0; j < m; j++) dphi += ws->grad_try[j] * ws->dlam[j];
+      int armijo = g_try >= g + ARMIJO * alpha * slope;
+      if (!armijo && alpha * slope <= ROUNDOFF * (1 + fabs(g))) {
+        /* increase below roundoff: judge by the gradient norm */
+        dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+        armijo = norm2(ws->rhs, kd) / dnorm < resid;
+      }
+      if (armijo && fabs(dphi) <= LS_CURV * slope) {
+        best = alpha;
+        break;
+      }
+      if (armijo && dphi > 0) {
+        lo = alpha;
+        dlo = dphi;
+        best = alpha;
+        if (hi < 0) {
+          if (alpha * LS_EXTEND > LS_ALPHA_MAX) break;
+          alpha *= LS_EXTEND;
+          continue;
+        }
+      } else {
+        hi = alpha;
+        dhi = dphi;
+      }
+      /* the maximiser is in (lo, hi): secant on phi', kept away from the ends */
+      double a = hi > lo && dlo - dhi > 0 ? lo + (hi - lo) * dlo / (dlo - dhi) : 0.5 * (lo + hi);
+      double margin = LS_SAFEGUARD * (hi - lo);
+      if (!(a >= lo + margin)) a = lo + margin;
+      if (!(a <= hi - margin)) a = hi - margin;
+      alpha = a;
+    }
+    if (best < 0) break; /* no ascent possible at roundoff level: let the LP judge */
+    if (best != alpha) {
+      alpha = best;
+      for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+    }
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    resid_try = norm2(ws->rhs, kd) / dnorm;
+    nu = alpha >= LS_NEAR_FULL ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
+    memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
+    memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+    memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
+    g = g_try;
+    resid = resid_try;
+    chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
+    converged = resid <= opt->tol;
+    double lmax = 0;
+    for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
+    if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
+  }
+  res->iterations = it;
+  /* Primal: unilateral forces from activations, reactions by least squares, multipliers
+   * back in original units. */
+  for (int i = 0; i < n; i++) ws->f[i] = p->kind[i] == SOLVER_UNILATERAL ? act[i] * p->strength[i] : 0.0;
+  recover_reactions(p, ws);
+  for (int j = 0; j < m; j++) ws->lambda[j] = lam[j] * ws->rscale[j];
+  if (converged) {
+    res->status = SOLVER_OPTIMAL;
+    return HEXI_OK;
+  }
+  /* Not converged: an LP decides whether the problem is infeasible (and which rows). */
+  int feasible = 1;
+  st = solver_lp_phase1(p, ws, res, &feasible, err);
+  if (st) return st;
+  if (!feasible) {
+    res->status = SOLVER_INFEASIBLE;
+    return HEXI_OK;
+  }
+  /* Feasible but the dual Newton stalled (nearly square, ill-conditioned reduced problems):
+   * fall back to Ipopt so that the caller still gets the optimum; res->method says so. */
+  int fast_iter = it;
+  st = solver_ipopt_solve(p, opt, ws, res, err);
+  if (st) return st;
+  res->method = SOLVER_IPOPT;
+  res->iterations += fast_iter;
+  return HEXI_OK;
+}
