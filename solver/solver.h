@@ -26,6 +26,7 @@
 #define HEXI_SOLVER_H
 
 #include "core/core.h"
+#include "cad_in/cad_in.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -190,6 +191,136 @@ typedef struct solver_example_shape {
 /* A random feasible problem of the given shape from seed (deterministic: same seed, same
  * bits on every machine with IEEE doubles). NULL when out of memory. */
 solver_problem *solver_example_random(const solver_example_shape *shape, unsigned long long seed);
+
+
+/* ================================================================ musculoskeletal model
+ *
+ * An OpenSim model specification (cad_in.h, cadin_osim_read) compiled once into an
+ * immutable model: sizes, id-indexed arrays, names resolved to ids. Kinematics for a
+ * vector of coordinate values fill a solver_kin (one per worker, reused, no allocation).
+ *
+ * Frames and conventions (OpenSim's, docs/models.md):
+ *   - body 0 is the ground; rotations are 3 x 3 row-major, R maps body components to
+ *     ground components (v_ground = R v_body);
+ *   - a joint connects its parent frame F (fixed in the parent body at joint_parent_p,
+ *     joint_parent_R) to its child frame M (fixed in the child body at joint_child_p,
+ *     joint_child_R); X_FM(q) is the SpatialTransform: R_FM = R(a1, f1) R(a2, f2) R(a3, f3),
+ *     rotations in order about body-fixed axes (a1 in F, a2 in F turned by the first
+ *     rotation, ...), then p_FM = sum over k of f_{3+k} a_{3+k} with the translation axes in F;
+ *   - moment arm of a muscle about coordinate q: r = -dL/dq (L the muscle-tendon length), so
+ *     a muscle that shortens when q grows has a positive moment arm (OpenSim's sign).
+ */
+
+#define SOLVER_GROUND 0 /* body id of the ground */
+
+typedef struct solver_model {
+  char source[4096];      /* file the model came from */
+  char name[128];         /* model name */
+  double gravity[3];      /* gravitational acceleration in ground, m/s^2 */
+
+  /* bodies (segments); id 0 is the ground (mass 0) */
+  int nbody;
+  char **body_name;       /* (nbody) */
+  double *body_mass;      /* kg (nbody) */
+  double *body_com;       /* centre of mass in the body frame, m (nbody x 3) */
+  double *body_inertia;   /* inertia about the centre of mass in body axes, kg m^2, symmetric (nbody x 9) */
+  int *body_joint;        /* joint whose child the body is, -1 for the ground (nbody) */
+
+  /* joints, in tree order: a joint's parent body is the ground or the child of an earlier joint */
+  int njoint;
+  char **joint_name;      /* (njoint) */
+  char **joint_type;      /* OpenSim element name, "CustomJoint", ... (njoint) */
+  int *joint_parent;      /* parent body id (njoint) */
+  int *joint_child;       /* child body id (njoint) */
+  double *joint_parent_p; /* origin of F in the parent body, m (njoint x 3) */
+  double *joint_parent_R; /* orientation of F in the parent body (njoint x 9) */
+  double *joint_child_p;  /* origin of M in the child body, m (njoint x 3) */
+  double *joint_child_R;  /* orientation of M in the child body (njoint x 9) */
+  double *joint_axis;     /* unit axes: rotation1..3, translation1..3 (njoint x 6 x 3) */
+  int *joint_axis_coord;  /* coordinate id driving each axis, -1 for a constant (njoint x 6) */
+  int *joint_axis_func;   /* function id of each axis: rad or m of the coordinate (njoint x 6) */
+
+  /* coordinates (generalised coordinates q), in file order */
+  int ncoord;
+  char **coord_name;      /* (ncoord) */
+  int *coord_joint;       /* joint id (ncoord) */
+  int *coord_motion;      /* cadin_osim_motion: rotational (rad) or translational (m) (ncoord) */
+  double *coord_default;  /* default value, rad or m (ncoord) */
+  double *coord_range;    /* min, max, rad or m (ncoord x 2) */
+  int *coord_locked;      /* 1 when locked at its default (ncoord) */
+  int *coord_clamped;     /* 1 when clamped to its range (ncoord) */
+  int *coord_coupler;     /* coupler id that sets it, -1 when independent (ncoord) */
+
+  /* coordinate couplers: q[dependent] = function(q[independent]) */
+  int ncoupler;
+  char **coupler_name;    /* (ncoupler) */
+  int *coupler_indep;     /* independent coordinate id (ncoupler) */
+  int *coupler_dep;       /* dependent coordinate id (ncoupler) */
+  int *coupler_func;      /* function id (ncoupler) */
+
+  /* muscles */
+  int nmuscle;
+  char **muscle_name;     /* (nmuscle) */
+  int *muscle_type;       /* cadin_osim_muscle_type (nmuscle) */
+  double *muscle_max_isometric_force;   /* N (nmuscle) */
+  double *muscle_optimal_fiber_length;  /* m (nmuscle) */
+  double *muscle_tendon_slack_length;   /* m (nmuscle) */
+  double *muscle_pennation;             /* pennation angle at optimal fibre length, rad (nmuscle) */
+  int *muscle_point_start;              /* points of muscle i: [start[i], start[i+1]) (nmuscle + 1) */
+
+  /* path points of all muscles, origin to insertion */
+  int npoint;
+  char **point_name;      /* (npoint) */
+  int *point_muscle;      /* muscle id (npoint) */
+  int *point_type;        /* cadin_osim_point_type (npoint) */
+  int *point_body;        /* body id (npoint) */
+  double *point_location; /* fixed location in the body, m (npoint x 3) */
+  int *point_coord;       /* conditional: [0] the coordinate; moving: coordinate of x, y, z; -1 none (npoint x 3) */
+  double *point_range;    /* conditional: active range of the coordinate, rad or m (npoint x 2) */
+  int *point_func;        /* moving: function id of x, y, z location, m; -1 otherwise (npoint x 3) */
+
+  /* functions of one coordinate (owned copies) */
+  int nfunc;
+  cadin_osim_function *func; /* (nfunc) */
+} solver_model;
+
+/* Compile a specification into a newly allocated immutable *model: bodies (with the
+ * ground as id 0), the joint tree in order, coordinates, couplers, muscles and their path
+ * points, names resolved to ids. Errors (HEXI_EINPUT, "FILE:LINE: ..."): a name that
+ * refers to no body or coordinate, a body in two joints or in none, a loop, duplicate
+ * names, a zero axis, an inertia that is not symmetric positive semi-definite... On
+ * failure *model is NULL. The specification can be freed afterwards. */
+hexi_status solver_model_compile(const cadin_osim_model *spec, solver_model **model, hexi_error *err);
+/* Free a model. Accepts NULL. */
+void solver_model_destroy(solver_model *model);
+/* Sum of body masses, kg. */
+double solver_model_total_mass(const solver_model *model);
+/* Ids by name (exact); -1 when absent. Not for hot paths. */
+int solver_model_body(const solver_model *model, const char *name);
+int solver_model_joint(const solver_model *model, const char *name);
+int solver_model_coord(const solver_model *model, const char *name);
+int solver_model_muscle(const solver_model *model, const char *name);
+/* Default coordinate values into q (ncoord), rad or m. */
+void solver_model_default_q(const solver_model *model, double *q);
+
+/* Kinematic state for one set of coordinate values: filled by solver_kinematics. */
+typedef struct solver_kin {
+  double *q;             /* coordinate values used, couplers applied, rad or m (ncoord) */
+  double *body_R;        /* orientation of each body in ground (nbody x 9) */
+  double *body_p;        /* origin of each body in ground, m (nbody x 3) */
+  double *point_pos;     /* every path point in ground, m (npoint x 3) */
+  int *point_active;     /* 1 when the point is in its muscle's path (conditional points in range) (npoint) */
+  double *muscle_length; /* muscle-tendon length: sum of the straight pieces between active points, m (nmuscle) */
+} solver_kin;
+
+/* Kinematic state sized for model; NULL when out of memory. Destroy accepts NULL. */
+solver_kin *solver_kin_create(const solver_model *model);
+void solver_kin_destroy(solver_kin *kin);
+/* Poses of every body, path point positions and muscle-tendon lengths for coordinate
+ * values q (ncoord, rad or m; dependent coordinates of couplers are overwritten from their
+ * independent ones in kin->q). Locked coordinates take the given value (the caller sets
+ * it). Allocates nothing. HEXI_EINPUT when a value is not finite. */
+hexi_status solver_kinematics(const solver_model *model, const double *q, solver_kin *kin, hexi_error *err);
 
 #ifdef __cplusplus
 }

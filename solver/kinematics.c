@@ -1,0 +1,151 @@
+/* kinematics.c — poses of the bodies, path point positions and muscle-tendon lengths
+ * of a compiled model for one vector of coordinate values (OpenSim's CustomJoint
+ * SpatialTransform; conventions in solver.h). Allocates nothing.
+ */
+#include "solver/solver.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+solver_kin *solver_kin_create(const solver_model *m) {
+  solver_kin *k = calloc(1, sizeof *k);
+  if (!k) return NULL;
+  size_t nc = (size_t)m->ncoord + 1, nb = (size_t)m->nbody, np = (size_t)m->npoint + 1, nm = (size_t)m->nmuscle + 1;
+  k->q = calloc(nc, sizeof *k->q);
+  k->body_R = calloc(9 * nb, sizeof *k->body_R);
+  k->body_p = calloc(3 * nb, sizeof *k->body_p);
+  k->point_pos = calloc(3 * np, sizeof *k->point_pos);
+  k->point_active = calloc(np, sizeof *k->point_active);
+  k->muscle_length = calloc(nm, sizeof *k->muscle_length);
+  if (!k->q || !k->body_R || !k->body_p || !k->point_pos || !k->point_active || !k->muscle_length) {
+    solver_kin_destroy(k);
+    return NULL;
+  }
+  return k;
+}
+
+void solver_kin_destroy(solver_kin *k) {
+  if (!k) return;
+  free(k->q);
+  free(k->body_R);
+  free(k->body_p);
+  free(k->point_pos);
+  free(k->point_active);
+  free(k->muscle_length);
+  free(k);
+}
+
+/* r = a b (3 x 3, row-major); r may not alias a or b. */
+static void mat_mul(double r[9], const double a[9], const double b[9]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+/* r = a b^T */
+static void mat_mul_t(double r[9], const double a[9], const double b[9]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      r[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+}
+
+static void mat_vec(double r[3], const double a[9], const double v[3]) {
+  double x = a[0] * v[0] + a[1] * v[1] + a[2] * v[2], y = a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
+         z = a[6] * v[0] + a[7] * v[1] + a[8] * v[2];
+  r[0] = x; r[1] = y; r[2] = z;
+}
+
+/* Rotation by angle about the unit axis u (Rodrigues). */
+static void axis_angle(double R[9], const double u[3], double angle) {
+  double c = cos(angle), s = sin(angle), t = 1.0 - c;
+  R[0] = t * u[0] * u[0] + c;        R[1] = t * u[0] * u[1] - s * u[2]; R[2] = t * u[0] * u[2] + s * u[1];
+  R[3] = t * u[0] * u[1] + s * u[2]; R[4] = t * u[1] * u[1] + c;        R[5] = t * u[1] * u[2] - s * u[0];
+  R[6] = t * u[0] * u[2] - s * u[1]; R[7] = t * u[1] * u[2] + s * u[0]; R[8] = t * u[2] * u[2] + c;
+}
+
+static double func_value(const solver_model *m, int f, int coord, const double *q) {
+  double v[3];
+  cadin_osim_function_eval(&m->func[f], coord >= 0 ? q[coord] : 0.0, v);
+  return v[0];
+}
+
+/* X_FM of joint j: R_FM (9) and p_FM (3) in F. */
+static void joint_transform(const solver_model *m, int j, const double *q, double R[9], double p[3]) {
+  static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  memcpy(R, I, sizeof I);
+  hexi_v3_set(p, 0, 0, 0);
+  for (int a = 0; a < 6; a++) {
+    double v = func_value(m, m->joint_axis_func[6 * j + a], m->joint_axis_coord[6 * j + a], q);
+    const double *u = m->joint_axis + 18 * j + 3 * a;
+    if (a < 3) {
+      if (v == 0.0) continue;
+      double Ra[9], Rn[9];
+      axis_angle(Ra, u, v);
+      mat_mul(Rn, R, Ra); /* body-fixed: each rotation about the axis of the frame turned so far */
+      memcpy(R, Rn, sizeof Rn);
+    } else {
+      hexi_v3_axpy(p, p, v, u);
+    }
+  }
+}
+
+hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin *k, hexi_error *err) {
+  for (int c = 0; c < m->ncoord; c++)
+    if (!isfinite(q[c]))
+      return hexi_fail(err, HEXI_EINPUT, "coordinate '%s' has the value %g; give a finite value", m->coord_name[c],
+                       q[c]);
+  memcpy(k->q, q, (size_t)m->ncoord * sizeof *q);
+  for (int i = 0; i < m->ncoupler; i++)
+    k->q[m->coupler_dep[i]] = func_value(m, m->coupler_func[i], m->coupler_indep[i], k->q);
+  static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  memcpy(k->body_R, I, sizeof I);
+  hexi_v3_set(k->body_p, 0, 0, 0);
+  for (int j = 0; j < m->njoint; j++) {
+    int pb = m->joint_parent[j], cb = m->joint_child[j];
+    const double *Rp = k->body_R + 9 * pb, *pp = k->body_p + 3 * pb;
+    double R_FM[9], p_FM[3], R_GF[9], R_GM[9], v[3];
+    joint_transform(m, j, k->q, R_FM, p_FM);
+    mat_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
+    mat_mul(R_GM, R_GF, R_FM);
+    /* origin of M: p_parent + R_parent p_PF + R_GF p_FM */
+    double *pc = k->body_p + 3 * cb, *Rc = k->body_R + 9 * cb;
+    mat_vec(v, Rp, m->joint_parent_p + 3 * j);
+    hexi_v3_add(pc, pp, v);
+    mat_vec(v, R_GF, p_FM);
+    hexi_v3_add(pc, pc, v);
+    /* child body: R_GC = R_GM R_CM^T, p_C = p_M - R_GC p_CM */
+    mat_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
+    mat_vec(v, Rc, m->joint_child_p + 3 * j);
+    hexi_v3_sub(pc, pc, v);
+  }
+  for (int p = 0; p < m->npoint; p++) {
+    double loc[3];
+    const int *coord = m->point_coord + 3 * p;
+    hexi_v3_copy(loc, m->point_location + 3 * p);
+    k->point_active[p] = 1;
+    if (m->point_type[p] == CADIN_OSIM_CONDITIONAL && coord[0] >= 0) {
+      double x = k->q[coord[0]];
+      k->point_active[p] = x >= m->point_range[2 * p] && x <= m->point_range[2 * p + 1];
+    } else if (m->point_type[p] == CADIN_OSIM_MOVING) {
+      for (int c = 0; c < 3; c++) loc[c] = func_value(m, m->point_func[3 * p + c], coord[c], k->q);
+    }
+    int b = m->point_body[p];
+    double *x = k->point_pos + 3 * p;
+    mat_vec(x, k->body_R + 9 * b, loc);
+    hexi_v3_add(x, x, k->body_p + 3 * b);
+  }
+  for (int i = 0; i < m->nmuscle; i++) {
+    double len = 0;
+    int prev = -1;
+    for (int p = m->muscle_point_start[i]; p < m->muscle_point_start[i + 1]; p++) {
+      if (!k->point_active[p]) continue;
+      if (prev >= 0) {
+        double d[3];
+        hexi_v3_sub(d, k->point_pos + 3 * p, k->point_pos + 3 * prev);
+        len += hexi_v3_norm(d);
+      }
+      prev = p;
+    }
+    k->muscle_length[i] = len;
+  }
+  return HEXI_OK;
+}
