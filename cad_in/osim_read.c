@@ -693,55 +693,66 @@ static hexi_status read_model(reader *r, xmlDoc *doc) {
   return st;
 }
 
-static hexi_status read_doc(xmlParserCtxt *ctx, xmlDoc *doc, const char *name, cadin_osim_model **model,
-                            hexi_error *err) {
-  hexi_status st;
+/* The first XML error of a parse (libxml2 reports later errors caused by the first). */
+typedef struct xml_first_error {
+  int set, line;
+  char msg[512];
+} xml_first_error;
+
+static void keep_first_error(void *user, xmlErrorPtr e) {
+  xml_first_error *first = user;
+  if (first->set || !e || e->level < XML_ERR_ERROR) return;
+  first->set = 1;
+  first->line = e->line;
+  snprintf(first->msg, sizeof first->msg, "%s", e->message ? e->message : "unreadable");
+  size_t len = strlen(first->msg);
+  while (len && (first->msg[len - 1] == '\n' || first->msg[len - 1] == ' ')) first->msg[--len] = 0;
+}
+
+static const int XML_OPTIONS = XML_PARSE_NONET | XML_PARSE_BIG_LINES;
+
+/* Parse from a file (text NULL) or from memory, then read the model. */
+static hexi_status parse_and_read(const char *path, const char *text, size_t len, cadin_osim_model **model,
+                                  hexi_error *err) {
   *model = NULL;
-  if (!doc) {
-    const xmlError *e = xmlCtxtGetLastError(ctx);
-    char msg[512] = "unreadable";
-    int line = 0;
-    if (e && e->message) {
-      snprintf(msg, sizeof msg, "%s", e->message);
-      size_t len = strlen(msg);
-      while (len && (msg[len - 1] == '\n' || msg[len - 1] == ' ')) msg[--len] = 0;
-      line = e->line;
-    }
-    st = hexi_fail(err, HEXI_EINPUT, "%s:%d: malformed XML: %s", name, line, msg);
-    xmlFreeParserCtxt(ctx);
-    return st;
+  xmlParserCtxt *ctx = xmlNewParserCtxt();
+  if (!ctx) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
+  xml_first_error first = {0};
+  xmlSetStructuredErrorFunc(&first, keep_first_error);
+  xmlDoc *doc = text ? xmlCtxtReadMemory(ctx, text, (int)len, path, NULL, XML_OPTIONS)
+                     : xmlCtxtReadFile(ctx, path, NULL, XML_OPTIONS);
+  xmlSetStructuredErrorFunc(NULL, NULL);
+  int wellformed = ctx->wellFormed;
+  xmlFreeParserCtxt(ctx);
+  if (!doc || !wellformed || first.set) {
+    xmlFreeDoc(doc);
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: malformed XML: %s", path, first.line,
+                     first.set ? first.msg : "unreadable");
   }
-  reader r = {name, err, calloc(1, sizeof(cadin_osim_model))};
+  reader r = {path, err, calloc(1, sizeof(cadin_osim_model))};
+  hexi_status st;
   if (!r.m) st = hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
   else {
-    snprintf(r.m->source, sizeof r.m->source, "%s", name);
+    snprintf(r.m->source, sizeof r.m->source, "%s", path);
     st = read_model(&r, doc);
   }
   xmlFreeDoc(doc);
-  xmlFreeParserCtxt(ctx);
   if (st) cadin_osim_free(r.m);
   else *model = r.m;
   return st;
 }
-
-static const int XML_OPTIONS = XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_BIG_LINES;
 
 hexi_status cadin_osim_read(const char *path, cadin_osim_model **model, hexi_error *err) {
   *model = NULL;
   FILE *fp = fopen(path, "rb");
   if (!fp) return hexi_fail(err, HEXI_EINPUT, "%s: cannot open the model file", path);
   fclose(fp);
-  xmlParserCtxt *ctx = xmlNewParserCtxt();
-  if (!ctx) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
-  return read_doc(ctx, xmlCtxtReadFile(ctx, path, NULL, XML_OPTIONS), path, model, err);
+  return parse_and_read(path, NULL, 0, model, err);
 }
 
 hexi_status cadin_osim_read_memory(const char *text, size_t len, const char *name, cadin_osim_model **model,
                                    hexi_error *err) {
-  *model = NULL;
-  xmlParserCtxt *ctx = xmlNewParserCtxt();
-  if (!ctx) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
-  return read_doc(ctx, xmlCtxtReadMemory(ctx, text, (int)len, name, NULL, XML_OPTIONS), name, model, err);
+  return parse_and_read(name, text, len, model, err);
 }
 
 void cadin_osim_free(cadin_osim_model *m) {

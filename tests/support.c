@@ -60,3 +60,9 @@ double test_angle(const double a[3], const double b[3]) {
   hexi_v3_cross(c, a, b);
   return atan2(hexi_v3_norm(c), hexi_v3_dot(a, b));
 }
+
+void test_assert_close(double a, double b, double tol, const char *expr, const char *file, int line) {
+  if (fabs(a - b) <= tol) return;
+  print_error("%s = %.17g, expected %.17g within %g (off by %.3g)\n", expr, a, b, tol, a - b);
+  _fail(file, line);
+}

@@ -26,4 +26,9 @@ int test_file_exists(const char *path);
 /* Angle between two vectors, rad. */
 double test_angle(const double a[3], const double b[3]);
 
+/* Fail unless |a - b| <= tol, printing both in full precision (cmocka's
+ * assert_float_equal compares floats, too coarse for tolerances below 1e-7). */
+void test_assert_close(double a, double b, double tol, const char *expr, const char *file, int line);
+#define assert_close(a, b, tol) test_assert_close((a), (b), (tol), #a, __FILE__, __LINE__)
+
 #endif
