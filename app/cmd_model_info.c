@@ -8,6 +8,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef HEXI_DATA_DIR
+#define HEXI_DATA_DIR "data"
+#endif
+/* The default human model, under the data directory (HEXI_DATA overrides it, as for the demo). */
+#define DEFAULT_MODEL "models/gait2392_thelen2003muscle.osim"
+
 #define DEG_PER_RAD 57.29577951308232 /* 180 / pi */
 #define CM_PER_M 100.0
 
@@ -177,12 +183,18 @@ int cmd_model_info(int argc, char **argv) {
                           {0}};
   const char *pos[1];
   int npos;
-  int rc = cli_parse("model-info", "MODEL.osim [options]",
+  int rc = cli_parse("model-info", "[MODEL.osim] [options]",
                      "Describe an OpenSim 4 model as hexi reads it: bodies with mass properties, joints, coordinates "
                      "with ranges, muscles with their parameters and path, counts and total mass; lengths at the "
-                     "default pose. See docs/models.md.",
-                     opts, argc, argv, pos, 1, 1, &npos);
+                     "default pose. Without MODEL, the bundled gait2392 model. See docs/models.md.",
+                     opts, argc, argv, pos, 0, 1, &npos);
   if (rc) return rc < 0 ? 0 : rc;
+  char default_path[4096];
+  if (npos == 0) {
+    const char *data_dir = getenv("HEXI_DATA") ? getenv("HEXI_DATA") : HEXI_DATA_DIR;
+    snprintf(default_path, sizeof default_path, "%s/%s", data_dir, DEFAULT_MODEL);
+    pos[0] = default_path;
+  }
   hexi_error err;
   hexi_error_clear(&err);
   cadin_osim_model *spec = NULL;

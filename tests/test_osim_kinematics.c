@@ -173,7 +173,7 @@ static void pin_and_slider(void **state) {
 
 /* A CustomJoint turning about z (coordinate a) then about the turned x (coordinate b),
  * sliding along the parent frame's x (coordinate c); the parent frame is turned by
- * Euler angles (0, ORIENT_Y, 0) and the child frame sits 0.1 m below the child origin. */
+ * body-fixed X-Y-Z Euler angles (first two given, third 0) and the child frame sits 0.1 m below the child origin. */
 static const char *CUSTOM =
     "<?xml version=\"1.0\"?>\n"
     "<OpenSimDocument Version=\"40000\"><Model name=\"custom\">\n"
@@ -182,7 +182,7 @@ static const char *CUSTOM =
     "<socket_parent_frame>g_off</socket_parent_frame><socket_child_frame>b_off</socket_child_frame>\n"
     "<coordinates><Coordinate name=\"a\"/><Coordinate name=\"b\"/><Coordinate name=\"c\"/></coordinates>\n"
     "<frames><PhysicalOffsetFrame name=\"g_off\"><socket_parent>/ground</socket_parent>\n"
-    "<translation>0 0 0</translation><orientation>0 %.17g 0</orientation></PhysicalOffsetFrame>\n"
+    "<translation>0 0 0</translation><orientation>%.17g %.17g 0</orientation></PhysicalOffsetFrame>\n"
     "<PhysicalOffsetFrame name=\"b_off\"><socket_parent>/bodyset/b</socket_parent>\n"
     "<translation>0 -0.1 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>\n"
     "<SpatialTransform>\n"
@@ -200,7 +200,7 @@ static const char *CUSTOM =
 
 static void custom_joint_order(void **state) {
   char text[8192];
-  snprintf(text, sizeof text, CUSTOM, 0.0);
+  snprintf(text, sizeof text, CUSTOM, 0.0, 0.0);
   fixture f = load("custom.osim", text);
   set(&f, "a", 90 * DEG);
   set(&f, "b", 90 * DEG);
@@ -214,12 +214,20 @@ static void custom_joint_order(void **state) {
   assert_v3(f.k->body_p + 3, 0.25, 0, 0.1, 1e-15);
   unload(&f);
   /* Offset frame orientation (0, 90 deg, 0): R = Ry(90) Rz(90) for a = 90 deg, b = 0. */
-  snprintf(text, sizeof text, CUSTOM, PI / 2);
+  snprintf(text, sizeof text, CUSTOM, 0.0, PI / 2);
   f = load("custom.osim", text);
   set(&f, "a", 90 * DEG);
   run(&f);
   const double Ry90Rz90[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
   assert_m3(f.k->body_R + 9, Ry90Rz90, 1e-15);
+  unload(&f);
+  /* Orientation (90, 90, 0) deg alone: R = Rx(90) Ry(90) = [0 0 1; 1 0 0; 0 1 0] (by hand),
+   * where Ry(90) Rx(90) would be [0 1 0; 0 0 -1; -1 0 0]. */
+  snprintf(text, sizeof text, CUSTOM, PI / 2, PI / 2);
+  f = load("custom.osim", text);
+  run(&f);
+  const double RxRy[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+  assert_m3(f.k->body_R + 9, RxRy, 1e-15);
   unload(&f);
 }
 

@@ -277,6 +277,12 @@ static void cli_model_info(void **state) {
   assert_non_null(strstr(text, "total mass   75.1646 kg"));
   assert_non_null(strstr(text, "92 muscles"));
   free(text);
+  /* Without MODEL: the bundled gait2392. */
+  assert_int_equal(test_run_hexi("model-info", txt), 0);
+  text = test_read_file(txt, NULL);
+  assert_non_null(strstr(text, "gait2392_thelen2003muscle.osim"));
+  assert_non_null(strstr(text, "23 coordinates"));
+  free(text);
   const char *bad = test_tmp("bad.osim");
   FILE *fp = fopen(bad, "wb");
   assert_non_null(fp);
