@@ -311,6 +311,11 @@ typedef struct solver_kin {
   double *point_pos;     /* every path point in ground, m (npoint x 3) */
   int *point_active;     /* 1 when the point is in its muscle's path (conditional points in range) (npoint) */
   double *muscle_length; /* muscle-tendon length: sum of the straight pieces between active points, m (nmuscle) */
+  /* joint geometry for derivatives (moment arms, later the equilibrium equations): */
+  double *joint_origin;  /* origin of each joint's child frame M in ground, m (njoint x 3) */
+  double *joint_axis_g;  /* each axis in ground: rotation k as turned by rotations 1..k-1, translations in F (njoint x 6 x 3) */
+  double *joint_rate;    /* d(axis function)/d(its coordinate) at q: rad or m per unit of the coordinate (njoint x 6) */
+  double *coupler_rate;  /* d q_dependent / d q_independent at q (ncoupler) */
 } solver_kin;
 
 /* Kinematic state sized for model; NULL when out of memory. Destroy accepts NULL. */
@@ -321,6 +326,12 @@ void solver_kin_destroy(solver_kin *kin);
  * independent ones in kin->q). Locked coordinates take the given value (the caller sets
  * it). Allocates nothing. HEXI_EINPUT when a value is not finite. */
 hexi_status solver_kinematics(const solver_model *model, const double *q, solver_kin *kin, hexi_error *err);
+/* Moment arms r_i = -dL_i/dq of every muscle about coordinate coord (m for a rotational
+ * coordinate, dimensionless for a translational one) into arm (nmuscle), analytically from
+ * the joint axes (a coordinate that drives couplers moves their dependents too; moving path
+ * points move with their coordinates; conditional points do not switch within a derivative).
+ * kin must hold solver_kinematics of the same model. Allocates nothing. */
+void solver_moment_arms(const solver_model *model, const solver_kin *kin, int coord, double *arm);
 
 #ifdef __cplusplus
 }

@@ -303,6 +303,49 @@ static void gait_moment_arms(void **state) {
   unload(&f);
 }
 
+/* Analytic moment arms (joint axes, moving points) against central differences of the
+ * lengths, every muscle about every coordinate, in a posture where no conditional point
+ * is near its switch; and the fixture's closed form. */
+static void analytic_moment_arms(void **state) {
+  fixture f = load(GAIT2392, NULL);
+  static const struct { const char *name; double value; } posture[] = {
+      {"pelvis_tilt", 0.1}, {"pelvis_list", 0.05}, {"pelvis_rotation", -0.1}, {"pelvis_ty", 0.93},
+      {"hip_flexion_r", 0.4}, {"hip_adduction_r", -0.1}, {"hip_rotation_r", 0.2}, {"knee_angle_r", -0.7},
+      {"ankle_angle_r", 0.1}, {"subtalar_angle_r", 0.05}, {"mtp_angle_r", -0.1}, {"hip_flexion_l", -0.2},
+      {"hip_adduction_l", 0.05}, {"knee_angle_l", -0.3}, {"ankle_angle_l", -0.15}, {"lumbar_extension", -0.1},
+      {"lumbar_bending", 0.05}, {"lumbar_rotation", 0.1}};
+  for (size_t i = 0; i < sizeof posture / sizeof posture[0]; i++) set(&f, posture[i].name, posture[i].value);
+  double *arm = calloc((size_t)f.m->nmuscle, sizeof *arm);
+  assert_non_null(arm);
+  double worst = 0;
+  for (int c = 0; c < f.m->ncoord; c++) {
+    run(&f);
+    solver_moment_arms(f.m, f.k, c, arm);
+    for (int i = 0; i < f.m->nmuscle; i++) {
+      double fd = moment_arm(&f, i, f.m->coord_name[c]);
+      if (fabs(arm[i] - fd) > worst) worst = fabs(arm[i] - fd);
+      if (fabs(arm[i] - fd) > FD_TOL)
+        fail_msg("%s about %s: analytic %.12g m, finite differences %.12g m", f.m->muscle_name[i], f.m->coord_name[c],
+                 arm[i], fd);
+    }
+  }
+  print_message("analytic vs finite-difference moment arms, 92 muscles x 23 coordinates: max difference %.2g m\n",
+                worst);
+  free(arm);
+  unload(&f);
+  f = load(FIXTURE, NULL);
+  set(&f, "flex", 0.4);
+  run(&f);
+  double x = 0.05 * cos(0.4) + 0.2 * sin(0.4), y = 0.05 * sin(0.4) - 0.2 * cos(0.4) - 0.3;
+  double arms[2];
+  solver_moment_arms(f.m, f.k, solver_model_coord(f.m, "flex"), arms);
+  assert_close(arms[0], 0.3 * x / sqrt(x * x + y * y), 1e-15);
+  /* The cord ends on the slider, which the coupler moves with flex (slide = 0.5 flex). */
+  assert_close(arms[1], moment_arm(&f, 1, "flex"), FD_TOL);
+  assert_true(fabs(arms[1]) > 0.01);
+  unload(&f);
+}
+
 static void compile_errors(void **state) {
   const char *two_parents =
       "<?xml version=\"1.0\"?>\n"
@@ -327,7 +370,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(gait_offsets),     cmocka_unit_test(gait_hip_flexion), cmocka_unit_test(pin_and_slider),
       cmocka_unit_test(custom_joint_order), cmocka_unit_test(gait_path_points), cmocka_unit_test(pin_moment_arm),
-      cmocka_unit_test(gait_moment_arms), cmocka_unit_test(compile_errors),
+      cmocka_unit_test(gait_moment_arms), cmocka_unit_test(analytic_moment_arms), cmocka_unit_test(compile_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
