@@ -21,10 +21,11 @@ void frames_job_defaults(frames_job *job) {
   job->nthread = geom_default_threads();
 }
 
-/* Load a mesh and make it fit for sampling (repair with a warning). */
+/* Load a mesh and make it fit for sampling (repair with a warning). Implausible
+ * extents are refused: frames on a mis-scaled mesh are meaningless. */
 static hexi_status load_and_prepare_mesh(const char *path, const char *unit, const char *part, hexi_mesh **mesh,
                                          hexi_error *err) {
-  cadin_mesh_options mo = {unit, part};
+  cadin_mesh_options mo = {unit, part, 1};
   if (cadin_mesh_load(path, &mo, mesh, err)) return err->status;
   if (geom_mesh_prepare(*mesh, err)) {
     hexi_mesh_free(*mesh);

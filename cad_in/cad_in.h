@@ -24,6 +24,8 @@ extern "C" {
 typedef struct cadin_mesh_options {
   const char *unit; /* "mm", "cm", "m" or "in" to override the file's unit; NULL: the format's own */
   const char *part; /* name of the one part to keep (exact, else case-insensitive); NULL: merge all parts (with a note) */
+  int refuse_implausible; /* 1: implausible extents (see CADIN_EXTENT_MIN/MAX) are bad input (HEXI_EINPUT) instead of
+                           * a warning; for commands that would sample a mis-scaled mesh */
 } cadin_mesh_options;
 
 /* A body interface (cuff, strap, seat, shell) measures between these across its
@@ -60,10 +62,10 @@ const char *cadin_mesh_formats(void);
  * triangles with a repeated vertex or zero area dropped (with a note), named parts
  * in mesh->part_name / tri_part (or only opt->part), mesh->unit and unit_scale
  * set to the unit the coordinates were read in. opt may be NULL. Warns when the
- * extents are implausible for a body interface.
+ * extents are implausible for a body interface (fails when opt->refuse_implausible).
  * Errors (HEXI_EINPUT, message naming the file and part): missing or unreadable
  * file, unknown format, unreadable content, unknown part, no triangles, NaN or
- * infinite coordinates. On failure *mesh is NULL. */
+ * infinite coordinates, implausible extents when refused. On failure *mesh is NULL. */
 hexi_status cadin_mesh_load(const char *path, const cadin_mesh_options *opt, hexi_mesh **mesh, hexi_error *err);
 
 /* cadin_mesh_load that also says what it did in *report (may be NULL). */

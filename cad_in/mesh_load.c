@@ -243,15 +243,16 @@ static hexi_status check_file(const char *path, const format_def **fmt, hexi_err
   return HEXI_OK;
 }
 
-/* Warn when the largest extent is implausible for a body interface, with the
- * --unit (of mm, cm, m, in) that brings it nearest to a typical interface size. */
-static void check_extents(const char *path, const char *part, const hexi_mesh *m, const char *unit_from,
-                          cadin_mesh_report *rep) {
+/* Warn (or, when refuse is set, fail with HEXI_EINPUT) when the largest extent is
+ * implausible for a body interface, with the --unit (of mm, cm, m, in) that brings
+ * it nearest to a typical interface size. */
+static hexi_status check_extents(const char *path, const char *part, const hexi_mesh *m, const char *unit_from,
+                                 int refuse, cadin_mesh_report *rep, hexi_error *err) {
   double lo[3], hi[3];
   hexi_mesh_bounds(m, lo, hi);
   double ext = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
   rep->extent_max = ext;
-  if (ext >= CADIN_EXTENT_MIN && ext <= CADIN_EXTENT_MAX) return;
+  if (ext >= CADIN_EXTENT_MIN && ext <= CADIN_EXTENT_MAX) return HEXI_OK;
   rep->implausible = 1;
   static const char *const options[] = {"mm", "cm", "m", "in"};
   double best = INFINITY;
@@ -270,10 +271,15 @@ static void check_extents(const char *path, const char *part, const hexi_mesh *m
   else
     snprintf(fix, sizeof fix, "check the unit of the CAD export");
   const char *from = !strcmp(unit_from, "option") ? "given by --unit" : !strcmp(unit_from, "file") ? "the file's unit" : "the default";
-  hexi_warn("%s%s%s%s: the mesh is %.4g m across (largest extent), implausibly %s for a body interface "
-            "(expected %g m to %g m) with coordinates in %s (%s); %s",
-            path, part ? " (part '" : "", part ? part : "", part ? "')" : "", ext, ext > CADIN_EXTENT_MAX ? "large" : "small",
-            CADIN_EXTENT_MIN, CADIN_EXTENT_MAX, m->unit, from, fix);
+  char msg[HEXI_ERR_MSG];
+  snprintf(msg, sizeof msg,
+           "%s%s%s%s: the mesh is %.4g m across (largest extent), implausibly %s for a body interface "
+           "(expected %g m to %g m) with coordinates in %s (%s); %s",
+           path, part ? " (part '" : "", part ? part : "", part ? "')" : "", ext, ext > CADIN_EXTENT_MAX ? "large" : "small",
+           CADIN_EXTENT_MIN, CADIN_EXTENT_MAX, m->unit, from, fix);
+  if (refuse) return hexi_fail(err, HEXI_EINPUT, "%s", msg);
+  hexi_warn("%s", msg);
+  return HEXI_OK;
 }
 
 /* ---------------------------------------------------------------- units */
@@ -508,7 +514,7 @@ hexi_status cadin_mesh_load_report(const char *path, const cadin_mesh_options *o
     part_list(&ld, list, sizeof list);
     hexi_note("%s: merged %d parts: %s (--part NAME keeps one)", path, ld.npart, list);
   }
-  check_extents(path, part_label, m, rep->unit_from, rep);
+  st = check_extents(path, part_label, m, rep->unit_from, opt && opt->refuse_implausible, rep, err);
 
 done:
   loader_free(&ld);

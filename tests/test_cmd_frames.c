@@ -1,6 +1,7 @@
 /* hexi shape and hexi frames from the command line: outputs, summaries, bad input. */
 #include "support.h"
 
+#include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,7 +24,27 @@ static char *run_ok(const char *args) {
   return text;
 }
 
-/* Run args expecting exit 2 with a message containing what, and no file at out. */
+/* 1 when the directory of out holds a scratch file ".<base>.tmp-<pid>" of it
+ * (hexi_tmp_path_for), left by a run of hexi in another process. */
+static int scratch_left(const char *out) {
+  char dir[4096], prefix[4096];
+  snprintf(dir, sizeof dir, "%s", out);
+  char *slash = strrchr(dir, '/');
+  const char *base = slash ? slash + 1 : out;
+  snprintf(prefix, sizeof prefix, ".%s.tmp-", base);
+  if (slash) *slash = '\0';
+  else snprintf(dir, sizeof dir, ".");
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  int found = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d))
+    if (!strncmp(e->d_name, prefix, strlen(prefix))) found = 1;
+  closedir(d);
+  return found;
+}
+
+/* Run args expecting exit 2 with a message containing what, and no file (nor a
+ * scratch file of it) at out. */
 static void run_bad(const char *args, const char *what, const char *out) {
   const char *log = test_tmp("bad.txt");
   remove(out);
@@ -33,6 +54,7 @@ static void run_bad(const char *args, const char *what, const char *out) {
   assert_int_equal(rc, 2);
   assert_non_null(strstr(text, what));
   assert_false(test_file_exists(out));
+  assert_false(scratch_left(out));
   free(text);
 }
 
@@ -135,6 +157,26 @@ static void bad_input(void **state) {
   fclose(fp);
   snprintf(args, sizeof args, "frames '%s' --seat -o '%s'", nan_stl, csv);
   run_bad(args, "nan.stl", csv);
+  /* a millimetre cuff read as metres is 240 m across: refused with the unit that fits */
+  snprintf(args, sizeof args, "frames '%s' --cuff --unit m -o '%s'", stl, csv);
+  run_bad(args, "did you mean --unit mm?", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb '%s' --limb-unit m -o '%s'", stl, stl, csv);
+  run_bad(args, "implausibly large", csv);
+  /* unknown format, empty mesh */
+  const char *xyz = tmp_keep(b4, "cuff.xyz");
+  fp = fopen(xyz, "w");
+  assert_non_null(fp);
+  fputs("0 0 0\n", fp);
+  fclose(fp);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", xyz, csv);
+  run_bad(args, "unknown mesh format '.xyz'", csv);
+  const char *empty = tmp_keep(b4, "empty.stl");
+  fp = fopen(empty, "w");
+  assert_non_null(fp);
+  fputs("solid e\nendsolid e\n", fp);
+  fclose(fp);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", empty, csv);
+  run_bad(args, "holds no triangles", csv);
   /* shape: unknown kind, bad sizes */
   snprintf(args, sizeof args, "shape sphere -o '%s'", csv);
   run_bad(args, "unknown shape", csv);
