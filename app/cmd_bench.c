@@ -7,7 +7,7 @@
 static int bench_frames_cmd(int argc, char **argv) {
   int json = 0, threads = 2, repeat = 3;
   const cli_opt opts[] = {
-      {"json", CLI_FLAG, &json, 0, NULL, NULL, NULL, "print one JSON object"},
+      {"json", CLI_FLAG, &json, 0, NULL, NULL, "off: text", "print one JSON object"},
       {"threads", CLI_INT, &threads, 0, "N", NULL, "2", "sampling threads"},
       {"repeat", CLI_INT, &repeat, 0, "N", NULL, "3", "runs; times are medians"},
       {0}};

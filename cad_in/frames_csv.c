@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 enum { COL_NAME, COL_LINE, COL_NODE, COL_ANGLE, COL_O, COL_N = COL_O + 3, COL_T = COL_N + 3, COL_B = COL_T + 3,
        COL_AREA = COL_B + 3, COL_H, COL_GAP = COL_H + 3, NCOL };
@@ -40,8 +41,12 @@ static int parse_num(const char *s, double *x) {
 }
 
 hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_error *err) {
+  struct stat sb;
+  if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+    return hexi_fail(err, HEXI_EINPUT, "%s: is a directory, not a frames CSV; give the CSV written by 'hexi frames'",
+                     path);
   FILE *fp = fopen(path, "r");
-  if (!fp) return hexi_fail(err, HEXI_EINPUT, "%s: cannot open (%s)", path, strerror(errno));
+  if (!fp) return hexi_fail(err, HEXI_EINPUT, "%s: cannot open the frames CSV (%s); check the path", path, strerror(errno));
   char *line = NULL;
   size_t cap = 0;
   char *field[MAX_FIELDS];

@@ -654,6 +654,17 @@ static void bad_input_exits_2_and_leaves_nothing(void **state) {
   snprintf(args, sizeof args, "/nonexistent/frames.csv -o %s", out);
   assert_int_equal(run_export(args, log), 2);
   assert_false(test_file_exists(out));
+  char *msg = test_read_file(log, NULL);
+  assert_non_null(strstr(msg, "/nonexistent/frames.csv: cannot open the frames CSV"));
+  assert_non_null(strstr(msg, "check the path"));
+  free(msg);
+  /* a directory is not a CSV (not "an empty file") */
+  snprintf(args, sizeof args, "/tmp -o %s", out);
+  assert_int_equal(run_export(args, log), 2);
+  assert_false(test_file_exists(out));
+  msg = test_read_file(log, NULL);
+  assert_non_null(strstr(msg, "/tmp: is a directory"));
+  free(msg);
   /* malformed number: line and column named */
   hexi_frameset set;
   make_frames(&set, 4, 0);
