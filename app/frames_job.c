@@ -144,6 +144,14 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
     if (geom_limb_nodes(&limb, job->max_gap, job->nthread, &res->set, 0, &res->nmiss, &res->nfar, miss_ids, far_ids,
                         FRAMES_REPORT_NAMES, err))
       goto done;
+    if (res->set.nframe > 0 && res->nmiss == res->set.nframe) {
+      hexi_fail(err, HEXI_EINPUT,
+                "%s: the ray along n from every one of the %d frames of %s misses the limb; give the limb worn in "
+                "this interface, in the same coordinates%s",
+                job->limb_path ? job->limb_path : "--limb-cone", res->set.nframe, job->mesh_path,
+                job->limb_path ? " and unit (--limb-unit)" : " (centres X0,Y0,Z0 and X1,Y1,Z1 in m)");
+      goto done;
+    }
     res->has_limb = 1;
     for (int i = 0; i < res->set.nframe; i++) {
       if (res->set.frame[i].gap < res->gap_lo) res->gap_lo = res->set.frame[i].gap;

@@ -162,6 +162,11 @@ static void bad_input(void **state) {
   run_bad(args, "did you mean --unit mm?", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --limb '%s' --limb-unit m -o '%s'", stl, stl, csv);
   run_bad(args, "implausibly large", csv);
+  /* a limb that no frame's ray meets (a plate beside the cuff, a cone far away) */
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb '%s' -o '%s'", stl, plate, csv);
+  run_bad(args, "misses the limb", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb-cone 1,1,0,1,1,-0.2,0.05,0.05 --every 90 -o '%s'", stl, csv);
+  run_bad(args, "misses the limb", csv);
   /* unknown format, empty mesh */
   const char *xyz = tmp_keep(b4, "cuff.xyz");
   fp = fopen(xyz, "w");
