@@ -39,6 +39,10 @@ int cli_parse(const char *command, const char *synopsis, const char *description
 /* Print an error record as "hexi <command>: message" and return its exit code. */
 int cli_report(const char *command, const hexi_error *err);
 
+/* Meshes from this many triangles make long work (CGAL analysis and repair take
+ * seconds): commands then show stage progress on stderr (silenced by --quiet). */
+#define CLI_PROGRESS_MIN_TRIANGLES 100000
+
 /* Subcommands: each is int cmd_<name>(int argc, char **argv), argv[0] the name. */
 typedef struct cli_command {
   const char *name;

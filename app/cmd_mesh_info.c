@@ -137,18 +137,30 @@ int cmd_mesh_info(int argc, char **argv) {
   int *count = part_counts(mesh);
   if (!count) {
     hexi_fail(&err, HEXI_ECOMPUTE, "%s: out of memory", pos[0]);
-  } else if (!geom_mesh_analyse(mesh, &stats, &err)) {
+    goto done;
+  }
+  /* stages: analysis (self-intersections take the time), repair */
+  hexi_progress pr = {0};
+  if (mesh->ntri >= CLI_PROGRESS_MIN_TRIANGLES) {
+    hexi_progress_begin(&pr, pos[0], 2);
+    hexi_progress_update(&pr, 0);
+  }
+  if (!geom_mesh_analyse(mesh, &stats, &err)) {
+    if (pr.label) hexi_progress_update(&pr, 1);
     /* Everything printed describes the mesh as given; the repair (which changes
      * the mesh, its parts and unit excepted) only says what hexi would fix. */
     double lo[3], hi[3];
     hexi_mesh_bounds(mesh, lo, hi);
     if (!geom_mesh_repair(mesh, &report, &err)) {
+      if (pr.label) hexi_progress_end(&pr);
       geom_repair_report_describe(&report, repair, sizeof repair);
       if (!report.changed) snprintf(repair, sizeof repair, "none needed");
       if (json) rc = print_json(pos[0], mesh, count, lo, hi, &stats, &report, repair);
       else print_text(pos[0], mesh, count, lo, hi, &stats, repair);
     }
   }
+  if (pr.label && err.status && pr.tty && !hexi_log_quiet()) fputc('\n', stderr); /* end the bar */
+done:
   free(count);
   hexi_mesh_free(mesh);
   if (err.status) return cli_report("mesh-info", &err);

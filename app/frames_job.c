@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app/cli.h"
 #include "cad_in/cad_in.h"
 
 #define FRAMES_REPORT_NAMES 20 /* frames named in a warning before "... and N more" */
@@ -21,12 +22,25 @@ void frames_job_defaults(frames_job *job) {
   job->nthread = geom_default_threads();
 }
 
+/* Stage progress of one job on a large mesh (pr->label NULL: none shown). */
+static void stage_done(hexi_progress *pr, int *stage) {
+  ++*stage;
+  if (pr->label) hexi_progress_update(pr, *stage);
+}
+
 /* Load a mesh and make it fit for sampling (repair with a warning). Implausible
- * extents are refused: frames on a mis-scaled mesh are meaningless. */
+ * extents are refused: frames on a mis-scaled mesh are meaningless. Once the
+ * interface mesh (first load, *stage 0) is read, a large one starts the stage
+ * progress pr for nstage stages. */
 static hexi_status load_and_prepare_mesh(const char *path, const char *unit, const char *part, hexi_mesh **mesh,
-                                         hexi_error *err) {
+                                         hexi_progress *pr, int nstage, int *stage, hexi_error *err) {
   cadin_mesh_options mo = {unit, part, 1};
   if (cadin_mesh_load(path, &mo, mesh, err)) return err->status;
+  if (*stage == 0 && (*mesh)->ntri >= CLI_PROGRESS_MIN_TRIANGLES) {
+    hexi_progress_begin(pr, path, nstage);
+    hexi_progress_update(pr, 0);
+  }
+  stage_done(pr, stage);
   if (geom_mesh_prepare(*mesh, err)) {
     hexi_mesh_free(*mesh);
     *mesh = NULL;
@@ -77,8 +91,14 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
   else
     base_name(job->mesh_path, res->iface, sizeof res->iface);
 
-  if (load_and_prepare_mesh(job->mesh_path, job->unit, job->part, &mesh, err)) goto done;
+  /* stages: read, repair, acceleration structures, axis fit (when fitted), sampling; limb mesh: read,
+   * repair, acceleration structures, nodes; parametric limb: nodes */
+  hexi_progress pr = {0};
+  int stage = 0, nstage = 3 + (!job->seat && !job->has_axis) + 1 + (job->limb_path ? 4 : job->has_cone);
+  if (load_and_prepare_mesh(job->mesh_path, job->unit, job->part, &mesh, &pr, nstage, &stage, err)) goto done;
+  stage_done(&pr, &stage);
   if (geom_scene_create(mesh, &scene, err)) goto done;
+  stage_done(&pr, &stage);
 
   if (!job->seat) {
     if (job->has_axis) {
@@ -88,13 +108,15 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
         hexi_fail(err, HEXI_EINPUT, "--axis: the direction DX,DY,DZ is zero");
         goto done;
       }
-    } else if (geom_fit_axis(scene, &res->ax, &res->fit_radius, &res->fit_rms, err)) {
-      goto done;
+    } else {
+      if (geom_fit_axis(scene, &res->ax, &res->fit_radius, &res->fit_rms, err)) goto done;
+      stage_done(&pr, &stage);
     }
     geom_cuff_options co = {res->iface, res->ax, job->has_front, {0, 0, 0}, job->every, job->from, job->to,
                             job->spacing, job->nthread};
     if (job->has_front) hexi_v3_copy(co.front, job->front);
     if (geom_cuff_frames(scene, &co, &res->set, &res->st, err)) goto done;
+    stage_done(&pr, &stage);
   } else {
     geom_seat_options so = {res->iface, {job->up[0], job->up[1], job->up[2]}, {1, 0, 0}, job->rows, job->cols, 0, 0,
                             job->max_tilt, job->nthread};
@@ -106,6 +128,7 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
       so.cell_w = so.cell_l = job->spacing;
     }
     if (geom_seat_frames(scene, &so, &res->set, &res->st, err)) goto done;
+    stage_done(&pr, &stage);
   }
 
   res->gap_lo = INFINITY;
@@ -114,8 +137,11 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
     geom_limb_cone cone;
     geom_limb limb = {NULL, NULL};
     if (job->limb_path) {
-      if (load_and_prepare_mesh(job->limb_path, job->limb_unit, NULL, &limb_mesh, err)) goto done;
+      if (load_and_prepare_mesh(job->limb_path, job->limb_unit, NULL, &limb_mesh, &pr, nstage, &stage, err))
+        goto done;
+      stage_done(&pr, &stage);
       if (geom_scene_create(limb_mesh, &limb_scene, err)) goto done;
+      stage_done(&pr, &stage);
       limb.scene = limb_scene;
     } else {
       const double *c = job->limb_cone;
@@ -144,6 +170,7 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
     if (geom_limb_nodes(&limb, job->max_gap, job->nthread, &res->set, 0, &res->nmiss, &res->nfar, miss_ids, far_ids,
                         FRAMES_REPORT_NAMES, err))
       goto done;
+    stage_done(&pr, &stage);
     if (res->set.nframe > 0 && res->nmiss == res->set.nframe) {
       hexi_fail(err, HEXI_EINPUT,
                 "%s: the ray along n from every one of the %d frames of %s misses the limb; give the limb worn in "
@@ -162,7 +189,9 @@ hexi_status frames_job_run(const frames_job *job, frames_result *res, hexi_error
     snprintf(what, sizeof what, "are farther than --max-gap %.1f mm from the limb", 1e3 * job->max_gap);
     warn_names(res->iface, &res->set, far_ids, res->nfar, what);
   }
+  if (pr.label) hexi_progress_end(&pr);
 done:
+  if (pr.label && err->status && pr.tty && !hexi_log_quiet()) fputc('\n', stderr); /* end the bar */
   free(miss_ids);
   free(far_ids);
   geom_scene_destroy(limb_scene);
