@@ -24,6 +24,14 @@ static char *run_ok(const char *args) {
   return text;
 }
 
+/* Write text to path (a small hand-made input file). */
+static void write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  fputs(text, fp);
+  fclose(fp);
+}
+
 /* 1 when the directory of out holds a scratch file ".<base>.tmp-<pid>" of it
  * (hexi_tmp_path_for), left by a run of hexi in another process. */
 static int scratch_left(const char *out) {
@@ -150,11 +158,8 @@ static void bad_input(void **state) {
   run_bad(args, "must be positive", csv);
   /* NaN coordinates */
   const char *nan_stl = tmp_keep(b4, "nan.stl");
-  FILE *fp = fopen(nan_stl, "w");
-  assert_non_null(fp);
-  fputs("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
-        "endsolid x\n", fp);
-  fclose(fp);
+  write_text(nan_stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
+                      "endfacet\nendsolid x\n");
   snprintf(args, sizeof args, "frames '%s' --seat -o '%s'", nan_stl, csv);
   run_bad(args, "nan.stl", csv);
   /* a millimetre cuff read as metres is 240 m across: refused with the unit that fits */
@@ -169,17 +174,11 @@ static void bad_input(void **state) {
   run_bad(args, "misses the limb", csv);
   /* unknown format, empty mesh */
   const char *xyz = tmp_keep(b4, "cuff.xyz");
-  fp = fopen(xyz, "w");
-  assert_non_null(fp);
-  fputs("0 0 0\n", fp);
-  fclose(fp);
+  write_text(xyz, "0 0 0\n");
   snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", xyz, csv);
   run_bad(args, "unknown mesh format '.xyz'", csv);
   const char *empty = tmp_keep(b4, "empty.stl");
-  fp = fopen(empty, "w");
-  assert_non_null(fp);
-  fputs("solid e\nendsolid e\n", fp);
-  fclose(fp);
+  write_text(empty, "solid e\nendsolid e\n");
   snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", empty, csv);
   run_bad(args, "holds no triangles", csv);
   /* shape: unknown kind, bad sizes */
