@@ -81,6 +81,10 @@ typedef struct hexi_outfile {
   char tmp_path[4096]; /* temporary path */
 } hexi_outfile;
 hexi_status hexi_outfile_open(hexi_outfile *out, const char *path, hexi_error *err);
+/* HEXI_EINPUT (message naming path) unless path can name an output file: not
+ * empty, not ending in '/', not an existing directory. hexi_outfile_open checks
+ * this; writers that let a library write the file call it first. */
+hexi_status hexi_output_path_check(const char *path, hexi_error *err);
 hexi_status hexi_outfile_commit(hexi_outfile *out, hexi_error *err);
 void hexi_outfile_abort(hexi_outfile *out);
 /* Temporary path for libraries that write files themselves (assimp, OCCT):

@@ -16,8 +16,19 @@ void hexi_tmp_path_for(const char *path, char *tmp, size_t tmp_size) {
     snprintf(tmp, tmp_size, ".%s.tmp-%ld", path, (long)getpid());
 }
 
+hexi_status hexi_output_path_check(const char *path, hexi_error *err) {
+  size_t len = strlen(path);
+  struct stat sb;
+  if (len == 0) return hexi_fail(err, HEXI_EINPUT, "the output file name is empty; give a file name");
+  if (path[len - 1] == '/' || (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)))
+    return hexi_fail(err, HEXI_EINPUT, "%s: is a directory, not an output file; give a file name (e.g. %s%sframes.csv)",
+                     path, path, path[len - 1] == '/' ? "" : "/");
+  return HEXI_OK;
+}
+
 hexi_status hexi_outfile_open(hexi_outfile *out, const char *path, hexi_error *err) {
   memset(out, 0, sizeof *out);
+  if (hexi_output_path_check(path, err)) return err->status;
   if (strlen(path) + 32 >= sizeof out->path)
     return hexi_fail(err, HEXI_EINPUT, "%s: output path too long", path);
   snprintf(out->path, sizeof out->path, "%s", path);

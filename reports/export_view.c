@@ -242,6 +242,7 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
                      format_id);
   if (surface && (surface->nvert <= 0 || surface->ntri <= 0))
     return hexi_fail(err, HEXI_EINPUT, "%s: the surface mesh is empty", surface->source);
+  if (hexi_output_path_check(path, err)) return err->status;
   export_settings es = export_settings_of(set, opt);
   view_scene v;
   if (view_scene_build(&v, set, surface, es.glyph, scale, es.title))

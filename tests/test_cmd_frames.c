@@ -172,6 +172,14 @@ static void bad_input(void **state) {
   run_bad(args, "misses the limb", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --limb-cone 1,1,0,1,1,-0.2,0.05,0.05 --every 90 -o '%s'", stl, csv);
   run_bad(args, "misses the limb", csv);
+  /* the output names a directory: bad usage, not a failed computation */
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", csv);
+  *strrchr(dir, '/') = '\0';
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", stl, dir);
+  assert_int_equal(test_run_hexi(args, test_tmp("bad.txt")), 2);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s/'", stl, dir);
+  run_bad(args, "is a directory, not an output file", csv);
   /* unknown format, empty mesh */
   const char *xyz = tmp_keep(b4, "cuff.xyz");
   write_text(xyz, "0 0 0\n");

@@ -717,6 +717,11 @@ static void bad_input_exits_2_and_leaves_nothing(void **state) {
   assert_int_equal(run_export(args, NULL), 2);
   snprintf(args, sizeof args, "%s -o /nonexistent-dir/x.glb", csv);
   assert_int_equal(run_export(args, NULL), 2);
+  /* the output names a directory (exit 2, not 1) */
+  snprintf(args, sizeof args, "%s -o /tmp --format step", csv);
+  assert_int_equal(run_export(args, NULL), 2);
+  snprintf(args, sizeof args, "%s -o /tmp/ --format glb", csv);
+  assert_int_equal(run_export(args, NULL), 2);
   hexi_frameset_free(&set);
 }
 
