@@ -487,7 +487,11 @@ hexi_status cadin_mesh_load_report(const char *path, const cadin_mesh_options *o
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory for %zu triangles", path, ntri);
     goto done;
   }
-  snprintf(m->source, sizeof m->source, "%s", path);
+  /* Later messages (repair, axis fit, sampling) name the part through source. */
+  if (keep >= 0)
+    snprintf(m->source, sizeof m->source, "%s (part '%s')", path, ld.part[keep]);
+  else
+    snprintf(m->source, sizeof m->source, "%s", path);
   double factor = 1;
   if ((st = decide_unit(path, fmt, opt, ld.info3mf, m, &factor, rep, err)) || (st = set_parts(m, &ld, keep, err)) ||
       (st = gather(&ld, keep, factor, m, rep)) ||

@@ -136,7 +136,8 @@ typedef struct hexi_mesh {
   int npart;            /* number of named parts (>= 1) */
   char **part_name;     /* part names (npart), never NULL strings */
   int *tri_part;        /* part id of each triangle (ntri) */
-  char source[4096];    /* file it came from, or a description ("parametric cuff") */
+  char source[4096];    /* file it came from ("cuff.obj", "cuff.obj (part 'shell')" when one part was selected),
+                         * or a description ("parametric cuff"); for messages */
   char unit[16];        /* unit of the source file ("mm", "m", ...) */
   double unit_scale;    /* metres per source unit */
 } hexi_mesh;

@@ -252,6 +252,7 @@ static void obj_groups_are_parts(void **state) {
   m = load_ok(path, NULL, "lid", &rep);
   assert_int_equal(m->npart, 1);
   assert_string_equal(m->part_name[0], "lid");
+  assert_non_null(strstr(m->source, "box.obj (part 'lid')")); /* later messages name the part */
   check_counts(m, m->npart, 2, 4);
   for (int i = 0; i < m->nvert; i++) assert_true(fabs(m->vert[3 * i + 2] - 0.1) < 1e-15);
   for (int t = 0; t < m->ntri; t++) assert_int_equal(m->tri_part[t], 0);
