@@ -280,7 +280,7 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
   hexi_v3_copy(c.d, opt->axis.d);
   if (hexi_v3_normalize(c.d) == 0) return hexi_fail(err, HEXI_EINPUT, "the cuff axis direction is zero");
   c.full = span >= 360 - CUFF_FULL_TOL_DEG;
-  double nl = c.full ? ceil(360 / opt->every_deg - 1e-9) : floor(span / opt->every_deg + 1e-9) + 1;
+  double nl = c.full ? ceil(360 / opt->every_deg - GEOM_REL_EPS) : floor(span / opt->every_deg + GEOM_REL_EPS) + 1;
   if (nl > CUFF_MAX_LINES)
     return hexi_fail(err, HEXI_EINPUT, "--every %g deg gives %.0f lines (at most %d); use a larger step",
                      opt->every_deg, nl, CUFF_MAX_LINES);
@@ -302,7 +302,7 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
   geom_perpendicular(c.d, b0);
   if (opt->has_front) {
     hexi_v3_axpy(c.r0, opt->front, -hexi_v3_dot(opt->front, c.d), c.d);
-    if (hexi_v3_normalize(c.r0) < 1e-9 * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
+    if (hexi_v3_normalize(c.r0) < GEOM_REL_EPS * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
       return hexi_fail(err, HEXI_EINPUT, "--front %g,%g,%g is parallel to the cuff axis; give a direction across it",
                        opt->front[0], opt->front[1], opt->front[2]);
   } else {

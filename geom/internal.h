@@ -6,6 +6,10 @@
 
 #define GEOM_PI 3.14159265358979323846
 #define GEOM_DEG (GEOM_PI / 180.0)
+/* Relative rounding allowance: a count taken from a ratio (lines in 360 deg, rows
+ * in a length) that is within this of an integer is that integer, and a vector
+ * whose projection keeps less than this fraction of its length is parallel. */
+#define GEOM_REL_EPS 1e-9
 
 /* Unit vector perpendicular to a (unit): the one of +x, +y, +z projected off a
  * that is longest, normalised. */

@@ -22,7 +22,7 @@ static void cone_closest(const geom_limb_cone *c, const double o[3], double h[3]
   hexi_v3_sub(w, c->p_distal, c->p_proximal);
   double len = hexi_v3_normalize(w);
   hexi_v3_axpy(u, c->u, -hexi_v3_dot(c->u, w), w);
-  if (hexi_v3_normalize(u) < 1e-9) geom_perpendicular(w, u);
+  if (hexi_v3_normalize(u) < GEOM_REL_EPS) geom_perpendicular(w, u);
   hexi_v3_cross(v, w, u);
   hexi_v3_sub(q, o, c->p_proximal);
   double s = hexi_v3_dot(q, w);

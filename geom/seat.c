@@ -69,7 +69,7 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
   hexi_v3_copy(c.up, opt->up);
   if (hexi_v3_normalize(c.up) == 0) return hexi_fail(err, HEXI_EINPUT, "the seat's up direction is zero");
   hexi_v3_axpy(c.front, opt->front, -hexi_v3_dot(opt->front, c.up), c.up);
-  if (hexi_v3_normalize(c.front) < 1e-9 * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
+  if (hexi_v3_normalize(c.front) < GEOM_REL_EPS * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
     return hexi_fail(err, HEXI_EINPUT, "the seat's front direction %g,%g,%g is parallel to up; give --front along "
                      "the seat", opt->front[0], opt->front[1], opt->front[2]);
   /* columns run along b = n x t = up x rear = front x up for a level seat */
@@ -105,8 +105,8 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
       return hexi_fail(err, HEXI_EINPUT, "%s: the seat has no extent across up (%g x %g m); check --up", m->source,
                        amax - amin, smax - smin);
   } else if (c.rows == 0) {
-    c.rows = (int)floor((amax - amin) / c.cell_l + 1e-9);
-    c.cols = (int)floor((smax - smin) / c.cell_w + 1e-9);
+    c.rows = (int)floor((amax - amin) / c.cell_l + GEOM_REL_EPS);
+    c.cols = (int)floor((smax - smin) / c.cell_w + GEOM_REL_EPS);
     if (c.rows < 1) c.rows = 1;
     if (c.cols < 1) c.cols = 1;
   }

@@ -167,7 +167,7 @@ static double cone_basis(const geom_limb_cone *c, double u[3], double v[3], doub
   hexi_v3_sub(w, c->p_distal, c->p_proximal);
   double len = hexi_v3_normalize(w);
   hexi_v3_axpy(u, c->u, -hexi_v3_dot(c->u, w), w);
-  if (hexi_v3_normalize(u) < 1e-9) geom_perpendicular(w, u);
+  if (hexi_v3_normalize(u) < GEOM_REL_EPS) geom_perpendicular(w, u);
   hexi_v3_cross(v, w, u);
   return len;
 }
@@ -217,6 +217,10 @@ hexi_status geom_shape_limb(const geom_limb_cone *c, int nseg, int nring, hexi_m
   return HEXI_OK;
 }
 
+/* |A| of the ray-cone quadratic below which it is linear: the ray runs parallel
+ * to a generator (A is dimensionless, of order 1 for a ray across the axis). */
+#define CONE_RAY_LINEAR_EPS 1e-15
+
 int geom_limb_cone_ray(const geom_limb_cone *c, const double o[3], const double d[3], double tmin, double *t_out,
                        double p_out[3]) {
   double u[3], v[3], w[3];
@@ -233,7 +237,7 @@ int geom_limb_cone_ray(const geom_limb_cone *c, const double o[3], const double 
   double A = dx * dx + dy * dy - rd * rd, B = 2 * (ox * dx + oy * dy - ro * rd), C = ox * ox + oy * oy - ro * ro;
   double roots[2];
   int nroot = 0;
-  if (fabs(A) < 1e-15) {
+  if (fabs(A) < CONE_RAY_LINEAR_EPS) {
     if (fabs(B) > 0) roots[nroot++] = -C / B;
   } else {
     double disc = B * B - 4 * A * C;
