@@ -276,16 +276,20 @@ extern "C" hexi_status cgal_closest_create(const hexi_mesh *m, cgal_closest **tr
 }
 
 extern "C" double cgal_closest_query(const cgal_closest *c, const double p[3], double out[3], int *tri) {
-  if (c->triangles.empty()) {
-    out[0] = out[1] = out[2] = NAN;
-    if (tri) *tri = -1;
-    return NAN;
+  try {
+    if (!c->triangles.empty()) {
+      Point q(p[0], p[1], p[2]);
+      auto hit = c->tree.closest_point_and_primitive(q);
+      for (int k = 0; k < 3; k++) out[k] = hit.first[k];
+      if (tri) *tri = c->triangle_id[(size_t)(hit.second - c->triangles.begin())];
+      return std::sqrt(CGAL::squared_distance(q, hit.first));
+    }
+  } catch (...) {
+    /* no exception crosses the C boundary: answered as "no closest point" below */
   }
-  Point q(p[0], p[1], p[2]);
-  auto hit = c->tree.closest_point_and_primitive(q);
-  for (int k = 0; k < 3; k++) out[k] = hit.first[k];
-  if (tri) *tri = c->triangle_id[(size_t)(hit.second - c->triangles.begin())];
-  return std::sqrt(CGAL::squared_distance(q, hit.first));
+  out[0] = out[1] = out[2] = NAN;
+  if (tri) *tri = -1;
+  return NAN;
 }
 
 extern "C" void cgal_closest_destroy(cgal_closest *c) { delete c; }

@@ -44,7 +44,7 @@ hexi_status cgal_soup_repair(const hexi_mesh *mesh, cgal_soup *out, cgal_repair_
 typedef struct cgal_closest cgal_closest;
 hexi_status cgal_closest_create(const hexi_mesh *mesh, cgal_closest **tree, hexi_error *err);
 /* Closest point to p; writes out and *tri (may be NULL); returns the distance, m.
- * NAN (and tri -1) when the tree holds no triangle. */
+ * NAN (and tri -1) when the tree holds no triangle (or CGAL threw). */
 double cgal_closest_query(const cgal_closest *tree, const double p[3], double out[3], int *tri);
 void cgal_closest_destroy(cgal_closest *tree); /* accepts NULL */
 
