@@ -74,7 +74,6 @@ int cmd_demo(int argc, char **argv) {
   }
   hexi_error err;
   hexi_error_clear(&err);
-  if (hexi_mkdir_p(out_dir, &err)) return cli_report("demo", &err);
 
   frames_result res[DEMO_NINTERFACE];
   frames_job job[DEMO_NINTERFACE];
@@ -104,13 +103,17 @@ int cmd_demo(int argc, char **argv) {
       j->spacing = d->spacing;
     }
     hexi_note("demo: %s (%s)", d->name, mesh_path[i]);
-    if (frames_job_run(j, &res[i], &err) || export_all(&res[i].set, out_dir, d->name, &err)) {
+    if (frames_job_run(j, &res[i], &err)) {
       frames_result_free(&res[i]);
       rc = cli_report("demo", &err);
       break;
     }
     ndone++;
   }
+  /* Export only once every interface sampled, so bad input writes no file. */
+  if (rc == 0 && hexi_mkdir_p(out_dir, &err)) rc = cli_report("demo", &err);
+  for (int i = 0; rc == 0 && i < ndone; i++)
+    if (export_all(&res[i].set, out_dir, study[i].name, &err)) rc = cli_report("demo", &err);
   if (rc == 0) {
     int total = 0;
     double total_area = 0;

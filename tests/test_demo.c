@@ -5,6 +5,8 @@
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cad_in/cad_in.h"
 
@@ -92,10 +94,44 @@ static void demo_bad_data_dir(void **state) {
   free(text);
 }
 
+/* A data folder whose last interface (the seat) is broken: the demo stops with
+ * exit 2 naming it and writes nothing, not even the output folder. */
+static void demo_bad_interface_writes_nothing(void **state) {
+  char data[4096], examples[4096], out[4096], src[8192], dst[8192], args[16384];
+  snprintf(data, sizeof data, "%s", test_tmp("demo-data"));
+  snprintf(examples, sizeof examples, "%s/examples", data);
+  snprintf(out, sizeof out, "%s", test_tmp("demo-none"));
+  mkdir(data, 0777);
+  mkdir(examples, 0777);
+  const char *files[] = {"thigh_cuff.stl", "thigh_limb.stl", "shank_cuff.stl", "shank_limb.stl", "foot_strap.stl",
+                         "foot_limb.stl", "seat_thigh.stl"};
+  for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+    snprintf(src, sizeof src, "%s/examples/%s", HEXI_DATA_DIR, files[i]);
+    snprintf(dst, sizeof dst, "%s/%s", examples, files[i]);
+    remove(dst);
+    assert_int_equal(symlink(src, dst), 0);
+  }
+  snprintf(dst, sizeof dst, "%s/seat.stl", examples);
+  FILE *fp = fopen(dst, "w");
+  assert_non_null(fp);
+  fputs("solid seat\nendsolid seat\n", fp);
+  fclose(fp);
+  snprintf(args, sizeof args, "rm -rf '%s'", out);
+  assert_int_equal(system(args), 0);
+  snprintf(args, sizeof args, "demo -o '%s' --data '%s'", out, data);
+  const char *log = test_tmp("demo-none.txt");
+  assert_int_equal(test_run_hexi(args, log), 2);
+  char *text = test_read_file(log, NULL);
+  assert_non_null(strstr(text, "seat.stl: holds no triangles"));
+  free(text);
+  assert_false(test_file_exists(out));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(demo_writes_every_interface),
       cmocka_unit_test(demo_bad_data_dir),
+      cmocka_unit_test(demo_bad_interface_writes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
