@@ -117,6 +117,49 @@ static void shape_and_cuff_frames(void **state) {
   hexi_frameset_free(&set);
 }
 
+/* An open cylinder (radius 120 mm, length 200 mm) as OBJ in mm with every fifth
+ * triangle flipped: hexi frames repairs it, says what it repaired, and samples
+ * the same 24 x 11 frames as on the clean cylinder. */
+static void flipped_input_repaired_with_warning(void **state) {
+  enum { NAROUND = 48, NALONG = 10 };
+  char b1[4096], b2[4096], args[16384];
+  const char *obj = tmp_keep(b1, "flipped.obj"), *csv = tmp_keep(b2, "flipped.csv");
+  FILE *fp = fopen(obj, "w");
+  assert_non_null(fp);
+  for (int j = 0; j <= NALONG; j++)
+    for (int i = 0; i < NAROUND; i++)
+      fprintf(fp, "v %.17g %.17g %.17g\n", 120 * cos(2 * PI * i / NAROUND), 120 * sin(2 * PI * i / NAROUND),
+              -200.0 * j / NALONG);
+  int k = 0, nflipped = 0;
+  for (int j = 0; j < NALONG; j++)
+    for (int i = 0; i < NAROUND; i++) {
+      int a = j * NAROUND + i + 1, b = j * NAROUND + (i + 1) % NAROUND + 1, c = a + NAROUND, d = b + NAROUND;
+      int tri[2][3] = {{a, c, b}, {b, c, d}};
+      for (int h = 0; h < 2; h++, k++) {
+        int flip = k % 5 == 0;
+        nflipped += flip;
+        fprintf(fp, "f %d %d %d\n", tri[h][0], tri[h][flip ? 2 : 1], tri[h][flip ? 1 : 2]);
+      }
+    }
+  fclose(fp);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", obj, csv);
+  char *text = run_ok(args);
+  char want[128];
+  snprintf(want, sizeof want, "flipped.obj: repaired before use: %d triangles reversed", nflipped);
+  if (!strstr(text, want)) fprintf(stderr, "expected '%s' in:\n%s\n", want, text);
+  assert_non_null(strstr(text, want));
+  assert_non_null(strstr(text, "frames      264 on 24 lines"));
+  free(text);
+  hexi_frameset set;
+  read_frames(csv, &set);
+  for (int i = 0; i < set.nframe; i++) {
+    const hexi_frame *f = &set.frame[i];
+    assert_true(fabs(hypot(f->o[0], f->o[1]) - 0.12) < 0.5e-3);
+    assert_true(f->n[0] * f->o[0] + f->n[1] * f->o[1] < 0); /* towards the axis */
+  }
+  hexi_frameset_free(&set);
+}
+
 static void seat_frames(void **state) {
   char b1[4096], b2[4096];
   const char *stl = tmp_keep(b1, "plate.stl"), *csv = tmp_keep(b2, "plate.csv");
@@ -205,6 +248,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(shape_and_cuff_frames),
       cmocka_unit_test(seat_frames),
+      cmocka_unit_test(flipped_input_repaired_with_warning),
       cmocka_unit_test(bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
