@@ -269,6 +269,9 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
   if (!(opt->every_deg > 0) || !(opt->spacing > 0))
     return hexi_fail(err, HEXI_EINPUT, "line angle step (%g deg) and frame spacing (%g m) must be positive",
                      opt->every_deg, opt->spacing);
+  if (opt->every_deg > 360)
+    return hexi_fail(err, HEXI_EINPUT, "line angle step --every %g deg is more than a full turn; give at most 360 deg",
+                     opt->every_deg);
   if (!(span > 0) || span > 360 + CUFF_FULL_TOL_DEG)
     return hexi_fail(err, HEXI_EINPUT, "the angular range --from %g --to %g deg must be increasing and at most 360 deg",
                      opt->from_deg, opt->to_deg);

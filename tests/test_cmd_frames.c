@@ -199,6 +199,8 @@ static void bad_input(void **state) {
   run_bad(args, "direction", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --every 0 -o '%s'", stl, csv);
   run_bad(args, "must be positive", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --every 400 -o '%s'", stl, csv);
+  run_bad(args, "more than a full turn", csv);
   /* NaN coordinates */
   const char *nan_stl = tmp_keep(b4, "nan.stl");
   write_text(nan_stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
