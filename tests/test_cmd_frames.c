@@ -1,6 +1,7 @@
 /* hexi shape and hexi frames from the command line: outputs, summaries, bad input. */
 #include "support.h"
 
+#include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,7 +24,35 @@ static char *run_ok(const char *args) {
   return text;
 }
 
-/* Run args expecting exit 2 with a message containing what, and no file at out. */
+/* Write text to path (a small hand-made input file). */
+static void write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  fputs(text, fp);
+  fclose(fp);
+}
+
+/* 1 when the directory of out holds a scratch file ".<base>.tmp-<pid>" of it
+ * (hexi_tmp_path_for), left by a run of hexi in another process. */
+static int scratch_left(const char *out) {
+  char dir[4096], prefix[4096];
+  snprintf(dir, sizeof dir, "%s", out);
+  char *slash = strrchr(dir, '/');
+  const char *base = slash ? slash + 1 : out;
+  snprintf(prefix, sizeof prefix, ".%s.tmp-", base);
+  if (slash) *slash = '\0';
+  else snprintf(dir, sizeof dir, ".");
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  int found = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d))
+    if (!strncmp(e->d_name, prefix, strlen(prefix))) found = 1;
+  closedir(d);
+  return found;
+}
+
+/* Run args expecting exit 2 with a message containing what, and no file (nor a
+ * scratch file of it) at out. */
 static void run_bad(const char *args, const char *what, const char *out) {
   const char *log = test_tmp("bad.txt");
   remove(out);
@@ -33,6 +62,7 @@ static void run_bad(const char *args, const char *what, const char *out) {
   assert_int_equal(rc, 2);
   assert_non_null(strstr(text, what));
   assert_false(test_file_exists(out));
+  assert_false(scratch_left(out));
   free(text);
 }
 
@@ -87,6 +117,49 @@ static void shape_and_cuff_frames(void **state) {
   hexi_frameset_free(&set);
 }
 
+/* An open cylinder (radius 120 mm, length 200 mm) as OBJ in mm with every fifth
+ * triangle flipped: hexi frames repairs it, says what it repaired, and samples
+ * the same 24 x 11 frames as on the clean cylinder. */
+static void flipped_input_repaired_with_warning(void **state) {
+  enum { NAROUND = 48, NALONG = 10 };
+  char b1[4096], b2[4096], args[16384];
+  const char *obj = tmp_keep(b1, "flipped.obj"), *csv = tmp_keep(b2, "flipped.csv");
+  FILE *fp = fopen(obj, "w");
+  assert_non_null(fp);
+  for (int j = 0; j <= NALONG; j++)
+    for (int i = 0; i < NAROUND; i++)
+      fprintf(fp, "v %.17g %.17g %.17g\n", 120 * cos(2 * PI * i / NAROUND), 120 * sin(2 * PI * i / NAROUND),
+              -200.0 * j / NALONG);
+  int k = 0, nflipped = 0;
+  for (int j = 0; j < NALONG; j++)
+    for (int i = 0; i < NAROUND; i++) {
+      int a = j * NAROUND + i + 1, b = j * NAROUND + (i + 1) % NAROUND + 1, c = a + NAROUND, d = b + NAROUND;
+      int tri[2][3] = {{a, c, b}, {b, c, d}};
+      for (int h = 0; h < 2; h++, k++) {
+        int flip = k % 5 == 0;
+        nflipped += flip;
+        fprintf(fp, "f %d %d %d\n", tri[h][0], tri[h][flip ? 2 : 1], tri[h][flip ? 1 : 2]);
+      }
+    }
+  fclose(fp);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", obj, csv);
+  char *text = run_ok(args);
+  char want[128];
+  snprintf(want, sizeof want, "flipped.obj: repaired before use: %d triangles reversed", nflipped);
+  if (!strstr(text, want)) fprintf(stderr, "expected '%s' in:\n%s\n", want, text);
+  assert_non_null(strstr(text, want));
+  assert_non_null(strstr(text, "frames      264 on 24 lines"));
+  free(text);
+  hexi_frameset set;
+  read_frames(csv, &set);
+  for (int i = 0; i < set.nframe; i++) {
+    const hexi_frame *f = &set.frame[i];
+    assert_true(fabs(hypot(f->o[0], f->o[1]) - 0.12) < 0.5e-3);
+    assert_true(f->n[0] * f->o[0] + f->n[1] * f->o[1] < 0); /* towards the axis */
+  }
+  hexi_frameset_free(&set);
+}
+
 static void seat_frames(void **state) {
   char b1[4096], b2[4096];
   const char *stl = tmp_keep(b1, "plate.stl"), *csv = tmp_keep(b2, "plate.csv");
@@ -126,15 +199,41 @@ static void bad_input(void **state) {
   run_bad(args, "direction", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --every 0 -o '%s'", stl, csv);
   run_bad(args, "must be positive", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --every 400 -o '%s'", stl, csv);
+  run_bad(args, "more than a full turn", csv);
   /* NaN coordinates */
   const char *nan_stl = tmp_keep(b4, "nan.stl");
-  FILE *fp = fopen(nan_stl, "w");
-  assert_non_null(fp);
-  fputs("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
-        "endsolid x\n", fp);
-  fclose(fp);
+  write_text(nan_stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
+                      "endfacet\nendsolid x\n");
   snprintf(args, sizeof args, "frames '%s' --seat -o '%s'", nan_stl, csv);
   run_bad(args, "nan.stl", csv);
+  /* a millimetre cuff read as metres is 240 m across: refused with the unit that fits */
+  snprintf(args, sizeof args, "frames '%s' --cuff --unit m -o '%s'", stl, csv);
+  run_bad(args, "did you mean --unit mm?", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb '%s' --limb-unit m -o '%s'", stl, stl, csv);
+  run_bad(args, "implausibly large", csv);
+  /* a limb that no frame's ray meets (a plate beside the cuff, a cone far away) */
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb '%s' -o '%s'", stl, plate, csv);
+  run_bad(args, "misses the limb", csv);
+  snprintf(args, sizeof args, "frames '%s' --cuff --limb-cone 1,1,0,1,1,-0.2,0.05,0.05 --every 90 -o '%s'", stl, csv);
+  run_bad(args, "misses the limb", csv);
+  /* the output names a directory: bad usage, not a failed computation */
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", csv);
+  *strrchr(dir, '/') = '\0';
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", stl, dir);
+  assert_int_equal(test_run_hexi(args, test_tmp("bad.txt")), 2);
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s/'", stl, dir);
+  run_bad(args, "is a directory, not an output file", csv);
+  /* unknown format, empty mesh */
+  const char *xyz = tmp_keep(b4, "cuff.xyz");
+  write_text(xyz, "0 0 0\n");
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", xyz, csv);
+  run_bad(args, "unknown mesh format '.xyz'", csv);
+  const char *empty = tmp_keep(b4, "empty.stl");
+  write_text(empty, "solid e\nendsolid e\n");
+  snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", empty, csv);
+  run_bad(args, "holds no triangles", csv);
   /* shape: unknown kind, bad sizes */
   snprintf(args, sizeof args, "shape sphere -o '%s'", csv);
   run_bad(args, "unknown shape", csv);
@@ -151,6 +250,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(shape_and_cuff_frames),
       cmocka_unit_test(seat_frames),
+      cmocka_unit_test(flipped_input_repaired_with_warning),
       cmocka_unit_test(bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
