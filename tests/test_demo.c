@@ -97,7 +97,7 @@ static void demo_bad_data_dir(void **state) {
 /* A data folder whose last interface (the seat) is broken: the demo stops with
  * exit 2 naming it and writes nothing, not even the output folder. */
 static void demo_bad_interface_writes_nothing(void **state) {
-  char data[4096], examples[4096], out[4096], src[8192], dst[8192], args[16384];
+  char data[4096], examples[4096 + 16], out[4096], src[8192], dst[8192], args[16384];
   snprintf(data, sizeof data, "%s", test_tmp("demo-data"));
   snprintf(examples, sizeof examples, "%s/examples", data);
   snprintf(out, sizeof out, "%s", test_tmp("demo-none"));
