@@ -1,5 +1,7 @@
 /* cad_in.h — everything hexi reads from the outside world: meshes exported from
- * CAD (through assimp), contact-frame CSV files. Converts to SI units on the way
+ * CAD (through assimp), contact-frame CSV files, motions and external loads
+ * (OpenSim .mot/.sto, ExternalLoads .xml), exoskeleton descriptions (URDF,
+ * AnyExp4SOLIDWORKS .any, YAML). Converts to SI units on the way
  * in and never later. Produces plain data (core.h types); no physics here.
  */
 #ifndef HEXI_CAD_IN_H
@@ -74,6 +76,277 @@ hexi_status cadin_mesh_load_report(const char *path, const cadin_mesh_options *o
  * ox..bz,area_m2 and optionally hx,hy,hz,gap_m; extra columns are ignored) into
  * an initialised set. Errors name the file, line and column. */
 hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_error *err);
+
+
+/* ================================================================ motions
+ * OpenSim motion and storage files (.mot/.sto): a header ending with the line
+ * `endheader` (keys inDegrees=yes|no, nRows, nColumns, version; others kept
+ * out), then a line of column names (tab or whitespace separated) starting with
+ * `time`, then rows of numbers. Read as a specification: names and numbers,
+ * times in s, values as in the file. See docs/motions.md. */
+
+/* pi, for readers that convert degrees (M_PI is not C11). */
+#define CADIN_PI 3.14159265358979323846
+
+#define CADIN_LABEL_MAX 128 /* longest name (segment, joint, force, frame) + 1 */
+
+/* Default low-pass cut-off for coordinates before differentiation, Hz. */
+#define CADIN_MOTION_LOWPASS_HZ 6.0
+/* Order of the Butterworth filter applied in each direction. */
+#define CADIN_MOTION_FILTER_ORDER 4
+/* Time steps that differ from their mean by more than this fraction make the
+ * series non-uniform; it is then resampled linearly onto a uniform grid. Files
+ * print times with 5-8 digits, so jitter of 1e-6 relative is normal. */
+#define CADIN_MOTION_UNIFORM_RTOL 1e-3
+
+/* A time series read from a .mot/.sto file. */
+typedef struct cadin_motion {
+  char source[4096];   /* file it came from */
+  int in_degrees;      /* 1 when the header said inDegrees=yes: rotational columns are in degrees.
+                          The reader cannot know which columns are rotational (the model does):
+                          the caller converts with cadin_motion_to_radians. 0 for inDegrees=no
+                          or when the key is absent (OpenSim's default is no). */
+  int version;         /* header `version` key, 0 when absent */
+  int nrow;            /* number of rows (>= 2) */
+  int ncol;            /* number of data columns, time excluded */
+  char **col_name;     /* column names (ncol), e.g. OpenSim coordinate names */
+  double *time;        /* time of each row, s, strictly increasing (nrow) */
+  double *value;       /* values, row-major (nrow x ncol): degrees or radians for rotational
+                          coordinates (see in_degrees), m for translations, N, N·m in load files */
+} cadin_motion;
+
+/* Read a .mot/.sto file. Errors (HEXI_EINPUT, message naming the file and line):
+ * missing file, no `endheader`, no `time` column (it must be the first), a row
+ * with the wrong number of columns, a value that is not a finite number (NaN,
+ * inf), time not strictly increasing, fewer than 2 rows, nRows/nColumns keys
+ * that disagree with the data. On failure *motion is NULL. */
+hexi_status cadin_motion_read(const char *path, cadin_motion **motion, hexi_error *err);
+void cadin_motion_free(cadin_motion *motion); /* accepts NULL */
+/* Column index of name (exact match), -1 when absent. */
+int cadin_motion_column(const cadin_motion *motion, const char *name);
+/* When motion->in_degrees, multiply every column c with rotational[c] != 0 by
+ * pi/180 and clear in_degrees; otherwise do nothing. rotational has ncol entries. */
+void cadin_motion_to_radians(cadin_motion *motion, const int *rotational);
+
+/* Coordinates at analysis frames, with velocities and accelerations. */
+typedef struct cadin_motion_frames {
+  int nframe;     /* number of frames */
+  int ncol;       /* columns, as in the motion */
+  double *time;   /* frame times, s (nframe) */
+  double *q;      /* filtered values (nframe x ncol), unit of the column */
+  double *qd;     /* first time derivative (nframe x ncol), unit/s */
+  double *qdd;    /* second time derivative (nframe x ncol), unit/s^2 */
+  double lowpass_hz;   /* cut-off used, Hz; 0 when not filtered */
+  double sample_hz;    /* sampling rate the filter ran at, Hz */
+  int resampled;       /* 1 when the file's times were not uniform and were resampled first */
+} cadin_motion_frames;
+
+/* Filter and differentiate a motion, then sample it at nframe given times
+ * (strictly increasing, inside [first, last] time of the motion):
+ * 1. if the time steps are not uniform (CADIN_MOTION_UNIFORM_RTOL), resample
+ *    linearly onto nrow uniformly spaced times;
+ * 2. when lowpass_hz > 0: zero-lag low-pass, a CADIN_MOTION_FILTER_ORDER-order
+ *    Butterworth (bilinear transform, pre-warped at the cut-off, two biquads)
+ *    run forward and backward (filtfilt), with odd-reflection padding and
+ *    steady-state initial conditions at both ends (docs/motions.md);
+ *    lowpass_hz = 0: no filtering;
+ * 3. velocities and accelerations by second-order central differences on the
+ *    uniform grid (second-order one-sided at the ends);
+ * 4. values at the frame times by cubic Hermite interpolation (q with qd, qd
+ *    with qdd), qdd linearly.
+ * Errors (HEXI_EINPUT): cut-off not below the Nyquist frequency, negative,
+ * frame times outside the motion or not increasing. out is overwritten; free it
+ * with cadin_motion_frames_free. */
+hexi_status cadin_motion_frames_make(const cadin_motion *motion, const double *frame_time, int nframe,
+                                     double lowpass_hz, cadin_motion_frames *out, hexi_error *err);
+void cadin_motion_frames_free(cadin_motion_frames *frames); /* accepts NULL and zeroed */
+
+/* Zero-lag low-pass of one uniformly sampled signal x (n samples at sample_hz)
+ * into y (n; may equal x), as in step 2 above. Errors: cut-off <= 0 or not below
+ * Nyquist, n < 1. Exposed for tests and for force-plate data. */
+hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, double cutoff_hz, double *y,
+                                   hexi_error *err);
+
+/* ================================================================ external loads
+ * OpenSim ExternalLoads .xml: ExternalForce elements that map columns of a
+ * force-plate .mot (named in <datafile>, relative to the xml) to bodies. */
+
+/* One external force. Columns are resolved from the identifiers: identifier + "x",
+ * "y", "z" (ground_force_v -> ground_force_vx, ground_force_vy, ground_force_vz). */
+typedef struct cadin_external_force {
+  char name[CADIN_LABEL_MAX];                    /* ExternalForce name attribute */
+  char applied_to_body[CADIN_LABEL_MAX];         /* body the force acts on */
+  char force_expressed_in_body[CADIN_LABEL_MAX]; /* frame of the force and torque columns ("ground") */
+  char point_expressed_in_body[CADIN_LABEL_MAX]; /* frame of the point columns */
+  char force_identifier[CADIN_LABEL_MAX];        /* column prefix of the force, N */
+  char point_identifier[CADIN_LABEL_MAX];        /* column prefix of the point, m; "" = body origin */
+  char torque_identifier[CADIN_LABEL_MAX];       /* column prefix of the torque, N·m; "" = none */
+  char data_source_name[CADIN_LABEL_MAX];        /* as in the file (informative) */
+  int col_force[3];   /* data columns of force x, y, z */
+  int col_point[3];   /* data columns of the point, -1 when no point_identifier */
+  int col_torque[3];  /* data columns of the torque, -1 when no torque_identifier */
+  int line;           /* line of the element in the xml, for messages */
+} cadin_external_force;
+
+typedef struct cadin_external_loads {
+  char source[4096];     /* the xml file */
+  char datafile[4096];   /* the force-plate file, resolved against the xml's folder */
+  int nforce;            /* enabled ExternalForce elements (disabled ones are skipped with a note) */
+  cadin_external_force *force; /* (nforce) */
+  cadin_motion *data;    /* the force-plate table: N, m, N·m as in OpenSim's files (in_degrees ignored) */
+  double lowpass_hz;     /* <lowpass_cutoff_frequency_for_load_kinematics>, Hz; -1 when absent or off */
+} cadin_external_loads;
+
+/* Read an ExternalLoads xml and its data file. Errors (HEXI_EINPUT, naming the
+ * file and line): not XML, no <ExternalLoads>, no or missing datafile, an
+ * ExternalForce without applied_to_body or force_identifier, identifier columns
+ * missing from the data file (named), errors of cadin_motion_read. */
+hexi_status cadin_external_loads_read(const char *xml_path, cadin_external_loads **loads, hexi_error *err);
+void cadin_external_loads_free(cadin_external_loads *loads); /* accepts NULL */
+/* Check that every body a force names (applied_to_body, and the expressed-in
+ * bodies other than "ground") is among the nbody names: HEXI_EINPUT naming the
+ * xml file, line, force and body otherwise. */
+hexi_status cadin_external_loads_check_bodies(const cadin_external_loads *loads, int nbody,
+                                              const char *const *body_name, hexi_error *err);
+
+/* ================================================================ exoskeleton
+ * Exoskeleton descriptions exported from CAD, as a specification: segments
+ * (rigid bodies) with mass properties and meshes, joints, named frames and
+ * assistive cables, all in SI units (m, kg, kg·m^2, rad, N). Three readers fill
+ * the same struct: URDF, AnyExp4SOLIDWORKS .any, and hexi's YAML
+ * (docs/exoskeleton.md). Poses are (p, R): a point x given in the child frame is
+ * p + R x in the parent frame; R is 3x3 row-major. */
+
+/* A pose: position p (m) and rotation R (3x3 row-major, proper orthonormal). */
+typedef struct cadin_pose {
+  double p[3];
+  double R[9];
+} cadin_pose;
+
+/* A mesh attached to a segment. */
+typedef struct cadin_exo_mesh {
+  char file[4096];    /* resolved path (the file exists) */
+  char unit[16];      /* unit of the file's coordinates for cadin_mesh_load ("m", "mm", ...) */
+  double scale[3];    /* then multiply x, y, z by these (URDF scale, AnyExp ScaleXYZ) */
+  cadin_pose pose;    /* mesh coordinates -> segment frame */
+  int collision;      /* 1 for a URDF <collision> mesh, 0 for visual (and other formats) */
+} cadin_exo_mesh;
+
+typedef struct cadin_exo_segment {
+  char name[CADIN_LABEL_MAX];
+  double mass;        /* kg, > 0 */
+  double com[3];      /* mass centre in the segment frame, m */
+  double inertia[9];  /* inertia about the mass centre in segment-frame axes, kg·m^2 (3x3 row-major,
+                         symmetric positive definite; products of inertia with the sign of the
+                         tensor: I_xy = -sum m x y) */
+  int has_pose0;      /* 1 when pose0 is given by the file (AnyExp r0/Axes0, YAML pose) */
+  cadin_pose pose0;   /* initial pose in the exoskeleton's model frame (identity when not given) */
+  int nmesh;
+  cadin_exo_mesh *mesh; /* (nmesh) */
+  int line;           /* line in the source file, for messages */
+} cadin_exo_segment;
+
+typedef enum cadin_joint_type {
+  CADIN_JOINT_FIXED,
+  CADIN_JOINT_REVOLUTE,   /* limited rotation about axis, rad */
+  CADIN_JOINT_CONTINUOUS, /* unlimited rotation about axis (URDF) */
+  CADIN_JOINT_PRISMATIC   /* translation along axis, m */
+} cadin_joint_type;
+
+typedef struct cadin_exo_joint {
+  char name[CADIN_LABEL_MAX];
+  cadin_joint_type type;
+  char parent[CADIN_LABEL_MAX]; /* parent segment name */
+  char child[CADIN_LABEL_MAX];  /* child segment name */
+  int parent_id, child_id;     /* indices into segment (resolved by the reader) */
+  cadin_pose origin;   /* child frame in the parent frame at value 0 */
+  double axis[3];      /* unit axis in the child (joint) frame; (1,0,0) for fixed */
+  int has_limits;      /* 1 when lower/upper are given */
+  double lower, upper; /* limits, rad (revolute) or m (prismatic) */
+  double effort;       /* URDF effort limit, N·m or N; 0 when not given */
+  double velocity;     /* URDF velocity limit, rad/s or m/s; 0 when not given */
+  int locked;          /* 1: the joint stays at value during a motion (adjustment rails) */
+  double value;        /* the locked (or initial) value, rad or m */
+  int line;
+} cadin_exo_joint;
+
+/* A named frame on a segment (AnyRefNode, YAML frame): where the exoskeleton is
+ * tied to the human, or where loads act. */
+typedef struct cadin_exo_frame {
+  char name[CADIN_LABEL_MAX];   /* AnyExp: "<segment>.<node>" */
+  char segment[CADIN_LABEL_MAX];
+  int segment_id;
+  cadin_pose pose;             /* frame in the segment frame */
+  int line;
+} cadin_exo_frame;
+
+/* An assistive cable from a point on one segment through via points to a point
+ * on another, pulling with a known tension. */
+typedef struct cadin_exo_cable {
+  char name[CADIN_LABEL_MAX];
+  int npoint;                  /* points, origin first, insertion last (>= 2) */
+  char (*point_segment)[CADIN_LABEL_MAX]; /* segment of each point (npoint) */
+  int *point_segment_id;       /* (npoint) */
+  double *point;               /* point in its segment's frame, m (npoint x 3) */
+  int nsample;                 /* 0: constant tension; else samples of a time series */
+  double tension;              /* constant tension, N (when nsample == 0) */
+  double *time;                /* s, strictly increasing (nsample) */
+  double *force;               /* tension, N, >= 0 (nsample) */
+  char tension_file[4096];     /* CSV the series came from, "" for a constant */
+  int line;
+} cadin_exo_cable;
+
+typedef struct cadin_exo {
+  char source[4096];  /* file it came from */
+  char format[16];    /* "URDF", "AnyExp", "YAML" */
+  char name[CADIN_LABEL_MAX];
+  int nsegment; cadin_exo_segment *segment; /* (nsegment) */
+  int njoint;   cadin_exo_joint *joint;     /* (njoint) */
+  int nframe;   cadin_exo_frame *frame;     /* (nframe) */
+  int ncable;   cadin_exo_cable *cable;     /* (ncable) */
+} cadin_exo;
+
+/* Relative tolerance for an inertia to count as positive definite: its smallest
+ * eigenvalue must exceed this times its largest. */
+#define CADIN_INERTIA_RTOL 1e-12
+
+/* Read an exoskeleton description; the reader is chosen by extension (.urdf,
+ * .any, .yaml/.yml). Each checks what cadin_exo_validate checks. Errors
+ * (HEXI_EINPUT, naming the file, line where known, and the part): see the
+ * format readers. On failure *exo is NULL. */
+hexi_status cadin_exo_read(const char *path, cadin_exo **exo, hexi_error *err);
+/* URDF (libxml2): links with <inertial> (origin xyz rpy, mass, inertia ixx..izz),
+ * <visual>/<collision> meshes (filename: package://, file:// or relative to the
+ * URDF; scale), joints fixed/revolute/continuous/prismatic with origin, axis,
+ * limit, parent, child. package://PKG/... resolves to an ancestor folder of the
+ * URDF named PKG, or a folder PKG next to an ancestor, or PKG in a folder of
+ * $ROS_PACKAGE_PATH. Errors: a missing mesh file (naming link and file), unknown
+ * or unsupported joint type, dangling parent/child, non-positive mass, inertia
+ * not positive definite (naming the link). */
+hexi_status cadin_exo_read_urdf(const char *path, cadin_exo **exo, hexi_error *err);
+/* AnyExp4SOLIDWORKS .any output, the subset: AnySeg (r0, Axes0, Mass, Jii, Jij,
+ * sCoM, JaboutCoMOnOff), AnyRefNode (sRel, ARel; nested), AnyDrawSTL (FileName
+ * relative to the .any, ScaleXYZ); other objects (joints, drivers, folders'
+ * other members) are skipped. Metres and kg. */
+hexi_status cadin_exo_read_any(const char *path, cadin_exo **exo, hexi_error *err);
+/* hexi's YAML exoskeleton description (libfyaml), schema in docs/exoskeleton.md. */
+hexi_status cadin_exo_read_yaml(const char *path, cadin_exo **exo, hexi_error *err);
+void cadin_exo_free(cadin_exo *exo); /* accepts NULL */
+/* Resolve joint parent/child, frame and cable segment names to ids and check:
+ * unique segment and joint names, mass > 0, inertia symmetric positive definite,
+ * joints' parent and child exist and differ, revolute/prismatic axes non-zero
+ * (normalised here), limits lower <= upper, locked values inside the limits,
+ * cables with >= 2 points whose ends lie on different segments and tensions
+ * >= 0. Messages name exo->source, the part and its line. */
+hexi_status cadin_exo_validate(cadin_exo *exo, hexi_error *err);
+/* Segment index by name, -1 when absent. */
+int cadin_exo_segment_find(const cadin_exo *exo, const char *name);
+/* Read a cable tension CSV: header "time,force" (s, N), then rows; time strictly
+ * increasing, force finite and >= 0, >= 2 rows. *time and *force are malloc'd
+ * (caller frees). Errors name the file and line. */
+hexi_status cadin_tension_csv_read(const char *path, int *nsample, double **time, double **force, hexi_error *err);
+/* Rotation matrix (row-major) from URDF roll-pitch-yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll). */
+void cadin_rpy_to_R(const double rpy[3], double R[9]);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,411 @@
+/* cad_in motions and external loads: .mot/.sto reading and its errors, the
+ * zero-lag Butterworth low-pass against its closed-form gain, derivatives of a
+ * sine (amplitude and phase), a step, a constant and a ramp, resampling of
+ * non-uniform times, ExternalLoads xml with its force-plate file. Every file is
+ * written by the test. */
+#include "support.h"
+
+#include "cad_in/cad_in.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define PI CADIN_PI
+
+static void write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  fputs(text, fp);
+  fclose(fp);
+}
+
+static cadin_motion *read_ok(const char *path) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  cadin_motion *m = NULL;
+  hexi_status st = cadin_motion_read(path, &m, &err);
+  if (st) fprintf(stderr, "unexpected error: %s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+  assert_non_null(m);
+  return m;
+}
+
+/* Reading text from a file must fail with HEXI_EINPUT naming the file and saying needle. */
+static void read_fails(const char *name, const char *text, const char *needle) {
+  const char *path = test_tmp(name);
+  write_text(path, text);
+  hexi_error err;
+  hexi_error_clear(&err);
+  cadin_motion *m = (cadin_motion *)&err;
+  assert_int_equal(cadin_motion_read(path, &m, &err), HEXI_EINPUT);
+  assert_null(m);
+  if (!strstr(err.msg, path) || !strstr(err.msg, needle)) fprintf(stderr, "message: %s\n", err.msg);
+  assert_non_null(strstr(err.msg, path));
+  assert_non_null(strstr(err.msg, needle));
+}
+
+/* A motion in memory: one column sampled at fs from t0, values from fn. */
+static cadin_motion *make_motion(int n, double fs, double (*fn)(double)) {
+  cadin_motion *m = calloc(1, sizeof *m);
+  m->nrow = n;
+  m->ncol = 1;
+  m->col_name = calloc(1, sizeof *m->col_name);
+  m->col_name[0] = strdup("q");
+  m->time = malloc((size_t)n * sizeof *m->time);
+  m->value = malloc((size_t)n * sizeof *m->value);
+  snprintf(m->source, sizeof m->source, "memory");
+  for (int i = 0; i < n; i++) {
+    m->time[i] = i / fs;
+    m->value[i] = fn(m->time[i]);
+  }
+  return m;
+}
+
+/* Frames at every sample of m. */
+static void frames_at_samples(const cadin_motion *m, double lowpass, cadin_motion_frames *f) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = cadin_motion_frames_make(m, m->time, m->nrow, lowpass, f, &err);
+  if (st) fprintf(stderr, "unexpected error: %s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+}
+
+/* ---------------------------------------------------------------- reading */
+
+static const char *good_mot =
+    "Coordinates\n"
+    "version=1\n"
+    "nRows=3\n"
+    "nColumns=3\n"
+    "inDegrees=yes\n"
+    "\n"
+    "Units are S.I. units (second, meters, Newtons, ...)\n"
+    "endheader\n"
+    "time\tknee_angle_r\tpelvis_tx\t\n"
+    "      0.00000000\t     -10.00000000\t       0.5\n"
+    "      0.01000000\t      20.00000000\t       0.6\n"
+    "      0.02000000\t      90.00000000\t       0.7\n";
+
+static void test_read_mot(void **state) {
+  const char *path = test_tmp("good.mot");
+  write_text(path, good_mot);
+  cadin_motion *m = read_ok(path);
+  assert_int_equal(m->nrow, 3);
+  assert_int_equal(m->ncol, 2);
+  assert_int_equal(m->in_degrees, 1);
+  assert_int_equal(m->version, 1);
+  assert_string_equal(m->col_name[0], "knee_angle_r");
+  assert_string_equal(m->col_name[1], "pelvis_tx");
+  assert_int_equal(cadin_motion_column(m, "pelvis_tx"), 1);
+  assert_int_equal(cadin_motion_column(m, "hip_flexion_r"), -1);
+  assert_true(fabs(m->time[2] - 0.02) < 1e-15);
+  assert_true(fabs(m->value[2 * 2 + 0] - 90.0) < 1e-15);
+  int rotational[2] = {1, 0};
+  cadin_motion_to_radians(m, rotational);
+  assert_int_equal(m->in_degrees, 0);
+  assert_true(fabs(m->value[2 * 2 + 0] - PI / 2) < 1e-15);
+  assert_true(fabs(m->value[2 * 2 + 1] - 0.7) < 1e-15);
+  cadin_motion_to_radians(m, rotational); /* a second call changes nothing */
+  assert_true(fabs(m->value[2 * 2 + 0] - PI / 2) < 1e-15);
+  cadin_motion_free(m);
+
+  /* Whitespace-separated .sto without inDegrees (OpenSim's default: no). */
+  path = test_tmp("spaces.sto");
+  write_text(path, "name\nendheader\ntime a b\n0 1 2\n1 3 4\n");
+  m = read_ok(path);
+  assert_int_equal(m->in_degrees, 0);
+  assert_int_equal(m->ncol, 2);
+  assert_true(m->value[3] == 4.0);
+  cadin_motion_free(m);
+}
+
+static void test_read_errors(void **state) {
+  read_fails("nan.mot", "x\nendheader\ntime\tq\n0\t1\n0.01\tnan\n0.02\t3\n", ":5:");
+  read_fails("nan2.mot", "x\nendheader\ntime\tq\n0\t1\n0.01\tNaN\n", "not a finite number");
+  read_fails("notime.mot", "x\nendheader\nt\tq\n0\t1\n1\t2\n", "'time'");
+  read_fails("order.mot", "x\nendheader\ntime\tq\n0\t1\n0.02\t1\n0.01\t1\n", ":6:");
+  read_fails("order2.mot", "x\nendheader\ntime\tq\n0\t1\n0\t1\n", "strictly increasing");
+  read_fails("cols.mot", "x\nendheader\ntime\tq\tr\n0\t1\t2\n0.01\t1\n", ":5: 2 values");
+  read_fails("onerow.mot", "x\nendheader\ntime\tq\n0\t1\n", "at least 2");
+  read_fails("noend.mot", "x\ntime\tq\n0\t1\n1\t2\n", "endheader");
+  read_fails("deg.mot", "inDegrees=maybe\nendheader\ntime\tq\n0\t1\n1\t2\n", ":1:");
+  hexi_error err;
+  hexi_error_clear(&err);
+  cadin_motion *m = NULL;
+  assert_int_equal(cadin_motion_read(test_tmp("does-not-exist.mot"), &m, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "does-not-exist.mot"));
+}
+
+/* ---------------------------------------------------------------- filter */
+
+#define FS 100.0        /* sampling rate of the test signals, Hz */
+#define SINE_HZ 1.0     /* a sine well below the cut-off */
+#define SINE_AMP 0.5    /* rad */
+
+static double sine(double t) { return SINE_AMP * sin(2 * PI * SINE_HZ * t + 0.3); }
+
+/* Squared gain of the pre-warped digital Butterworth of order N at f (one pass);
+ * forward-backward applies it twice, so the filtfilt gain is this value. */
+static double butter_gain2(double f, double fc) {
+  double r = tan(PI * f / FS) / tan(PI * fc / FS);
+  return 1.0 / (1.0 + pow(r, 2 * CADIN_MOTION_FILTER_ORDER));
+}
+
+static void test_filter_gain(void **state) {
+  /* Sines at several frequencies; amplitude in the middle (away from the ends)
+   * equals the closed-form |H(f)|^2, and there is no phase lag. */
+  const double freq[] = {2.0, 6.0, 9.0};
+  const int n = 2000;
+  double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+  for (size_t k = 0; k < sizeof freq / sizeof freq[0]; k++) {
+    for (int i = 0; i < n; i++) x[i] = sin(2 * PI * freq[k] * i / FS);
+    hexi_error err;
+    hexi_error_clear(&err);
+    assert_int_equal(cadin_lowpass_filtfilt(x, n, FS, CADIN_MOTION_LOWPASS_HZ, y, &err), HEXI_OK);
+    double g = butter_gain2(freq[k], CADIN_MOTION_LOWPASS_HZ);
+    for (int i = n / 4; i < 3 * n / 4; i++) assert_true(fabs(y[i] - g * x[i]) < 1e-6);
+  }
+  /* At the cut-off a forward-backward pass halves the amplitude (-6 dB). */
+  assert_true(fabs(butter_gain2(CADIN_MOTION_LOWPASS_HZ, CADIN_MOTION_LOWPASS_HZ) - 0.5) < 1e-15);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_lowpass_filtfilt(x, n, FS, 50.0, y, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "Nyquist"));
+  free(x);
+  free(y);
+}
+
+static void test_sine_derivatives(void **state) {
+  cadin_motion *m = make_motion(400, FS, sine);
+  cadin_motion_frames f;
+  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
+  assert_true(fabs(f.sample_hz - FS) < 1e-9);
+  assert_int_equal(f.resampled, 0);
+  double w = 2 * PI * SINE_HZ, g = butter_gain2(SINE_HZ, CADIN_MOTION_LOWPASS_HZ);
+  /* Central differences: relative error (w h)^2 / 6 in qd, / 12 in qdd; the filter: 1 - g. */
+  double h = 1.0 / FS, tol_qd = 2 * (w * h) * (w * h) / 6 + (1 - g), tol_qdd = 2 * (w * h) * (w * h) / 12 + (1 - g);
+  double max_q = 0, max_qd = 0, max_qdd = 0;
+  for (int i = 0; i < f.nframe; i++) {
+    double t = f.time[i], ph = w * t + 0.3;
+    max_q = fmax(max_q, fabs(f.q[i] - SINE_AMP * sin(ph)));
+    max_qd = fmax(max_qd, fabs(f.qd[i] - SINE_AMP * w * cos(ph)));
+    max_qdd = fmax(max_qdd, fabs(f.qdd[i] + SINE_AMP * w * w * sin(ph)));
+  }
+  /* Amplitude and phase at once: the pointwise error relative to the amplitude.
+   * Over the whole record, ends included, it is bounded by the end bias of odd
+   * reflection (which flips the curvature at the ends; docs/motions.md): about
+   * 0.2 % in q, 3 % in qd and 30 % in qdd at the very first and last samples. */
+  assert_true(max_q < 3e-3 * SINE_AMP);
+  assert_true(max_qd < 5e-2 * SINE_AMP * w);
+  assert_true(max_qdd < 0.4 * SINE_AMP * w * w);
+  /* From 0.5 s (about 7 time constants of the filter's slowest pole) inside the
+   * ends, the tight bounds hold. */
+  for (int i = 50; i < 350; i++) {
+    double ph = w * f.time[i] + 0.3;
+    assert_true(fabs(f.qd[i] - SINE_AMP * w * cos(ph)) < tol_qd * SINE_AMP * w);
+    assert_true(fabs(f.qdd[i] + SINE_AMP * w * w * sin(ph)) < tol_qdd * SINE_AMP * w * w);
+  }
+  /* Resampled to frames between samples: still the sine. */
+  double ft[50];
+  for (int i = 0; i < 50; i++) ft[i] = 0.5 + i * 0.0537;
+  cadin_motion_frames r;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_motion_frames_make(m, ft, 50, CADIN_MOTION_LOWPASS_HZ, &r, &err), HEXI_OK);
+  for (int i = 0; i < 50; i++) {
+    double ph = w * ft[i] + 0.3;
+    assert_true(fabs(r.q[i] - SINE_AMP * sin(ph)) < 1e-5);
+    assert_true(fabs(r.qd[i] - SINE_AMP * w * cos(ph)) < tol_qd * SINE_AMP * w);
+    assert_true(fabs(r.qdd[i] + SINE_AMP * w * w * sin(ph)) < 2 * tol_qdd * SINE_AMP * w * w);
+  }
+  cadin_motion_frames_free(&r);
+  cadin_motion_frames_free(&f);
+  cadin_motion_free(m);
+}
+
+#define STEP_T 1.0      /* s */
+#define STEP_H 0.2      /* rad */
+static double step(double t) { return t < STEP_T ? 0.0 : STEP_H; }
+static double constant(double t) { return 0.7; }
+#define RAMP_SLOPE 0.8  /* rad/s */
+static double ramp(double t) { return 0.1 + RAMP_SLOPE * t; }
+
+static void test_step_constant_ramp(void **state) {
+  /* Step at 1 s, between samples 99 and 100 of 200: zero-lag means the filtered
+   * step is point-symmetric about 0.995 s (to round-off near the step; the two
+   * ends are handled alike but not identically, 1e-7 there); far from the step it settles to its
+   * levels; the velocity integrates to the jump. */
+  cadin_motion *m = make_motion(200, FS, step);
+  cadin_motion_frames f;
+  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
+  for (int k = 0; k < 100; k++) assert_true(fabs(f.q[99 - k] + f.q[100 + k] - STEP_H) < (k < 20 ? 1e-10 : 1e-7));
+  assert_true(fabs(f.q[0]) < 1e-6 && fabs(f.q[199] - STEP_H) < 1e-6);
+  double integral = 0;
+  for (int i = 0; i < 199; i++) integral += 0.5 * (f.qd[i] + f.qd[i + 1]) / FS;
+  assert_true(fabs(integral - STEP_H) < 1e-6);
+  /* The peak velocity is at the step, not delayed. */
+  int imax = 0;
+  for (int i = 0; i < 200; i++)
+    if (f.qd[i] > f.qd[imax]) imax = i;
+  assert_true(imax == 99 || imax == 100);
+  cadin_motion_frames_free(&f);
+  cadin_motion_free(m);
+
+  m = make_motion(50, FS, constant);
+  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
+  for (int i = 0; i < 50; i++) {
+    assert_true(fabs(f.q[i] - 0.7) < 1e-12);
+    assert_true(fabs(f.qd[i]) < 1e-9 && fabs(f.qdd[i]) < 1e-6);
+  }
+  cadin_motion_frames_free(&f);
+  cadin_motion_free(m);
+
+  /* A ramp passes unchanged to the very ends (odd reflection keeps the slope). */
+  m = make_motion(80, FS, ramp);
+  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
+  for (int i = 0; i < 80; i++) {
+    assert_true(fabs(f.q[i] - ramp(f.time[i])) < 1e-9);
+    assert_true(fabs(f.qd[i] - RAMP_SLOPE) < 1e-7);
+    assert_true(fabs(f.qdd[i]) < 1e-4);
+  }
+  cadin_motion_frames_free(&f);
+  /* No filtering: derivatives of the raw samples. */
+  frames_at_samples(m, 0.0, &f);
+  assert_true(f.lowpass_hz == 0.0);
+  for (int i = 0; i < 80; i++) assert_true(fabs(f.qd[i] - RAMP_SLOPE) < 1e-9);
+  cadin_motion_frames_free(&f);
+  cadin_motion_free(m);
+}
+
+static void test_nonuniform_and_errors(void **state) {
+  /* Times jittered by 20 %: resampled to a uniform grid first; a ramp stays a ramp. */
+  cadin_motion *m = make_motion(60, FS, ramp);
+  for (int i = 1; i < 59; i++) m->time[i] += (i % 2 ? 0.2 : -0.2) / FS;
+  for (int i = 0; i < 60; i++) m->value[i] = ramp(m->time[i]);
+  double ft[3] = {0.1, 0.2, 0.3};
+  cadin_motion_frames f;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_motion_frames_make(m, ft, 3, CADIN_MOTION_LOWPASS_HZ, &f, &err), HEXI_OK);
+  assert_int_equal(f.resampled, 1);
+  for (int i = 0; i < 3; i++) {
+    assert_true(fabs(f.q[i] - ramp(ft[i])) < 1e-9);
+    assert_true(fabs(f.qd[i] - RAMP_SLOPE) < 1e-7);
+  }
+  cadin_motion_frames_free(&f);
+  double outside[2] = {0.1, 0.7};
+  assert_int_equal(cadin_motion_frames_make(m, outside, 2, CADIN_MOTION_LOWPASS_HZ, &f, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "outside"));
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_motion_frames_make(m, ft, 3, 60.0, &f, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "Nyquist"));
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_motion_frames_make(m, ft, 3, -1.0, &f, &err), HEXI_EINPUT);
+  cadin_motion_free(m);
+}
+
+/* ---------------------------------------------------------------- external loads */
+
+static const char *grf_mot =
+    "subject01_walk1_grf.mot\nversion=1\nnRows=3\nnColumns=10\ninDegrees=no\nendheader\n"
+    "time\tground_force_vx\tground_force_vy\tground_force_vz\tground_force_px\tground_force_py\tground_force_pz\t"
+    "ground_torque_x\tground_torque_y\tground_torque_z\n"
+    "0.0\t10\t700\t-5\t0.1\t0\t0.2\t0\t1.5\t0\n"
+    "0.1\t12\t710\t-4\t0.12\t0\t0.2\t0\t1.6\t0\n"
+    "0.2\t14\t720\t-3\t0.14\t0\t0.2\t0\t1.7\t0\n";
+
+static void write_loads(const char *xml_name, const char *datafile, const char *torque_id) {
+  char text[4096];
+  snprintf(text, sizeof text,
+           "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+           "<OpenSimDocument Version=\"30000\">\n"
+           "  <ExternalLoads name=\"loads\">\n"
+           "    <objects>\n"
+           "      <ExternalForce name=\"right\">\n"
+           "        <isDisabled>false</isDisabled>\n"
+           "        <applied_to_body>calcn_r</applied_to_body>\n"
+           "        <force_expressed_in_body>ground</force_expressed_in_body>\n"
+           "        <point_expressed_in_body>ground</point_expressed_in_body>\n"
+           "        <force_identifier>ground_force_v</force_identifier>\n"
+           "        <point_identifier>ground_force_p</point_identifier>\n"
+           "        <torque_identifier>%s</torque_identifier>\n"
+           "        <data_source_name>Unassigned</data_source_name>\n"
+           "      </ExternalForce>\n"
+           "      <ExternalForce name=\"off\">\n"
+           "        <isDisabled>true</isDisabled>\n"
+           "        <applied_to_body>calcn_l</applied_to_body>\n"
+           "        <force_identifier>l_ground_force_v</force_identifier>\n"
+           "      </ExternalForce>\n"
+           "    </objects>\n"
+           "    <groups />\n"
+           "    <datafile>%s</datafile>\n"
+           "    <lowpass_cutoff_frequency_for_load_kinematics>6</lowpass_cutoff_frequency_for_load_kinematics>\n"
+           "  </ExternalLoads>\n"
+           "</OpenSimDocument>\n",
+           torque_id, datafile);
+  write_text(test_tmp(xml_name), text);
+}
+
+static void test_external_loads(void **state) {
+  /* The data file is named relative to the xml: give only its base name. */
+  const char *grf = test_tmp("grf.mot");
+  write_text(grf, grf_mot);
+  const char *base = strrchr(grf, '/') + 1;
+  write_loads("loads.xml", base, "ground_torque_");
+  cadin_external_loads *l = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = cadin_external_loads_read(test_tmp("loads.xml"), &l, &err);
+  if (st) fprintf(stderr, "unexpected error: %s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+  assert_int_equal(l->nforce, 1);
+  const cadin_external_force *f = &l->force[0];
+  assert_string_equal(f->name, "right");
+  assert_string_equal(f->applied_to_body, "calcn_r");
+  assert_string_equal(f->point_expressed_in_body, "ground");
+  assert_true(l->lowpass_hz == 6.0);
+  assert_int_equal(l->data->nrow, 3);
+  /* Columns: vx vy vz px py pz tx ty tz are 0..8 after time. */
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(f->col_force[k], k);
+    assert_int_equal(f->col_point[k], 3 + k);
+    assert_int_equal(f->col_torque[k], 6 + k);
+  }
+  assert_true(l->data->value[2 * l->data->ncol + f->col_force[1]] == 720.0);
+  const char *bodies[] = {"pelvis", "calcn_r"};
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_external_loads_check_bodies(l, 2, bodies, &err), HEXI_OK);
+  assert_int_equal(cadin_external_loads_check_bodies(l, 1, bodies, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "calcn_r"));
+  assert_non_null(strstr(err.msg, "loads.xml:5:"));
+  cadin_external_loads_free(l);
+
+  /* Missing data file. */
+  write_loads("nodata.xml", "missing_grf.mot", "ground_torque_");
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_external_loads_read(test_tmp("nodata.xml"), &l, &err), HEXI_EINPUT);
+  assert_null(l);
+  assert_non_null(strstr(err.msg, "nodata.xml"));
+  assert_non_null(strstr(err.msg, "missing_grf.mot"));
+  /* Identifier whose columns the data lacks. */
+  write_loads("noid.xml", base, "moment_");
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_external_loads_read(test_tmp("noid.xml"), &l, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "noid.xml:5:"));
+  assert_non_null(strstr(err.msg, "moment_x"));
+  /* Not XML. */
+  write_text(test_tmp("bad.xml"), "<ExternalLoads><objects>\n");
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_external_loads_read(test_tmp("bad.xml"), &l, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "bad.xml"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_read_mot),          cmocka_unit_test(test_read_errors),
+      cmocka_unit_test(test_filter_gain),       cmocka_unit_test(test_sine_derivatives),
+      cmocka_unit_test(test_step_constant_ramp), cmocka_unit_test(test_nonuniform_and_errors),
+      cmocka_unit_test(test_external_loads),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
