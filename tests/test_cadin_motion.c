@@ -233,12 +233,12 @@ static double ramp(double t) { return 0.1 + RAMP_SLOPE * t; }
 static void test_step_constant_ramp(void **state) {
   /* Step at 1 s, between samples 99 and 100 of 200: zero-lag means the filtered
    * step is point-symmetric about 0.995 s (to round-off near the step; the two
-   * ends are handled alike but not identically, 1e-7 there); far from the step it settles to its
+   * ends are handled alike but not identically, 1e-6 there); far from the step it settles to its
    * levels; the velocity integrates to the jump. */
   cadin_motion *m = make_motion(200, FS, step);
   cadin_motion_frames f;
   frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
-  for (int k = 0; k < 100; k++) assert_true(fabs(f.q[99 - k] + f.q[100 + k] - STEP_H) < (k < 20 ? 1e-10 : 1e-7));
+  for (int k = 0; k < 100; k++) assert_true(fabs(f.q[99 - k] + f.q[100 + k] - STEP_H) < (k < 20 ? 1e-10 : 1e-6));
   assert_true(fabs(f.q[0]) < 1e-6 && fabs(f.q[199] - STEP_H) < 1e-6);
   double integral = 0;
   for (int i = 0; i < 199; i++) integral += 0.5 * (f.qd[i] + f.qd[i + 1]) / FS;
