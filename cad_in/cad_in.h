@@ -226,7 +226,7 @@ typedef struct cadin_pose {
 /* A mesh attached to a segment. */
 typedef struct cadin_exo_mesh {
   char file[4096];    /* resolved path (the file exists) */
-  char unit[16];      /* unit of the file's coordinates for cadin_mesh_load ("m", "mm", ...) */
+  char unit[16];      /* unit of the file's coordinates for cadin_mesh_load ("m", "mm", ...); "" = the format's own (YAML without unit) */
   double scale[3];    /* then multiply x, y, z by these (URDF scale, AnyExp ScaleXYZ) */
   cadin_pose pose;    /* mesh coordinates -> segment frame */
   int collision;      /* 1 for a URDF <collision> mesh, 0 for visual (and other formats) */
