@@ -213,10 +213,12 @@ static hexi_status numbers(any_ctx *c, const char *field, int rows, int cols, do
     if (rows > 1 && (st = expect(c, '{'))) return st;
     for (int k = 0; k < cols; k++) {
       if ((st = expr(c, &x[r * cols + k]))) return st;
-      if (k + 1 < cols && (st = expect(c, ','))) return fail_at(c, line, msg);
+      if (k + 1 < cols && !is_punct(c, ',')) return fail_at(c, line, msg);
+      if (k + 1 < cols && (st = next(c))) return st;
     }
     if (rows > 1 && (st = expect(c, '}'))) return st;
-    if (r + 1 < rows && (st = expect(c, ','))) return fail_at(c, line, msg);
+    if (r + 1 < rows && !is_punct(c, ',')) return fail_at(c, line, msg);
+    if (r + 1 < rows && (st = next(c))) return st;
   }
   if (!is_punct(c, '}')) return fail_at(c, line, msg);
   return next(c);

@@ -252,7 +252,15 @@ static hexi_status read_cable(yctx *c, struct fy_node *n, cadin_exo_cable *cb) {
   if ((st = string(c, tf, "tension_file", name, sizeof name))) return st;
   if (cadin_path_relative_to(c->path, name, cb->tension_file, sizeof cb->tension_file))
     return bad(c, tf, "tension_file '%.200s' is too long%s", name, "");
-  return cadin_tension_csv_read(cb->tension_file, &cb->nsample, &cb->time, &cb->force, c->err);
+  if (!cadin_file_exists(cb->tension_file))
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: cable '%s': tension_file '%s' not found (looked for %s; relative to this file)",
+                     c->path, node_line(tf), cb->name, name, cb->tension_file);
+  hexi_error csv_err;
+  hexi_error_clear(&csv_err);
+  if ((st = cadin_tension_csv_read(cb->tension_file, &cb->nsample, &cb->time, &cb->force, &csv_err)))
+    return hexi_fail(c->err, st, "%.700s (tension_file of cable '%s', %.200s:%d)", csv_err.msg, cb->name, c->path,
+                     node_line(tf));
+  return HEXI_OK;
 }
 
 /* Parse the file; on a syntax error, the first message libfyaml collected. */
