@@ -4,9 +4,8 @@
 #include "cad_in/cad_in.h"
 #include "cad_in/exo_private.h"
 #include "cad_in/text_private.h"
+#include "cad_in/xml_private.h"
 
-#include <libxml/parser.h>
-#include <libxml/tree.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -17,12 +16,6 @@ typedef struct urdf_ctx {
   int cap_seg, cap_joint;
   hexi_error *err;
 } urdf_ctx;
-
-static xmlNode *child(xmlNode *node, const char *name) {
-  for (xmlNode *c = node ? node->children : NULL; c; c = c->next)
-    if (c->type == XML_ELEMENT_NODE && !strcmp((const char *)c->name, name)) return c;
-  return NULL;
-}
 
 /* Attribute as a string copied into buf; 0 when absent or too long. */
 static int attr(xmlNode *node, const char *name, char *buf, size_t size) {
@@ -62,7 +55,7 @@ static hexi_status attr_numbers(urdf_ctx *c, xmlNode *node, const char *name, in
 /* <origin xyz rpy> (either may be absent: zero) into pose. */
 static hexi_status origin(urdf_ctx *c, xmlNode *parent, cadin_pose *pose) {
   double xyz[3] = {0, 0, 0}, rpy[3] = {0, 0, 0};
-  xmlNode *o = child(parent, "origin");
+  xmlNode *o = cadin_xml_child(parent, "origin");
   hexi_status st;
   if ((st = attr_numbers(c, o, "xyz", 3, xyz)) || (st = attr_numbers(c, o, "rpy", 3, rpy))) return st;
   memcpy(pose->p, xyz, sizeof xyz);
@@ -124,7 +117,7 @@ static hexi_status read_meshes(urdf_ctx *c, xmlNode *link, cadin_exo_segment *s,
   int cap = s->nmesh;
   for (xmlNode *v = link->children; v; v = v->next) {
     if (v->type != XML_ELEMENT_NODE || strcmp((const char *)v->name, tag)) continue;
-    xmlNode *mesh = child(child(v, "geometry"), "mesh");
+    xmlNode *mesh = cadin_xml_child(cadin_xml_child(v, "geometry"), "mesh");
     if (!mesh) {
       hexi_note("%s:%d: link '%s': <%s> geometry is not a mesh (box, cylinder or sphere); skipped", c->path,
                 (int)xmlGetLineNo(v), s->name, tag);
@@ -161,14 +154,14 @@ static hexi_status read_link(urdf_ctx *c, xmlNode *link) {
     return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: <link> without a name (or longer than %d characters)", c->path, s->line,
                      CADIN_LABEL_MAX - 1);
   cadin_pose_identity(&s->pose0);
-  xmlNode *in = child(link, "inertial");
+  xmlNode *in = cadin_xml_child(link, "inertial");
   if (!in)
     return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: link '%s' has no <inertial>; export mass properties with the URDF", c->path,
                      s->line, s->name);
   cadin_pose ip;
   if ((st = origin(c, in, &ip))) return st;
   memcpy(s->com, ip.p, sizeof s->com);
-  xmlNode *mass = child(in, "mass"), *inertia = child(in, "inertia");
+  xmlNode *mass = cadin_xml_child(in, "mass"), *inertia = cadin_xml_child(in, "inertia");
   if (!mass || !inertia)
     return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: link '%s': <inertial> needs <mass value> and <inertia ixx..izz>", c->path,
                      (int)xmlGetLineNo(in), s->name);
@@ -209,15 +202,15 @@ static hexi_status read_joint(urdf_ctx *c, xmlNode *jn) {
                      "%s:%d: joint '%s' has type '%s'; hexi supports fixed, revolute, continuous and prismatic joints "
                      "(floating and planar are not supported)",
                      c->path, j->line, j->name, type);
-  attr(child(jn, "parent"), "link", j->parent, sizeof j->parent);
-  attr(child(jn, "child"), "link", j->child, sizeof j->child);
+  attr(cadin_xml_child(jn, "parent"), "link", j->parent, sizeof j->parent);
+  attr(cadin_xml_child(jn, "child"), "link", j->child, sizeof j->child);
   if (!j->parent[0] || !j->child[0])
     return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: joint '%s' needs <parent link> and <child link>", c->path, j->line,
                      j->name);
   if ((st = origin(c, jn, &j->origin))) return st;
   hexi_v3_set(j->axis, 1, 0, 0);
-  if ((st = attr_numbers(c, child(jn, "axis"), "xyz", 3, j->axis))) return st;
-  xmlNode *lim = child(jn, "limit");
+  if ((st = attr_numbers(c, cadin_xml_child(jn, "axis"), "xyz", 3, j->axis))) return st;
+  xmlNode *lim = cadin_xml_child(jn, "limit");
   if (lim && (j->type == CADIN_JOINT_REVOLUTE || j->type == CADIN_JOINT_PRISMATIC)) {
     j->has_limits = 1;
     if ((st = attr_numbers(c, lim, "lower", 1, &j->lower)) || (st = attr_numbers(c, lim, "upper", 1, &j->upper))) return st;
@@ -229,13 +222,8 @@ static hexi_status read_joint(urdf_ctx *c, xmlNode *jn) {
 
 hexi_status cadin_exo_read_urdf(const char *path, cadin_exo **out, hexi_error *err) {
   *out = NULL;
-  if (!cadin_file_exists(path)) return hexi_fail(err, HEXI_EINPUT, "%s: URDF file not found", path);
-  xmlDoc *doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
-  if (!doc) {
-    const xmlError *xe = xmlGetLastError();
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: not well-formed XML (%s)", path, xe ? xe->line : 0,
-                     xe && xe->message ? cadin_trim(xe->message) : "parse error");
-  }
+  xmlDoc *doc = cadin_xml_read(path, "URDF", err);
+  if (!doc) return HEXI_EINPUT;
   urdf_ctx c = {path, calloc(1, sizeof(cadin_exo)), 0, 0, err};
   hexi_status st = HEXI_OK;
   xmlNode *robot = xmlDocGetRootElement(doc);

@@ -2,26 +2,18 @@
  * .mot they name. */
 #include "cad_in/cad_in.h"
 #include "cad_in/text_private.h"
+#include "cad_in/xml_private.h"
 
-#include <libxml/parser.h>
-#include <libxml/tree.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char *const axis_suffix[3] = {"x", "y", "z"};
 
-/* First element child of node named name, or NULL. */
-static xmlNode *child_element(xmlNode *node, const char *name) {
-  for (xmlNode *c = node ? node->children : NULL; c; c = c->next)
-    if (c->type == XML_ELEMENT_NODE && !strcmp((const char *)c->name, name)) return c;
-  return NULL;
-}
-
 /* Trimmed text of the child element name into buf ("" when absent). Returns 0
  * when it does not fit. */
 static int child_text(xmlNode *node, const char *name, char *buf, size_t size) {
   buf[0] = '\0';
-  xmlNode *c = child_element(node, name);
+  xmlNode *c = cadin_xml_child(node, name);
   if (!c) return 1;
   xmlChar *t = xmlNodeGetContent(c);
   if (!t) return 1;
@@ -67,13 +59,8 @@ static hexi_status resolve(const cadin_external_loads *l, const cadin_external_f
 
 hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **out, hexi_error *err) {
   *out = NULL;
-  if (!cadin_file_exists(path)) return hexi_fail(err, HEXI_EINPUT, "%s: external loads file not found", path);
-  xmlDoc *doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
-  if (!doc) {
-    const xmlError *xe = xmlGetLastError();
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: not well-formed XML (%s)", path, xe ? xe->line : 0,
-                     xe && xe->message ? cadin_trim(xe->message) : "parse error");
-  }
+  xmlDoc *doc = cadin_xml_read(path, "external loads", err);
+  if (!doc) return HEXI_EINPUT;
   hexi_status st = HEXI_OK;
   cadin_external_loads *l = calloc(1, sizeof *l);
   xmlNode *el = find_element(xmlDocGetRootElement(doc), "ExternalLoads");
@@ -95,7 +82,7 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
   }
   if (cadin_path_relative_to(path, buf, l->datafile, sizeof l->datafile) || !cadin_file_exists(l->datafile)) {
     st = hexi_fail(err, HEXI_EINPUT, "%s:%d: <datafile> '%s' not found (looked for %s; it is taken relative to this file)",
-                   path, (int)xmlGetLineNo(child_element(el, "datafile")), buf, l->datafile);
+                   path, (int)xmlGetLineNo(cadin_xml_child(el, "datafile")), buf, l->datafile);
     goto done;
   }
   char lp[64];
@@ -104,7 +91,7 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
     if (cadin_parse_double(lp, &x) && x > 0) l->lowpass_hz = x;
   }
   if ((st = cadin_motion_read(l->datafile, &l->data, err))) goto done;
-  xmlNode *objects = child_element(el, "objects");
+  xmlNode *objects = cadin_xml_child(el, "objects");
   int cap = 0;
   for (xmlNode *c = objects ? objects->children : NULL; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE) continue;

@@ -60,3 +60,10 @@ double test_angle(const double a[3], const double b[3]) {
   hexi_v3_cross(c, a, b);
   return atan2(hexi_v3_norm(c), hexi_v3_dot(a, b));
 }
+
+void test_write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  assert_true(fputs(text, fp) >= 0);
+  assert_int_equal(fclose(fp), 0);
+}

@@ -13,22 +13,38 @@
 #define PI CADIN_PI
 #define TOL 1e-12
 
-static void write_text(const char *path, const char *text) {
-  FILE *fp = fopen(path, "w");
-  assert_non_null(fp);
-  fputs(text, fp);
-  fclose(fp);
-}
-
 /* A tetrahedron as ASCII STL. */
 static void write_stl(const char *path) {
-  write_text(path,
+  test_write_text(path,
              "solid t\n"
              "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n"
              "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\n"
              "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\nvertex 0 1 0\nendloop\nendfacet\n"
              "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\n"
              "endsolid t\n");
+}
+
+/* Write a tetrahedron STL as the scratch file name; returns its base name (the
+ * scratch files share one folder, so other scratch files can name it relatively). */
+static const char *tmp_stl(const char *name) {
+  static char base[256];
+  const char *path = test_tmp(name);
+  write_stl(path);
+  snprintf(base, sizeof base, "%s", strrchr(path, '/') + 1);
+  return base;
+}
+
+/* Write printf-formatted text as the scratch file name; returns its path. */
+static const char *write_tmp(const char *name, const char *fmt, ...) {
+  static char path[4200];
+  char text[8192];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  snprintf(path, sizeof path, "%s", test_tmp(name));
+  test_write_text(path, text);
+  return path;
 }
 
 static cadin_exo *read_ok(const char *path) {
@@ -128,7 +144,7 @@ static const char *write_urdf(const char *name, const char *mass, const char *ix
   char text[8192];
   snprintf(path, sizeof path, "%s/urdf/%s", dir, name);
   snprintf(text, sizeof text, urdf_fmt, pkg, mass, ixx, pkg, pkg, pkg, mesh, type, child);
-  write_text(path, text);
+  test_write_text(path, text);
   return path;
 }
 
@@ -187,12 +203,8 @@ static void test_urdf_errors(void **state) {
              "positive definite");
   read_fails(write_urdf("type.urdf", "1.2", "0.001", "shank_link.STL", "floating", "shank_link"), "urdf:30:", "floating");
   read_fails(write_urdf("dangle.urdf", "1.2", "0.001", "shank_link.STL", "revolute", "foot_link"), "urdf:30:", "foot_link");
-  const char *bad = test_tmp("bad.urdf");
-  write_text(bad, "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n");
-  read_fails(bad, "bad.urdf:", "XML");
-  const char *notrobot = test_tmp("notrobot.urdf");
-  write_text(notrobot, "<sdf/>\n");
-  read_fails(notrobot, "<robot>", NULL);
+  read_fails(write_tmp("bad.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n"), "bad.urdf:", "XML");
+  read_fails(write_tmp("notrobot.urdf", "<sdf/>\n"), "<robot>", NULL);
 }
 
 /* ---------------------------------------------------------------- AnyExp */
@@ -244,22 +256,15 @@ static const char *any_fmt =
     "};\n";
 
 static const char *write_any(const char *name, const char *mass, const char *stl) {
-  static char path[4200];
-  char text[8192];
-  snprintf(path, sizeof path, "%s", test_tmp(name));
-  snprintf(text, sizeof text, any_fmt, mass, stl);
-  write_text(path, text);
-  return path;
+  return write_tmp(name, any_fmt, mass, stl);
 }
 
 static void test_any(void **state) {
-  char stl[4200];
-  snprintf(stl, sizeof stl, "%s", test_tmp("Knee.stl"));
-  write_stl(stl);
-  /* FileName relative to the .any: the test_tmp files share a folder. */
-  const char *base = strrchr(stl, '/') + 1;
+  /* FileName relative to the .any: the scratch files share a folder. */
+  const char *base = tmp_stl("Knee.stl");
   char thigh[4200];
-  snprintf(thigh, sizeof thigh, "%.*sThigh.stl", (int)(base - stl), stl);
+  snprintf(thigh, sizeof thigh, "%s", test_tmp("Knee.stl"));
+  snprintf(strrchr(thigh, '/') + 1, 64, "Thigh.stl");
   write_stl(thigh);
   cadin_exo *exo = read_ok(write_any("exo.any", "0.5 * 2", base));
   assert_string_equal(exo->format, "AnyExp");
@@ -299,7 +304,7 @@ static void test_any_shift(void **state) {
   /* JaboutCoMOnOff = Off: the inertia is about the segment origin and is moved
    * to the mass centre by I_com = I_o - m (|r|^2 E - r r^T), r = (0, 0, 0.1). */
   const char *path = test_tmp("shift.any");
-  write_text(path,
+  test_write_text(path,
              "AnySeg S = { Mass = 2; sCoM = {0, 0, 0.1}; JaboutCoMOnOff = Off;\n"
              "  Jii = {0.03, 0.03, 0.01}; Jij = {0, 0, 0}; };\n");
   cadin_exo *exo = read_ok(path);
@@ -312,25 +317,14 @@ static void test_any_shift(void **state) {
 }
 
 static void test_any_errors(void **state) {
-  char stl[4200];
-  snprintf(stl, sizeof stl, "%s", test_tmp("Knee.stl"));
-  write_stl(stl);
-  const char *base = strrchr(stl, '/') + 1;
+  const char *base = tmp_stl("Knee.stl");
   read_fails(write_any("func.any", "Mass0(1)", base), "func.any:8:", "Mass0");
   read_fails(write_any("nostl.any", "1", "Missing.stl"), "Missing.stl", "ThighShell");
   read_fails(write_any("mass.any", "-1", base), "ThighShell", "mass");
-  const char *open = test_tmp("open.any");
-  write_text(open, "AnySeg S = {\n  Mass = 1;\n");
-  read_fails(open, "open.any", "'}'");
-  const char *extra = test_tmp("extra.any");
-  write_text(extra, "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; };\n};\n");
-  read_fails(extra, "extra.any:2:", "'}'");
-  const char *vec = test_tmp("vec.any");
-  write_text(vec, "AnySeg S = {\n Mass = 1;\n Jii = {1, 1};\n};\n");
-  read_fails(vec, "vec.any:3:", "Jii");
-  const char *pd = test_tmp("pd.any");
-  write_text(pd, "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; Jij = {2, 0, 0}; };\n");
-  read_fails(pd, "pd.any:1:", "positive definite");
+  read_fails(write_tmp("open.any", "AnySeg S = {\n  Mass = 1;\n"), "open.any", "'}'");
+  read_fails(write_tmp("extra.any", "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; };\n};\n"), "extra.any:2:", "'}'");
+  read_fails(write_tmp("vec.any", "AnySeg S = {\n Mass = 1;\n Jii = {1, 1};\n};\n"), "vec.any:3:", "Jii");
+  read_fails(write_tmp("pd.any", "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; Jij = {2, 0, 0}; };\n"), "pd.any:1:", "positive definite");
 }
 
 /* ---------------------------------------------------------------- YAML */
@@ -395,19 +389,11 @@ static const char *yaml_fmt =
 
 static const char *write_yaml(const char *name, const char *mass, const char *izz, const char *mesh, const char *type,
                               const char *child, const char *value, const char *cable_end, const char *tension) {
-  static char path[4200];
-  char text[8192];
-  snprintf(path, sizeof path, "%s", test_tmp(name));
-  snprintf(text, sizeof text, yaml_fmt, mass, izz, mesh, type, child, value, cable_end, tension);
-  write_text(path, text);
-  return path;
+  return write_tmp(name, yaml_fmt, mass, izz, mesh, type, child, value, cable_end, tension);
 }
 
 static void test_yaml_errors(void **state) {
-  char stl[4200];
-  snprintf(stl, sizeof stl, "%s", test_tmp("tet.stl"));
-  write_stl(stl);
-  const char *mesh = strrchr(stl, '/') + 1;
+  const char *mesh = tmp_stl("tet.stl");
   cadin_exo *exo = read_ok(write_yaml("ok.yaml", "1", "0.01", mesh, "revolute", "b", "5", "b", "tension: 10"));
   assert_true(near(exo->joint[0].value, 5 * PI / 180, TOL));
   cadin_exo_free(exo);
@@ -435,27 +421,23 @@ static void test_yaml_errors(void **state) {
   char line[600];
   snprintf(line, sizeof line, "tension_file: %s", csvbase);
   const char *ypath = write_yaml("csv.yaml", "1", "0.01", mesh, "revolute", "b", "5", "b", line);
-  write_text(csv, "t,f\n0,1\n1,2\n");
+  test_write_text(csv, "t,f\n0,1\n1,2\n");
   read_fails(ypath, "t.csv:1:", "time,force");
-  write_text(csv, "time,force\n0,1\n1,-2\n");
+  test_write_text(csv, "time,force\n0,1\n1,-2\n");
   read_fails(ypath, "t.csv:3:", "negative");
-  write_text(csv, "time,force\n0,1\n0,2\n");
+  test_write_text(csv, "time,force\n0,1\n0,2\n");
   read_fails(ypath, "t.csv:3:", "increase");
-  write_text(csv, "time,force\n0,1\n");
+  test_write_text(csv, "time,force\n0,1\n");
   read_fails(ypath, "t.csv", "at least 2");
-  write_text(csv, "time,force\n0,1\n1,nan\n");
+  test_write_text(csv, "time,force\n0,1\n1,nan\n");
   read_fails(ypath, "t.csv:3:", "finite");
-  write_text(csv, "time,force\n0,1\n0.5,3\n1,2\n");
+  test_write_text(csv, "time,force\n0,1\n0.5,3\n1,2\n");
   exo = read_ok(ypath);
   assert_int_equal(exo->cable[0].nsample, 3);
   cadin_exo_free(exo);
   /* Not YAML; unknown extension; missing file. */
-  const char *bad = test_tmp("bad.yaml");
-  write_text(bad, "segments:\n  - name: [a\n");
-  read_fails(bad, "bad.yaml", "YAML");
-  const char *ext = test_tmp("exo.sdf");
-  write_text(ext, "x\n");
-  read_fails(ext, "exo.sdf", ".urdf");
+  read_fails(write_tmp("bad.yaml", "segments:\n  - name: [a\n"), "bad.yaml", "YAML");
+  read_fails(write_tmp("exo.sdf", "x\n"), "exo.sdf", ".urdf");
   read_fails(test_tmp("absent.yaml"), "absent.yaml", "not found");
 }
 

@@ -12,13 +12,6 @@
 
 #define PI CADIN_PI
 
-static void write_text(const char *path, const char *text) {
-  FILE *fp = fopen(path, "w");
-  assert_non_null(fp);
-  fputs(text, fp);
-  fclose(fp);
-}
-
 static cadin_motion *read_ok(const char *path) {
   hexi_error err;
   hexi_error_clear(&err);
@@ -33,7 +26,7 @@ static cadin_motion *read_ok(const char *path) {
 /* Reading text from a file must fail with HEXI_EINPUT naming the file and saying needle. */
 static void read_fails(const char *name, const char *text, const char *needle) {
   const char *path = test_tmp(name);
-  write_text(path, text);
+  test_write_text(path, text);
   hexi_error err;
   hexi_error_clear(&err);
   cadin_motion *m = (cadin_motion *)&err;
@@ -88,7 +81,7 @@ static const char *good_mot =
 
 static void test_read_mot(void **state) {
   const char *path = test_tmp("good.mot");
-  write_text(path, good_mot);
+  test_write_text(path, good_mot);
   cadin_motion *m = read_ok(path);
   assert_int_equal(m->nrow, 3);
   assert_int_equal(m->ncol, 2);
@@ -111,7 +104,7 @@ static void test_read_mot(void **state) {
 
   /* Whitespace-separated .sto without inDegrees (OpenSim's default: no). */
   path = test_tmp("spaces.sto");
-  write_text(path, "name\nendheader\ntime a b\n0 1 2\n1 3 4\n");
+  test_write_text(path, "name\nendheader\ntime a b\n0 1 2\n1 3 4\n");
   m = read_ok(path);
   assert_int_equal(m->in_degrees, 0);
   assert_int_equal(m->ncol, 2);
@@ -343,13 +336,13 @@ static void write_loads(const char *xml_name, const char *datafile, const char *
            "  </ExternalLoads>\n"
            "</OpenSimDocument>\n",
            torque_id, datafile);
-  write_text(test_tmp(xml_name), text);
+  test_write_text(test_tmp(xml_name), text);
 }
 
 static void test_external_loads(void **state) {
   /* The data file is named relative to the xml: give only its base name. */
   const char *grf = test_tmp("grf.mot");
-  write_text(grf, grf_mot);
+  test_write_text(grf, grf_mot);
   const char *base = strrchr(grf, '/') + 1;
   write_loads("loads.xml", base, "ground_torque_");
   cadin_external_loads *l = NULL;
@@ -394,7 +387,7 @@ static void test_external_loads(void **state) {
   assert_non_null(strstr(err.msg, "noid.xml:5:"));
   assert_non_null(strstr(err.msg, "moment_x"));
   /* Not XML. */
-  write_text(test_tmp("bad.xml"), "<ExternalLoads><objects>\n");
+  test_write_text(test_tmp("bad.xml"), "<ExternalLoads><objects>\n");
   hexi_error_clear(&err);
   assert_int_equal(cadin_external_loads_read(test_tmp("bad.xml"), &l, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "bad.xml"));
