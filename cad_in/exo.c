@@ -73,6 +73,17 @@ void cadin_sym3_eigenvalues(const double A[9], double ev[3]) {
       }
 }
 
+double cadin_rotation_error(const double R[9]) {
+  double worst = 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double d = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2] - (i == j);
+      worst = fmax(worst, fabs(d));
+    }
+  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) + R[2] * (R[3] * R[7] - R[4] * R[6]);
+  return det > 0 ? worst : fmax(worst, 1.0 - det);
+}
+
 int cadin_exo_segment_find(const cadin_exo *exo, const char *name) {
   for (int i = 0; i < exo->nsegment; i++)
     if (!strcmp(exo->segment[i].name, name)) return i;
@@ -200,6 +211,13 @@ hexi_status cadin_exo_validate(cadin_exo *exo, hexi_error *err) {
         return hexi_fail(err, HEXI_EINPUT, "%s: joint name '%s' is used twice", where(exo, exo->joint[i].line, w, sizeof w),
                          exo->joint[i].name);
     if ((st = check_joint(exo, &exo->joint[i], err))) return st;
+    for (int k = 0; k < i; k++)
+      if (exo->joint[k].child_id == exo->joint[i].child_id)
+        return hexi_fail(err, HEXI_EINPUT,
+                         "%s: segment '%s' is the child of joints '%s' and '%s'; joints must form a tree (closed loops are "
+                         "not supported: tie the loop with the study's constraints instead)",
+                         where(exo, exo->joint[i].line, w, sizeof w), exo->joint[i].child, exo->joint[k].name,
+                         exo->joint[i].name);
   }
   for (int i = 0; i < exo->nframe; i++) {
     cadin_exo_frame *f = &exo->frame[i];

@@ -83,7 +83,7 @@ static hexi_status next(any_ctx *c) {
     t->kind = TK_END;
     return HEXI_OK;
   }
-  if (isalpha((unsigned char)ch) || ch == '_' || ch == '.') {
+  if (isalpha((unsigned char)ch) || ch == '_' || (ch == '.' && !isdigit((unsigned char)s[c->pos + 1]))) {
     size_t n = 0;
     while (isalnum((unsigned char)s[c->pos]) || s[c->pos] == '_' || s[c->pos] == '.') {
       if (n + 1 < sizeof t->text) t->text[n++] = s[c->pos];
@@ -93,7 +93,7 @@ static hexi_status next(any_ctx *c) {
     t->kind = TK_IDENT;
     return HEXI_OK;
   }
-  if (isdigit((unsigned char)ch)) {
+  if (isdigit((unsigned char)ch) || ch == '.') {
     char *end;
     errno = 0;
     t->number = strtod(s + c->pos, &end);
@@ -238,7 +238,7 @@ typedef struct scope {
   char prefix[256];   /* "<segment>.<node>..." for frame names */
 } scope;
 
-static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope *outer);
+static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope *outer, int line);
 
 /* A body starts when '{' is followed by '}' or by NAME (NAME | '&' | '=' ...),
  * i.e. statements, and not by a value list. */
@@ -342,18 +342,19 @@ static hexi_status statement(any_ctx *c, obj_kind kind, scope *sc, int *seen_jab
                                                  : OBJ_OTHER;
     if (k == OBJ_SEG && sc->seg >= 0) return fail_at(c, line, "an AnySeg inside an AnySeg is not supported");
     if ((k == OBJ_NODE || k == OBJ_STL) && sc->seg < 0) k = OBJ_OTHER; /* not on a segment: nothing to attach to */
-    if ((st = next(c)) || (st = body(c, k, name, sc))) return st;
+    if ((st = next(c)) || (st = body(c, k, name, sc, line))) return st;
     return expect(c, '}');
   }
   return skip_value(c);
 }
 
-/* Statements up to the closing '}' (not consumed) or end of file. */
-static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope *outer) {
+/* Statements up to the closing '}' (not consumed) or end of file, of an object
+ * declared on line. */
+static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope *outer, int line) {
   cadin_exo *exo = c->exo;
   hexi_status st;
   scope sc = *outer;
-  int line = c->tok.line, jabout = 0;
+  int jabout = 0;
   if (kind == OBJ_SEG) {
     if ((st = cadin_exo_grow((void **)&exo->segment, &c->cap_seg, exo->nsegment + 1, sizeof *exo->segment, c->err)))
       return st;
@@ -380,6 +381,10 @@ static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope
   int mesh_start = sc.seg >= 0 ? exo->segment[sc.seg].nmesh : 0, frame_start = exo->nframe;
   while (c->tok.kind != TK_END && !is_punct(c, '}'))
     if ((st = statement(c, kind, &sc, &jabout))) return st;
+  if ((kind == OBJ_SEG || kind == OBJ_NODE) &&
+      cadin_rotation_error(kind == OBJ_SEG ? exo->segment[sc.seg].pose0.R : sc.pose.R) > CADIN_ROTATION_TOL)
+    return fail_at(c, line, kind == OBJ_SEG ? "Axes0 is not a rotation matrix (orthonormal, determinant +1)"
+                                            : "ARel is not a rotation matrix (orthonormal, determinant +1)");
   if (kind == OBJ_SEG) {
     cadin_exo_segment *s = &exo->segment[sc.seg];
     if (jabout == 2) { /* about the segment origin: parallel-axis theorem to the mass centre */
@@ -431,7 +436,7 @@ hexi_status cadin_exo_read_any(const char *path, cadin_exo **out, hexi_error *er
   snprintf(c.exo->format, sizeof c.exo->format, "AnyExp");
   scope top = {.seg = -1};
   cadin_pose_identity(&top.pose);
-  if ((st = next(&c)) || (st = body(&c, OBJ_OTHER, "", &top))) goto done;
+  if ((st = next(&c)) || (st = body(&c, OBJ_OTHER, "", &top, 1))) goto done;
   if (c.tok.kind != TK_END) {
     st = fail_at(&c, c.tok.line, "'}' without a matching '{'");
     goto done;

@@ -144,6 +144,7 @@ static double hermite(double s, double h, double y0, double y1, double d0, doubl
 hexi_status cadin_motion_frames_make(const cadin_motion *m, const double *frame_time, int nframe, double lowpass_hz,
                                      cadin_motion_frames *out, hexi_error *err) {
   memset(out, 0, sizeof *out);
+  if (m->nrow < 2) return hexi_fail(err, HEXI_EINPUT, "%s: %d rows; a motion needs at least 2", m->source, m->nrow);
   int n = m->nrow, nc = m->ncol;
   double t0 = m->time[0], t1 = m->time[n - 1], h = (t1 - t0) / (n - 1);
   if (lowpass_hz < 0)

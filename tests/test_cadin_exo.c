@@ -305,7 +305,7 @@ static void test_any_shift(void **state) {
    * to the mass centre by I_com = I_o - m (|r|^2 E - r r^T), r = (0, 0, 0.1). */
   const char *path = test_tmp("shift.any");
   test_write_text(path,
-             "AnySeg S = { Mass = 2; sCoM = {0, 0, 0.1}; JaboutCoMOnOff = Off;\n"
+             "AnySeg S = { Mass = 2; sCoM = {0, 0, .1}; JaboutCoMOnOff = Off;\n"
              "  Jii = {0.03, 0.03, 0.01}; Jij = {0, 0, 0}; };\n");
   cadin_exo *exo = read_ok(path);
   const cadin_exo_segment *s = &exo->segment[0];
@@ -324,6 +324,10 @@ static void test_any_errors(void **state) {
   read_fails(write_tmp("open.any", "AnySeg S = {\n  Mass = 1;\n"), "open.any", "'}'");
   read_fails(write_tmp("extra.any", "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; };\n};\n"), "extra.any:2:", "'}'");
   read_fails(write_tmp("vec.any", "AnySeg S = {\n Mass = 1;\n Jii = {1, 1};\n};\n"), "vec.any:3:", "Jii");
+  read_fails(write_tmp("axes.any", "AnySeg S = {\n Mass = 1; Jii = {1, 1, 1};\n Axes0 = {{1, 0, 0}, {0, 1, 0}, {0, 0, -1}};\n};\n"),
+             "axes.any:1:", "Axes0");
+  read_fails(write_tmp("arel.any", "AnySeg S = { Mass = 1; Jii = {1, 1, 1};\n AnyRefNode N = { ARel = {{2, 0, 0}, {0, 1, 0}, {0, 0, 1}}; };\n};\n"),
+             "arel.any:2:", "ARel");
   read_fails(write_tmp("pd.any", "AnySeg S = { Mass = 1; Jii = {1, 1, 1}; Jij = {2, 0, 0}; };\n"), "pd.any:1:", "positive definite");
 }
 
@@ -413,6 +417,23 @@ static void test_yaml_errors(void **state) {
              "tensoin");
   read_fails(write_yaml("both.yaml", "1", "0.01", mesh, "revolute", "b", "5", "b", "tension: 1\n    tension_file: x.csv"),
              "both.yaml:14:", "exactly one");
+  /* Two joints with the same child: not a tree. */
+  read_fails(write_tmp("tree.yaml",
+                       "segments:\n"
+                       "  - {name: a, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 1}}\n"
+                       "  - {name: b, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 1}}\n"
+                       "  - {name: c, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 1}}\n"
+                       "joints:\n"
+                       "  - {name: j1, type: fixed, parent: a, child: c}\n"
+                       "  - {name: j2, type: fixed, parent: b, child: c}\n"),
+             "tree.yaml:7:", "tree");
+  /* Degrees in rpy, length_unit in xyz. */
+  exo = read_ok(write_tmp("rpy.yaml", "length_unit: cm\nsegments:\n  - {name: a, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 1}}\n"
+                                      "frames:\n  - {name: f, segment: a, origin: {xyz: [1, 2, 3], rpy: [0, 0, 90]}}\n"));
+  const cadin_exo_frame *f = &exo->frame[0];
+  assert_true(near(f->pose.p[0], 0.01, TOL) && near(f->pose.p[2], 0.03, TOL));
+  assert_true(near(f->pose.R[0], 0, TOL) && near(f->pose.R[1], -1, TOL) && near(f->pose.R[3], 1, TOL));
+  cadin_exo_free(exo);
   /* Tension files: missing, bad header, negative, not increasing, one row. */
   read_fails(write_yaml("csv0.yaml", "1", "0.01", mesh, "revolute", "b", "5", "b", "tension_file: none.csv"), "csv0.yaml:18:",
              "none.csv");
