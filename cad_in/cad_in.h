@@ -80,9 +80,9 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
 
 /* ================================================================ motions
  * OpenSim motion and storage files (.mot/.sto): a header ending with the line
- * `endheader` (keys inDegrees=yes|no, nRows, nColumns, version; others kept
- * out), then a line of column names (tab or whitespace separated) starting with
- * `time`, then rows of numbers. Read as a specification: names and numbers,
+ * `endheader` (keys inDegrees=yes|no, nRows, nColumns, version are read; other
+ * lines ignored), then a line of column names (tab or whitespace separated) with
+ * a `time` column, then rows of numbers. Read as a specification: names and numbers,
  * times in s, values as in the file. See docs/motions.md. */
 
 /* pi, for readers that convert degrees (M_PI is not C11). */
@@ -116,10 +116,10 @@ typedef struct cadin_motion {
 } cadin_motion;
 
 /* Read a .mot/.sto file. Errors (HEXI_EINPUT, message naming the file and line):
- * missing file, no `endheader`, no `time` column (it must be the first), a row
+ * missing file, no `endheader`, no `time` column (normally the first), a row
  * with the wrong number of columns, a value that is not a finite number (NaN,
- * inf), time not strictly increasing, fewer than 2 rows, nRows/nColumns keys
- * that disagree with the data. On failure *motion is NULL. */
+ * inf), time not strictly increasing, fewer than 2 rows. nRows/nColumns keys
+ * that disagree with the data give a warning. On failure *motion is NULL. */
 hexi_status cadin_motion_read(const char *path, cadin_motion **motion, hexi_error *err);
 void cadin_motion_free(cadin_motion *motion); /* accepts NULL */
 /* Column index of name (exact match), -1 when absent. */
