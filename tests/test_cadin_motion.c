@@ -393,12 +393,67 @@ static void test_external_loads(void **state) {
   assert_non_null(strstr(err.msg, "bad.xml"));
 }
 
+/* ---------------------------------------------------------------- bundled squat */
+
+#define SQUAT_MASS 75.165 /* kg, gait2392 unscaled, used by scripts/make-example-motion */
+#define SQUAT_G 9.80665   /* m/s^2, ditto */
+
+static void test_bundled_squat(void **state) {
+  /* Every column of the bundled motion is a coordinate of the bundled model. */
+  cadin_motion *m = read_ok(HEXI_DATA_DIR "/examples/motion/squat.mot");
+  assert_int_equal(m->nrow, 401);
+  assert_int_equal(m->ncol, 23);
+  assert_int_equal(m->in_degrees, 1);
+  char *osim = test_read_file(HEXI_SHARED_DIR "/data/models/gait2392_thelen2003muscle.osim", NULL);
+  assert_non_null(osim);
+  for (int c = 0; c < m->ncol; c++) {
+    char tag[CADIN_LABEL_MAX + 32];
+    snprintf(tag, sizeof tag, "<Coordinate name=\"%s\"", m->col_name[c]);
+    assert_non_null(strstr(osim, tag));
+  }
+  free(osim);
+
+  cadin_external_loads *l = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = cadin_external_loads_read(HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml", &l, &err);
+  if (st) fprintf(stderr, "unexpected error: %s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+  assert_int_equal(l->nforce, 2);
+  const char *bodies[] = {"pelvis", "calcn_r", "calcn_l"};
+  assert_int_equal(cadin_external_loads_check_bodies(l, 3, bodies, &err), HEXI_OK);
+  /* Over the whole (periodic) squat the vertical ground force averages m g. */
+  const cadin_motion *d = l->data;
+  double sum = 0;
+  for (int r = 0; r + 1 < d->nrow; r++)
+    for (int k = 0; k < l->nforce; k++) sum += d->value[(size_t)r * d->ncol + l->force[k].col_force[1]];
+  assert_true(fabs(sum / (d->nrow - 1) - SQUAT_MASS * SQUAT_G) < 1e-6 * SQUAT_MASS * SQUAT_G);
+  /* The pelvis's vertical acceleration from the filtered motion agrees with the
+   * one the ground force implies, F / m - g, away from the ends. */
+  cadin_motion_frames f;
+  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
+  int ty = cadin_motion_column(m, "pelvis_ty");
+  double peak = 0, worst = 0;
+  for (int r = 50; r < 351; r++) {
+    double fy = 0;
+    for (int k = 0; k < l->nforce; k++) fy += d->value[(size_t)r * d->ncol + l->force[k].col_force[1]];
+    double a = fy / SQUAT_MASS - SQUAT_G;
+    peak = fmax(peak, fabs(a));
+    worst = fmax(worst, fabs(f.qdd[(size_t)r * f.ncol + ty] - a));
+  }
+  assert_true(peak > 0.1);
+  assert_true(worst < 1e-3 * peak); /* measured 5e-5: the file prints 8 decimals */
+  cadin_motion_frames_free(&f);
+  cadin_external_loads_free(l);
+  cadin_motion_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_read_mot),          cmocka_unit_test(test_read_errors),
       cmocka_unit_test(test_filter_gain),       cmocka_unit_test(test_sine_derivatives),
       cmocka_unit_test(test_step_constant_ramp), cmocka_unit_test(test_nonuniform_and_errors),
-      cmocka_unit_test(test_external_loads),
+      cmocka_unit_test(test_external_loads),    cmocka_unit_test(test_bundled_squat),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
