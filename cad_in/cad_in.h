@@ -327,14 +327,17 @@ hexi_status cadin_exo_read_urdf(const char *path, cadin_exo **exo, hexi_error *e
 /* AnyExp4SOLIDWORKS .any output, the subset: AnySeg (r0, Axes0, Mass, Jii, Jij,
  * sCoM, JaboutCoMOnOff), AnyRefNode (sRel, ARel; nested), AnyDrawSTL (FileName
  * relative to the .any, ScaleXYZ); other objects (joints, drivers, folders'
- * other members) are skipped. Metres and kg. */
+ * other members) are skipped. Metres and kg. Errors: a field above that is not
+ * numbers (references, functions), wrong vector sizes, Axes0/ARel that are not
+ * rotations, unclosed braces or strings, a missing STL file; with the line. */
 hexi_status cadin_exo_read_any(const char *path, cadin_exo **exo, hexi_error *err);
 /* hexi's YAML exoskeleton description (libfyaml), schema in docs/exoskeleton.md. */
 hexi_status cadin_exo_read_yaml(const char *path, cadin_exo **exo, hexi_error *err);
 void cadin_exo_free(cadin_exo *exo); /* accepts NULL */
 /* Resolve joint parent/child, frame and cable segment names to ids and check:
- * unique segment and joint names, mass > 0, inertia symmetric positive definite,
- * joints' parent and child exist and differ, revolute/prismatic axes non-zero
+ * unique segment, joint and frame names, mass > 0, inertia symmetric positive
+ * definite, joints' parent and child exist and differ, no segment is the child
+ * of two joints (a tree), revolute/prismatic axes non-zero
  * (normalised here), limits lower <= upper, locked values inside the limits,
  * cables with >= 2 points whose ends lie on different segments and tensions
  * >= 0. Messages name exo->source, the part and its line. */
