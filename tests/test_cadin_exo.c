@@ -367,6 +367,17 @@ static void test_yaml_example(void **state) {
   assert_true(c->force[2] == 60 && c->time[5] == 1.0);
   assert_int_equal(exo->cable[1].nsample, 0);
   assert_true(exo->cable[1].tension == 30);
+  /* The thigh shell's mesh loads in the unit the description gives: the bundled
+   * thigh cuff is 160 mm long along z (data/examples/README.md). */
+  hexi_mesh *mesh = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  cadin_mesh_options opt = {t->mesh[0].unit, NULL};
+  assert_int_equal(cadin_mesh_load(t->mesh[0].file, &opt, &mesh, &err), HEXI_OK);
+  double lo[3], hi[3];
+  hexi_mesh_bounds(mesh, lo, hi);
+  assert_true(near(hi[2] - lo[2], 0.160, 1e-9));
+  hexi_mesh_free(mesh);
   cadin_exo_free(exo);
 }
 
