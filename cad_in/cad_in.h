@@ -116,7 +116,8 @@ typedef struct cadin_motion {
 } cadin_motion;
 
 /* Read a .mot/.sto file. Errors (HEXI_EINPUT, message naming the file and line):
- * missing file, no `endheader`, no `time` column (normally the first), a row
+ * missing file, no `endheader`, no `time` column (normally the first), a
+ * column name used twice, a row
  * with the wrong number of columns, a value that is not a finite number (NaN,
  * inf), time not strictly increasing, fewer than 2 rows. nRows/nColumns keys
  * that disagree with the data give a warning. On failure *motion is NULL. */

@@ -136,6 +136,13 @@ hexi_status cadin_motion_read(const char *path, cadin_motion **out, hexi_error *
       goto done;
     }
   }
+  for (int a = 0; a < m->ncol; a++)
+    for (int b = 0; b < a; b++)
+      if (!strcmp(m->col_name[a], m->col_name[b])) {
+        st = hexi_fail(err, HEXI_EINPUT, "%s:%ld: column '%s' appears twice; column names must be unique", path, lineno,
+                       m->col_name[a]);
+        goto done;
+      }
   long names_line = lineno;
   while (getline(&line, &cap, fp) >= 0) {
     lineno++;

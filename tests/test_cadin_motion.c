@@ -119,6 +119,7 @@ static void test_read_errors(void **state) {
   read_fails("order.mot", "x\nendheader\ntime\tq\n0\t1\n0.02\t1\n0.01\t1\n", ":6:");
   read_fails("order2.mot", "x\nendheader\ntime\tq\n0\t1\n0\t1\n", "strictly increasing");
   read_fails("cols.mot", "x\nendheader\ntime\tq\tr\n0\t1\t2\n0.01\t1\n", ":5: 2 values");
+  read_fails("twice.mot", "x\nendheader\ntime\tq\tq\n0\t1\t2\n1\t2\t3\n", ":3: column 'q' appears twice");
   read_fails("onerow.mot", "x\nendheader\ntime\tq\n0\t1\n", "at least 2");
   read_fails("noend.mot", "x\ntime\tq\n0\t1\n1\t2\n", "endheader");
   read_fails("deg.mot", "inDegrees=maybe\nendheader\ntime\tq\n0\t1\n1\t2\n", ":1:");
