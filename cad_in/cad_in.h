@@ -125,6 +125,11 @@ hexi_status cadin_motion_read(const char *path, cadin_motion **motion, hexi_erro
 void cadin_motion_free(cadin_motion *motion); /* accepts NULL */
 /* Column index of name (exact match), -1 when absent. */
 int cadin_motion_column(const cadin_motion *motion, const char *name);
+/* Column of each of the nname names (col[i], nname entries), for a caller that
+ * knows which coordinates it needs (the model's unlocked coordinates, say).
+ * HEXI_EINPUT naming the file and the first missing name otherwise. */
+hexi_status cadin_motion_columns(const cadin_motion *motion, int nname, const char *const *name, int *col,
+                                 hexi_error *err);
 /* When motion->in_degrees, multiply every column c with rotational[c] != 0 by
  * pi/180 and clear in_degrees; otherwise do nothing. rotational has ncol entries. */
 void cadin_motion_to_radians(cadin_motion *motion, const int *rotational);

@@ -27,6 +27,14 @@ int cadin_motion_column(const cadin_motion *m, const char *name) {
   return -1;
 }
 
+hexi_status cadin_motion_columns(const cadin_motion *m, int nname, const char *const *name, int *col, hexi_error *err) {
+  for (int i = 0; i < nname; i++)
+    if ((col[i] = cadin_motion_column(m, name[i])) < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: no column '%s' among its %d columns; the motion must give every coordinate the model needs",
+                       m->source, name[i], m->ncol);
+  return HEXI_OK;
+}
+
 void cadin_motion_to_radians(cadin_motion *m, const int *rotational) {
   if (!m->in_degrees) return;
   for (int c = 0; c < m->ncol; c++) {

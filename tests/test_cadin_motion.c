@@ -93,6 +93,15 @@ static void test_read_mot(void **state) {
   assert_int_equal(cadin_motion_column(m, "hip_flexion_r"), -1);
   assert_true(fabs(m->time[2] - 0.02) < 1e-15);
   assert_true(fabs(m->value[2 * 2 + 0] - 90.0) < 1e-15);
+  const char *need[] = {"pelvis_tx", "knee_angle_r"}, *more[] = {"knee_angle_r", "hip_flexion_r"};
+  int col[2];
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_motion_columns(m, 2, need, col, &err), HEXI_OK);
+  assert_true(col[0] == 1 && col[1] == 0);
+  assert_int_equal(cadin_motion_columns(m, 2, more, col, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, path));
+  assert_non_null(strstr(err.msg, "'hip_flexion_r'"));
   int rotational[2] = {1, 0};
   cadin_motion_to_radians(m, rotational);
   assert_int_equal(m->in_degrees, 0);
