@@ -66,3 +66,10 @@ void test_assert_close(double a, double b, double tol, const char *expr, const c
   print_error("%s = %.17g, expected %.17g within %g (off by %.3g)\n", expr, a, b, tol, a - b);
   _fail(file, line);
 }
+
+void test_write_text(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  assert_true(fputs(text, fp) >= 0);
+  assert_int_equal(fclose(fp), 0);
+}
