@@ -27,7 +27,6 @@ static void write_file(const char *path, const void *data, size_t len) {
   fclose(fp);
 }
 
-static void write_text(const char *path, const char *text) { write_file(path, text, strlen(text)); }
 
 static hexi_mesh *load_ok(const char *path, const char *unit, const char *part, cadin_mesh_report *rep) {
   hexi_error err;
@@ -210,7 +209,7 @@ static void nan_and_inf_rejected(void **state) {
   write_cube_stl_binary(path, 100, INFINITY);
   load_fails(path, NULL, NULL, "non-finite");
   const char *ascii = test_tmp("nan-ascii.stl");
-  write_text(ascii, "solid bad\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 10 0 0\nvertex 0 nan 0\n"
+  test_write_text(ascii, "solid bad\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 10 0 0\nvertex 0 nan 0\n"
                     "endloop\nendfacet\nendsolid bad\n");
   load_fails(ascii, NULL, NULL, "part 'bad'");
   /* and from the command line: exit code 2, the file named */
@@ -237,7 +236,7 @@ static const char *obj_box_and_lid =
 
 static void obj_groups_are_parts(void **state) {
   const char *path = test_tmp("box.obj");
-  write_text(path, obj_box_and_lid);
+  test_write_text(path, obj_box_and_lid);
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
   assert_int_equal(m->npart, 2);
@@ -260,7 +259,7 @@ static void obj_groups_are_parts(void **state) {
   hexi_mesh_free(m);
 
   const char *lines = test_tmp("lines.obj");
-  write_text(lines, "v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 3\nl 1 2\nl 2 3\n");
+  test_write_text(lines, "v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 3\nl 1 2\nl 2 3\n");
   m = load_ok(lines, NULL, NULL, &rep);
   assert_int_equal(m->ntri, 1);
   assert_int_equal(rep.nskipped, 2); /* line segments are not surface */
@@ -274,7 +273,7 @@ static void obj_groups_are_parts(void **state) {
 
 static void ply_tetrahedron(void **state) {
   const char *path = test_tmp("tet.ply");
-  write_text(path,
+  test_write_text(path,
              "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
              "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
              "0 0 0\n50 0 0\n0 50 0\n0 0 50\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
@@ -293,7 +292,7 @@ static void off_degenerate_faces_dropped(void **state) {
   const char *path = test_tmp("tet-degenerate.off");
   /* a tetrahedron, a face with a repeated vertex, a face on three collinear points,
    * and a quad that is split into two triangles */
-  write_text(path, "OFF\n6 7 0\n0 0 0\n50 0 0\n0 50 0\n0 0 50\n100 0 0\n0 -50 -50\n"
+  test_write_text(path, "OFF\n6 7 0\n0 0 0\n50 0 0\n0 50 0\n0 0 50\n100 0 0\n0 -50 -50\n"
                    "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 0 1 1\n3 0 1 4\n4 0 1 5 5\n");
   int notes_before = hexi_warn_count();
   cadin_mesh_report rep;
@@ -341,7 +340,7 @@ static void gltf_node_transforms(void **state) {
   char uri[600], json[4096];
   snprintf(uri, sizeof uri, "\"uri\":\"%s\",", slash + 1);
   snprintf(json, sizeof json, gltf_json_fmt, uri);
-  write_text(path, json);
+  test_write_text(path, json);
 
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
@@ -374,7 +373,7 @@ static void gltf_node_transforms(void **state) {
   char *shell = strstr(json2, "\"name\":\"shell\",");
   assert_non_null(shell);
   memmove(shell, shell + 15, strlen(shell + 15) + 1);
-  write_text(unnamed, json2);
+  test_write_text(unnamed, json2);
   m = load_ok(unnamed, NULL, NULL, NULL);
   assert_int_equal(m->npart, 3);
   assert_int_equal(part_triangles(m, "tet"), 4);
@@ -423,7 +422,7 @@ static void collada_unit_element(void **state) {
   const char *path = test_tmp("tets-mm.dae");
   char text[8192];
   snprintf(text, sizeof text, collada_fmt, "<unit name=\"millimeter\" meter=\"0.001\"/>");
-  write_text(path, text);
+  test_write_text(path, text);
   cadin_mesh_report rep;
   hexi_mesh *m = load_ok(path, NULL, NULL, &rep);
   check_unit(m, &rep, "COLLADA", "mm", "file");
@@ -445,7 +444,7 @@ static void collada_unit_element(void **state) {
   /* no <unit>: metres, as the COLLADA spec says */
   const char *metres = test_tmp("tets-m.dae");
   snprintf(text, sizeof text, collada_fmt, "");
-  write_text(metres, text);
+  test_write_text(metres, text);
   m = load_ok(metres, NULL, "buckle", &rep);
   assert_string_equal(m->unit, "m");
   assert_true(has_vertex(m, 0, 0, 300, 1e-9));
@@ -533,7 +532,7 @@ static void threemf_unit_and_names(void **state) {
   write_3mf(mm, model);
   load_fails(mm, NULL, NULL, "parsec");
   const char *notzip = test_tmp("notzip.3mf");
-  write_text(notzip, "this is not a zip archive");
+  test_write_text(notzip, "this is not a zip archive");
   load_fails(notzip, NULL, NULL, "3MF");
 }
 
@@ -542,22 +541,22 @@ static void threemf_unit_and_names(void **state) {
 static void bad_files_named(void **state) {
   load_fails("/nonexistent/dir/cuff.stl", NULL, NULL, "cannot open");
   const char *step = test_tmp("cuff.step");
-  write_text(step, "ISO-10303-21;\n");
+  test_write_text(step, "ISO-10303-21;\n");
   load_fails(step, NULL, NULL, "STL");
   const char *empty = test_tmp("empty.stl");
-  write_text(empty, "");
+  test_write_text(empty, "");
   load_fails(empty, NULL, NULL, "empty");
   const char *garbage = test_tmp("garbage.obj");
-  write_text(garbage, "# only a comment and a point\nv 1 2 3\n");
+  test_write_text(garbage, "# only a comment and a point\nv 1 2 3\n");
   load_fails(garbage, NULL, NULL, "no triangles");
   const char *nosolid = test_tmp("nofacets.stl");
-  write_text(nosolid, "solid empty\nendsolid empty\n");
+  test_write_text(nosolid, "solid empty\nendsolid empty\n");
   load_fails(nosolid, NULL, NULL, "no triangles");
   const char *dir = test_tmp("dir.stl");
   mkdir(dir, 0755);
   load_fails(dir, NULL, NULL, "directory");
   const char *flat = test_tmp("all-degenerate.off");
-  write_text(flat, "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
+  test_write_text(flat, "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
   load_fails(flat, NULL, NULL, "degenerate");
   assert_int_equal(test_run_hexi("mesh-info /nonexistent/cuff.stl", NULL), 2);
   char args[8192];
@@ -565,7 +564,7 @@ static void bad_files_named(void **state) {
   assert_int_equal(test_run_hexi(args, NULL), 2);
   /* an unknown --part from the command line: exit 2 and the names on offer */
   const char *obj = test_tmp("parts.obj"), *out = test_tmp("parts.out");
-  write_text(obj, obj_box_and_lid);
+  test_write_text(obj, obj_box_and_lid);
   snprintf(args, sizeof args, "mesh-info '%s' --part cuff", obj);
   assert_int_equal(test_run_hexi(args, out), 2);
   char *text = test_read_file(out, NULL);

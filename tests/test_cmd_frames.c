@@ -24,14 +24,6 @@ static char *run_ok(const char *args) {
   return text;
 }
 
-/* Write text to path (a small hand-made input file). */
-static void write_text(const char *path, const char *text) {
-  FILE *fp = fopen(path, "w");
-  assert_non_null(fp);
-  fputs(text, fp);
-  fclose(fp);
-}
-
 /* 1 when the directory of out holds a scratch file ".<base>.tmp-<pid>" of it
  * (hexi_tmp_path_for), left by a run of hexi in another process. */
 static int scratch_left(const char *out) {
@@ -203,7 +195,7 @@ static void bad_input(void **state) {
   run_bad(args, "more than a full turn", csv);
   /* NaN coordinates */
   const char *nan_stl = tmp_keep(b4, "nan.stl");
-  write_text(nan_stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
+  test_write_text(nan_stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
                       "endfacet\nendsolid x\n");
   snprintf(args, sizeof args, "frames '%s' --seat -o '%s'", nan_stl, csv);
   run_bad(args, "nan.stl", csv);
@@ -227,11 +219,11 @@ static void bad_input(void **state) {
   run_bad(args, "is a directory, not an output file", csv);
   /* unknown format, empty mesh */
   const char *xyz = tmp_keep(b4, "cuff.xyz");
-  write_text(xyz, "0 0 0\n");
+  test_write_text(xyz, "0 0 0\n");
   snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", xyz, csv);
   run_bad(args, "unknown mesh format '.xyz'", csv);
   const char *empty = tmp_keep(b4, "empty.stl");
-  write_text(empty, "solid e\nendsolid e\n");
+  test_write_text(empty, "solid e\nendsolid e\n");
   snprintf(args, sizeof args, "frames '%s' --cuff -o '%s'", empty, csv);
   run_bad(args, "holds no triangles", csv);
   /* shape: unknown kind, bad sizes */

@@ -8,13 +8,6 @@
 
 #include "solver/solver.h"
 
-static void write_text(const char *path, const char *text) {
-  FILE *fp = fopen(path, "wb");
-  assert_non_null(fp);
-  fputs(text, fp);
-  fclose(fp);
-}
-
 static void write_problem(const char *path, const solver_problem *p) {
   FILE *fp = fopen(path, "wb");
   assert_non_null(fp);
@@ -122,7 +115,7 @@ static void cli_both_solvers(void **state) {
 /* Run hexi solve on text; expect exit 2, no output, and the message to contain needle. */
 static void expect_bad(const char *text, const char *extra, const char *needle) {
   const char *in = test_tmp("bad.json"), *out = test_tmp("bad-out.json"), *log = test_tmp("bad.log");
-  write_text(in, text);
+  test_write_text(in, text);
   remove(out);
   char args[8192];
   snprintf(args, sizeof args, "solve '%s' -o '%s' %s", in, out, extra ? extra : "");
@@ -165,7 +158,7 @@ static void bad_input(void **state) {
 /* An infeasible problem from the command line: exit 1, the solution file names the row. */
 static void cli_infeasible(void **state) {
   const char *in = test_tmp("inf.json"), *out = test_tmp("inf-out.json");
-  write_text(in, "{\"m\": 2, \"n\": 2, \"d\": [-3, 1], \"columns\": [" COL_OK
+  test_write_text(in, "{\"m\": 2, \"n\": 2, \"d\": [-3, 1], \"columns\": [" COL_OK
                  ", {\"name\":\"r\",\"kind\":\"free\",\"rows\":[1],\"vals\":[1]}]}");
   char args[8192];
   snprintf(args, sizeof args, "solve '%s' -o '%s' --quiet", in, out);
