@@ -15,6 +15,9 @@
 #define CUFF_MAX_LINES 1000000      /* more lines than this is a typo in --every */
 #define CUFF_MIN_FACING 0.25        /* |cos| between ray and face normal below which a hit is not the inner surface */
 #define CUFF_FULL_TOL_DEG 1e-9      /* to - from this close to 360 deg is the full circle */
+#define CUFF_AXIS_ACROSS 0.5        /* area-weighted mean |cos| between face normals and the axis above which the
+                                       axis runs across the cuff (a cuff's walls are parallel to its axis: about 0;
+                                       an axis across a cylinder gives 2/pi) */
 
 typedef struct line_info {
   int hit;        /* 1 when some ray of the line met the surface */
@@ -211,6 +214,23 @@ static void frames_block(void *ctx, int begin, int end, int worker) {
   }
 }
 
+/* Area-weighted mean of |cos| between the faces' normals and the unit direction d. */
+static double axis_obliquity(const hexi_mesh *m, const double d[3]) {
+  double sum = 0, area = 0;
+  for (int i = 0; i < m->ntri; i++) {
+    const double *a = m->vert + 3 * m->tri[3 * i], *b = m->vert + 3 * m->tri[3 * i + 1],
+                 *c = m->vert + 3 * m->tri[3 * i + 2];
+    double u[3], v[3], w[3];
+    hexi_v3_sub(u, b, a);
+    hexi_v3_sub(v, c, a);
+    hexi_v3_cross(w, u, v);
+    double twice = hexi_v3_norm(w);
+    sum += fabs(hexi_v3_dot(w, d)); /* = twice the area x |cos| */
+    area += twice;
+  }
+  return area > 0 ? sum / area : 0;
+}
+
 /* The 0 deg direction: the middle of the largest angular opening of the mesh
  * about the axis, or b0 when the mesh goes all round. */
 static void opening_direction(const hexi_mesh *m, const double p[3], const double d[3], const double b0[3],
@@ -301,6 +321,12 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
                        "(radius about %.1f mm); correct --axis (a point inside the cuff, then the direction) or "
                        "leave it out to fit it", m->source, 1e3 * hexi_v3_norm(x), 1e3 * rfit);
   }
+  /* ... and along it: a cuff's walls are parallel to its axis */
+  double across = axis_obliquity(m, c.d);
+  if (across > CUFF_AXIS_ACROSS)
+    return hexi_fail(err, HEXI_EINPUT, "%s: the axis direction %.3f,%.3f,%.3f runs across the cuff (its surface "
+                     "faces along the axis, mean |cos| %.2f); give the direction from the proximal to the distal "
+                     "edge in --axis, or leave --axis out to fit it", m->source, c.d[0], c.d[1], c.d[2], across);
   double b0[3];
   geom_perpendicular(c.d, b0);
   if (opt->has_front) {

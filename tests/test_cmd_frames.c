@@ -184,8 +184,16 @@ static void bad_input(void **state) {
   run_bad(args, "exactly one of --cuff and --seat", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --axis 0.3,0,0,0,0,-1 -o '%s'", stl, csv);
   run_bad(args, "outside the cuff", csv);
-  /* a flat plate has no inner surface about an axis through it */
+  /* a flat plate has no inner surface about an axis through it: its surface faces along the axis */
   snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,0,0,0,-1 -o '%s'", plate, csv);
+  run_bad(args, "runs across the cuff", csv);
+  /* every line in the opening of a half cuff: all rays miss */
+  char b5[4096];
+  const char *half = tmp_keep(b5, "half2.stl");
+  snprintf(args, sizeof args, "shape cuff --radius 0.12 --length 0.2 --extent 180 --thickness 0 -o '%s'", half);
+  free(run_ok(args));
+  snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,-0.1,0,0,-1 --front -1,0,0 --from -60 --to 60 -o '%s'",
+           half, csv);
   run_bad(args, "no ray from the axis meets the surface", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,0,0,0,0 -o '%s'", stl, csv);
   run_bad(args, "direction", csv);

@@ -568,6 +568,13 @@ static void bad_meshes(void **state) {
   assert_int_equal(geom_cuff_frames(s, &o, &set, &st, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "outside the cuff"));
   assert_int_equal(set.nframe, 0);
+  /* an axis through the cuff's centre but across it */
+  hexi_v3_set(o.axis.p, 0, 0, -0.5 * LEN);
+  hexi_v3_set(o.axis.d, 1, 0, 0);
+  hexi_error_clear(&err);
+  assert_int_equal(geom_cuff_frames(s, &o, &set, &st, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "runs across the cuff"));
+  assert_int_equal(set.nframe, 0);
   hexi_frameset_free(&set);
   geom_scene_destroy(s);
   hexi_mesh_free(cyl);
