@@ -1,5 +1,6 @@
 /* hexi model-info MODEL: what hexi reads from an OpenSim model — bodies, joints,
- * coordinates, muscles, with counts and the total mass (docs/models.md). */
+ * coordinates, muscles, with counts and the total mass (docs/models.md); with --height
+ * and --mass, the model scaled to that subject by the length–mass–fat law (docs/scaling.md). */
 #include "app/cli.h"
 #include "cad_in/cad_in.h"
 #include "solver/solver.h"
@@ -50,12 +51,47 @@ static cJSON *json_array(const double *v, int n) {
   return a;
 }
 
-static int print_json(const char *path, const solver_model *m, const solver_kin *kin, int nskipped) {
+static cJSON *json_scaling(const solver_subject *s, const solver_scale_report *r, const char *sex) {
+  cJSON *e = cJSON_CreateObject();
+  cJSON_AddStringToObject(e, "law", "length-mass-fat");
+  cJSON_AddNumberToObject(e, "height_m", s->height_m);
+  cJSON_AddNumberToObject(e, "mass_kg", s->mass_kg);
+  cJSON_AddStringToObject(e, "sex", sex);
+  cJSON_AddNumberToObject(e, "bmi_kg_m2", r->bmi);
+  cJSON_AddNumberToObject(e, "fat_fraction", r->fat_fraction);
+  cJSON_AddBoolToObject(e, "fat_from_bmi", r->fat_from_bmi);
+  cJSON_AddNumberToObject(e, "ref_height_m", r->ref_height_m);
+  cJSON_AddNumberToObject(e, "ref_mass_kg", r->ref_mass_kg);
+  cJSON_AddNumberToObject(e, "ref_bmi_kg_m2", r->ref_bmi);
+  cJSON_AddNumberToObject(e, "ref_fat_fraction", r->ref_fat_fraction);
+  cJSON_AddBoolToObject(e, "ref_fat_from_bmi", r->ref_fat_from_bmi);
+  cJSON_AddNumberToObject(e, "length_factor", r->length_factor);
+  cJSON_AddNumberToObject(e, "mass_factor", r->mass_factor);
+  cJSON_AddNumberToObject(e, "inertia_factor", r->inertia_factor);
+  cJSON_AddNumberToObject(e, "strength_factor", r->strength_factor);
+  return e;
+}
+
+/* Scaling as text: the subject, the reference and the factors. */
+static void print_scaling(const solver_subject *s, const solver_scale_report *r, const char *sex) {
+  printf("scaling      length-mass-fat law (docs/scaling.md)\n");
+  printf("  subject    height %.4g m, mass %.6g kg, %s, BMI %.4g kg/m^2, fat %.4g %%%s\n", s->height_m, s->mass_kg, sex,
+         r->bmi, 100 * r->fat_fraction,
+         r->fat_from_bmi ? " (from BMI, Frankenfield et al. 2001)" : " (given)");
+  printf("  reference  height %.4g m, mass %.6g kg, BMI %.4g kg/m^2, fat %.4g %%%s\n", r->ref_height_m, r->ref_mass_kg,
+         r->ref_bmi, 100 * r->ref_fat_fraction, r->ref_fat_from_bmi ? " (from BMI, male)" : " (given)");
+  printf("  factors    length %.6g, mass %.6g, inertia %.6g, strength factor %.6g\n", r->length_factor, r->mass_factor,
+         r->inertia_factor, r->strength_factor);
+}
+
+static int print_json(const char *path, const solver_model *m, const solver_kin *kin, int nskipped,
+                      const solver_subject *subject, const solver_scale_report *scaling, const char *sex) {
   cJSON *o = cJSON_CreateObject();
   char buf[1024];
   cJSON_AddStringToObject(o, "file", path);
   cJSON_AddStringToObject(o, "name", m->name);
   cJSON_AddNumberToObject(o, "total_mass_kg", solver_model_total_mass(m));
+  if (scaling) cJSON_AddItemToObject(o, "scaling", json_scaling(subject, scaling, sex));
   cJSON_AddItemToObject(o, "gravity_m_s2", json_array(m->gravity, 3));
   cJSON_AddNumberToObject(o, "skipped_elements", nskipped);
   cJSON *counts = cJSON_AddObjectToObject(o, "counts");
@@ -131,11 +167,13 @@ static int print_json(const char *path, const solver_model *m, const solver_kin 
   return 0;
 }
 
-static void print_text(const char *path, const solver_model *m, const solver_kin *kin, int nskipped) {
+static void print_text(const char *path, const solver_model *m, const solver_kin *kin, int nskipped,
+                       const solver_subject *subject, const solver_scale_report *scaling, const char *sex) {
   char buf[1024];
   printf("file         %s\n", path);
   printf("model        %s\n", m->name);
   printf("total mass   %.6g kg\n", solver_model_total_mass(m));
+  if (scaling) print_scaling(subject, scaling, sex);
   printf("gravity      %.6g %.6g %.6g m/s^2\n", m->gravity[0], m->gravity[1], m->gravity[2]);
   printf("counts       %d bodies (ground not counted), %d joints, %d coordinates, %d couplers, %d muscles, %d path "
          "points; %d elements skipped (no effect on mechanics)\n",
@@ -178,17 +216,46 @@ static void print_text(const char *path, const solver_model *m, const solver_kin
 }
 
 int cmd_model_info(int argc, char **argv) {
-  int json = 0;
-  const cli_opt opts[] = {{"json", CLI_FLAG, &json, 0, NULL, NULL, "off", "print one JSON object instead of text"},
-                          {0}};
+  int json = 0, seen_height = 0, seen_mass = 0, seen_fat = 0, seen_sex = 0, seen_ref_height = 0, seen_ref_fat = 0;
+  solver_subject subject = {0, 0, NAN, SOLVER_MALE};
+  solver_scale_reference ref = solver_scale_reference_default();
+  const char *sex = "male";
+  const cli_opt opts[] = {
+      {"json", CLI_FLAG, &json, 0, NULL, NULL, "off", "print one JSON object instead of text"},
+      {"height", CLI_DOUBLE, &subject.height_m, 0, "M", "m", "no scaling",
+       "scale the model to a subject of this stature (needs --mass)", &seen_height},
+      {"mass", CLI_DOUBLE, &subject.mass_kg, 0, "KG", "kg", "no scaling", "the subject's body mass (needs --height)",
+       &seen_mass},
+      {"fat", CLI_DOUBLE, &subject.fat_fraction, 0, "FRACTION", NULL, "from BMI (Frankenfield et al. 2001)",
+       "the subject's body fat fraction, in [0, 0.7)", &seen_fat},
+      {"sex", CLI_STRING, &sex, 0, "male|female", NULL, "male", "chooses the Frankenfield equation for the fat",
+       &seen_sex},
+      {"ref-height", CLI_DOUBLE, &ref.height_m, 0, "M", "m", "1.8 (gait2392)", "stature the unscaled model stands for",
+       &seen_ref_height},
+      {"ref-fat", CLI_DOUBLE, &ref.fat_fraction, 0, "FRACTION", NULL, "from the reference BMI, male",
+       "body fat fraction the unscaled model stands for", &seen_ref_fat},
+      {0}};
   const char *pos[1];
   int npos;
   int rc = cli_parse("model-info", "[MODEL.osim] [options]",
                      "Describe an OpenSim 4 model as hexi reads it: bodies with mass properties, joints, coordinates "
                      "with ranges, muscles with their parameters and path, counts and total mass; lengths at the "
-                     "default pose. Without MODEL, the bundled gait2392 model. See docs/models.md.",
+                     "default pose. Without MODEL, the bundled gait2392 model. With --height and --mass, the model "
+                     "scaled to that subject by the length-mass-fat law first. See docs/models.md, docs/scaling.md.",
                      opts, argc, argv, pos, 0, 1, &npos);
   if (rc) return rc < 0 ? 0 : rc;
+  int scale = seen_height || seen_mass;
+  if (seen_height != seen_mass || (!scale && (seen_fat || seen_sex || seen_ref_height || seen_ref_fat))) {
+    fprintf(stderr, "hexi model-info: scaling needs both --height and --mass (--fat, --sex, --ref-height and "
+                    "--ref-fat only go with them)\n");
+    return HEXI_EINPUT;
+  }
+  if (!strcmp(sex, "female")) {
+    subject.sex = SOLVER_FEMALE;
+  } else if (strcmp(sex, "male")) {
+    fprintf(stderr, "hexi model-info: --sex must be male or female, not '%s'\n", sex);
+    return HEXI_EINPUT;
+  }
   char default_path[4096];
   if (npos == 0) {
     const char *data_dir = getenv("HEXI_DATA") ? getenv("HEXI_DATA") : HEXI_DATA_DIR;
@@ -201,7 +268,10 @@ int cmd_model_info(int argc, char **argv) {
   solver_model *model = NULL;
   solver_kin *kin = NULL;
   double *q = NULL;
-  if (cadin_osim_read(pos[0], &spec, &err) || solver_model_compile(spec, &model, &err)) goto done;
+  solver_scale_report scaling;
+  if (cadin_osim_read(pos[0], &spec, &err) || (scale && solver_scale_subject(spec, &subject, &ref, &scaling, &err)) ||
+      solver_model_compile(spec, &model, &err))
+    goto done;
   kin = solver_kin_create(model);
   q = calloc((size_t)model->ncoord + 1, sizeof *q);
   if (!kin || !q) {
@@ -210,7 +280,9 @@ int cmd_model_info(int argc, char **argv) {
   }
   solver_model_default_q(model, q);
   if (solver_kinematics(model, q, kin, &err)) goto done;
-  rc = json ? print_json(pos[0], model, kin, spec->nskipped) : (print_text(pos[0], model, kin, spec->nskipped), 0);
+  const solver_scale_report *scaled = scale ? &scaling : NULL;
+  rc = json ? print_json(pos[0], model, kin, spec->nskipped, &subject, scaled, sex)
+            : (print_text(pos[0], model, kin, spec->nskipped, &subject, scaled, sex), 0);
 done:
   if (err.status) rc = cli_report("model-info", &err);
   free(q);

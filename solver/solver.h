@@ -333,6 +333,85 @@ hexi_status solver_kinematics(const solver_model *model, const double *q, solver
  * kin must hold solver_kinematics of the same model. Allocates nothing. */
 void solver_moment_arms(const solver_model *model, const solver_kin *kin, int coord, double *arm);
 
+
+/* ================================================================ subject scaling
+ *
+ * The length–mass–fat law (Rasmussen et al. 2005, AnyBody's ScalingLengthMassFat; thesis
+ * ch. 2), applied to an OpenSim specification before it is compiled (docs/scaling.md):
+ *
+ *     k_L = H / H_ref                       every length: joint frames, centres of mass, path
+ *                                           points, translation functions, translational
+ *                                           coordinates, optimal fibre and tendon slack lengths
+ *     k_m = M / M_ref                       every body mass (M_ref = the model's total mass, so the
+ *                                           scaled total is M)
+ *     I'  = k_m k_L^2 I                     inertias
+ *     k_S = [M (1 - F) / H] / [M_ref (1 - F_ref) / H_ref]
+ *         = k_m (1 - F) / ((1 - F_ref) k_L) max isometric forces (strength ∝ PCSA = lean muscle
+ *                                           volume / fibre length)
+ *     F   = Frankenfield et al. 2001 of BMI = M / H^2 when not given:
+ *           men   F = -0.09 + 0.0149 BMI - 0.00009  BMI^2
+ *           women F = -0.08 + 0.0203 BMI - 0.000156 BMI^2
+ *
+ * The result is geometrically similar to the reference: every position and every
+ * translational coordinate value is k_L times the reference's, angles are unchanged. */
+
+typedef enum solver_sex { SOLVER_MALE = 0, SOLVER_FEMALE = 1 } solver_sex;
+
+/* Default reference stature of the model, m: gait2392's (OpenSim describes the unscaled
+ * gait2392 as a subject about 1.8 m tall and 75.16 kg; the model has no head segment to
+ * measure stature from). Other models need their own reference height. */
+#define SOLVER_SCALE_REF_HEIGHT_M 1.80
+/* Fat fractions accepted: [0, SOLVER_SCALE_FAT_MAX). */
+#define SOLVER_SCALE_FAT_MAX 0.7
+
+/* The subject to scale to. */
+typedef struct solver_subject {
+  double height_m;     /* stature, m, > 0 */
+  double mass_kg;      /* body mass, kg, > 0 */
+  double fat_fraction; /* body fat / body mass in [0, 0.7); NAN: from BMI by Frankenfield et al. 2001 */
+  solver_sex sex;      /* chooses the Frankenfield equation */
+} solver_subject;
+
+/* The reference subject the unscaled model stands for (its mass is always the model's
+ * total mass). */
+typedef struct solver_scale_reference {
+  double height_m;     /* reference stature, m, > 0; default SOLVER_SCALE_REF_HEIGHT_M */
+  double fat_fraction; /* reference fat in [0, 0.7); NAN (default): Frankenfield of the reference BMI */
+  solver_sex sex;      /* for the reference's Frankenfield fat; default male */
+} solver_scale_reference;
+
+/* What scaling did. */
+typedef struct solver_scale_report {
+  double length_factor;     /* k_L, dimensionless */
+  double mass_factor;       /* k_m, dimensionless */
+  double inertia_factor;    /* k_m k_L^2, dimensionless */
+  double strength_factor;   /* k_S, dimensionless */
+  double bmi;               /* subject's BMI, kg/m^2 */
+  double fat_fraction;      /* subject's fat used, fraction */
+  int fat_from_bmi;         /* 1 when fat_fraction came from Frankenfield et al. 2001 */
+  double ref_height_m;      /* H_ref, m */
+  double ref_mass_kg;       /* M_ref: the unscaled model's total mass, kg */
+  double ref_bmi;           /* reference BMI, kg/m^2 */
+  double ref_fat_fraction;  /* F_ref used, fraction */
+  int ref_fat_from_bmi;     /* 1 when F_ref came from Frankenfield et al. 2001 */
+  double scaled_mass_kg;    /* total mass after scaling, kg (equals the subject's to rounding) */
+} solver_scale_report;
+
+/* Defaults: height SOLVER_SCALE_REF_HEIGHT_M, fat NAN (from BMI), male. */
+solver_scale_reference solver_scale_reference_default(void);
+/* Body fat fraction from BMI (kg/m^2) by Frankenfield et al. 2001 (see above). No range check. */
+double solver_fat_from_bmi(double bmi, solver_sex sex);
+/* The factors of the law for subject against ref (NULL: defaults) and a model of total mass
+ * ref_mass_kg, into *report (everything but scaled_mass_kg). HEXI_EINPUT naming the value:
+ * height or mass not positive and finite, a fat fraction (given or from BMI) outside
+ * [0, 0.7), a reference mass not positive. */
+hexi_status solver_scale_factors(const solver_subject *subject, const solver_scale_reference *ref,
+                                 double ref_mass_kg, solver_scale_report *report, hexi_error *err);
+/* Scale the specification spec in place to subject (ref NULL: defaults), before
+ * solver_model_compile. report may be NULL. On error spec is unchanged. */
+hexi_status solver_scale_subject(cadin_osim_model *spec, const solver_subject *subject,
+                                 const solver_scale_reference *ref, solver_scale_report *report, hexi_error *err);
+
 #ifdef __cplusplus
 }
 #endif
