@@ -72,6 +72,14 @@ static cJSON *json_scaling(const solver_subject *s, const solver_scale_report *r
   return e;
 }
 
+/* Distance from body b's parent body origin to its own origin at the pose of kin, m
+ * (the joint-to-joint length of the parent segment, hip to knee for the tibia). */
+static double parent_distance(const solver_model *m, const solver_kin *kin, int b) {
+  double d[3];
+  hexi_v3_sub(d, kin->body_p + 3 * b, kin->body_p + 3 * m->joint_parent[m->body_joint[b]]);
+  return hexi_v3_norm(d);
+}
+
 /* Scaling as text: the subject, the reference and the factors. */
 static void print_scaling(const solver_subject *s, const solver_scale_report *r, const char *sex) {
   printf("scaling      length-mass-fat law (docs/scaling.md)\n");
@@ -91,7 +99,18 @@ static int print_json(const char *path, const solver_model *m, const solver_kin 
   cJSON_AddStringToObject(o, "file", path);
   cJSON_AddStringToObject(o, "name", m->name);
   cJSON_AddNumberToObject(o, "total_mass_kg", solver_model_total_mass(m));
-  if (scaling) cJSON_AddItemToObject(o, "scaling", json_scaling(subject, scaling, sex));
+  if (scaling) {
+    cJSON *e = json_scaling(subject, scaling, sex), *lengths = cJSON_AddArrayToObject(e, "lengths");
+    for (int b = 1; b < m->nbody; b++)
+      if (m->joint_parent[m->body_joint[b]] != SOLVER_GROUND) {
+        cJSON *l = cJSON_CreateObject();
+        cJSON_AddStringToObject(l, "from", m->body_name[m->joint_parent[m->body_joint[b]]]);
+        cJSON_AddStringToObject(l, "to", m->body_name[b]);
+        cJSON_AddNumberToObject(l, "length_m", parent_distance(m, kin, b));
+        cJSON_AddItemToArray(lengths, l);
+      }
+    cJSON_AddItemToObject(o, "scaling", e);
+  }
   cJSON_AddItemToObject(o, "gravity_m_s2", json_array(m->gravity, 3));
   cJSON_AddNumberToObject(o, "skipped_elements", nskipped);
   cJSON *counts = cJSON_AddObjectToObject(o, "counts");
@@ -173,7 +192,14 @@ static void print_text(const char *path, const solver_model *m, const solver_kin
   printf("file         %s\n", path);
   printf("model        %s\n", m->name);
   printf("total mass   %.6g kg\n", solver_model_total_mass(m));
-  if (scaling) print_scaling(subject, scaling, sex);
+  if (scaling) {
+    print_scaling(subject, scaling, sex);
+    printf("  lengths    parent body origin to body origin at the default pose, scaled:\n");
+    for (int b = 1; b < m->nbody; b++)
+      if (m->joint_parent[m->body_joint[b]] != SOLVER_GROUND)
+        printf("             %-12s -> %-12s %.4f m\n", m->body_name[m->joint_parent[m->body_joint[b]]], m->body_name[b],
+               parent_distance(m, kin, b));
+  }
   printf("gravity      %.6g %.6g %.6g m/s^2\n", m->gravity[0], m->gravity[1], m->gravity[2]);
   printf("counts       %d bodies (ground not counted), %d joints, %d coordinates, %d couplers, %d muscles, %d path "
          "points; %d elements skipped (no effect on mechanics)\n",

@@ -351,6 +351,8 @@ void solver_moment_arms(const solver_model *model, const solver_kin *kin, int co
  *     F   = Frankenfield et al. 2001 of BMI = M / H^2 when not given:
  *           men   F = -0.09 + 0.0149 BMI - 0.00009  BMI^2
  *           women F = -0.08 + 0.0203 BMI - 0.000156 BMI^2
+ *           (the men's as in AnyBody's AMMR; the women's from a secondary source, not checked
+ *           against the paper: give the fat fraction when it matters, docs/scaling.md)
  *
  * The result is geometrically similar to the reference: every position and every
  * translational coordinate value is k_L times the reference's, angles are unchanged. */

@@ -252,6 +252,13 @@ static void test_command(void **state) {
   if (!strstr(text, "total mass   73.8 kg")) fail_msg("no scaled total mass in:\n%s", text);
   if (!strstr(text, "strength factor")) fail_msg("no scaling section in:\n%s", text);
   free(text);
+  assert_int_equal(test_run_hexi_split("model-info " GAIT2392 " --height 1.63 --mass 73.8 --fat 0.25 --json", out, NULL),
+                   0);
+  text = test_read_file(out, NULL);
+  assert_non_null(text);
+  if (!strstr(text, "\"strength_factor\"") || !strstr(text, "\"fat_fraction\":\t0.25"))
+    fail_msg("no scaling member with the given fat in:\n%.2000s", text);
+  free(text);
   assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height -1 --mass 73.8", NULL), 2);
   assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63 --mass 73.8 --fat 0.8", NULL), 2);
   assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63", NULL), 2);
