@@ -333,6 +333,182 @@ hexi_status solver_kinematics(const solver_model *model, const double *q, solver
  * kin must hold solver_kinematics of the same model. Allocates nothing. */
 void solver_moment_arms(const solver_model *model, const solver_kin *kin, int coord, double *arm);
 
+
+/* ================================================================ dynamics
+ *
+ * Velocities and accelerations of every body from q, qd, qdd through the joint tree
+ * (solver_dynamics), net generalized forces and joint loads (solver_inverse_dynamics), and
+ * the Newton–Euler equations C f = d of every segment (solver_eq_*). docs/inverse-dynamics.md.
+ * All vectors in ground components, SI units. */
+
+/* A known load on a body: a force acting at a point plus a free moment (force plates,
+ * cable tensions, upper-body loads). */
+typedef struct solver_load {
+  int body;          /* body id it acts on (not the ground) */
+  double force[3];   /* force in ground, N */
+  double point[3];   /* point of application in ground, m */
+  double torque[3];  /* free moment in ground, N·m */
+} solver_load;
+
+/* Motion state of one frame. Filled by solver_dynamics (velocities, accelerations) and
+ * solver_inverse_dynamics (loads); one per worker, reused, no allocation per frame. */
+typedef struct solver_dyn {
+  double *qd;          /* coordinate speeds, couplers applied, rad/s or m/s (ncoord) */
+  double *qdd;         /* coordinate accelerations, couplers applied, rad/s^2 or m/s^2 (ncoord) */
+  double *axis_rate;   /* time derivative of each joint axis function, rad/s or m/s (njoint x 6) */
+  double *axis_accel;  /* its second time derivative, rad/s^2 or m/s^2 (njoint x 6) */
+  double *body_w;      /* angular velocity of each body, rad/s (nbody x 3) */
+  double *body_alpha;  /* angular acceleration, rad/s^2 (nbody x 3) */
+  double *body_v;      /* velocity of the body frame's origin, m/s (nbody x 3) */
+  double *body_a;      /* acceleration of the body frame's origin, m/s^2 (nbody x 3) */
+  double *com_pos;     /* mass centre, m (nbody x 3) */
+  double *com_v;       /* mass-centre velocity, m/s (nbody x 3) */
+  double *com_a;       /* mass-centre acceleration, m/s^2 (nbody x 3) */
+  /* solver_inverse_dynamics (and solver_eq_fill for the first two): */
+  double *body_force;  /* m a_com - m g - sum of known forces on the body, N (nbody x 3) */
+  double *body_moment; /* I alpha + w x I w - known moments about the mass centre, N·m (nbody x 3) */
+  double *tau;         /* net generalized force of each coordinate, N·m (rotational) or N (ncoord) */
+  double *joint_force; /* force the parent exerts on the child through each joint, N (njoint x 3) */
+  double *joint_moment;/* its moment about the joint's child-frame origin, N·m (njoint x 3) */
+} solver_dyn;
+
+/* Sized for model; NULL when out of memory. Destroy accepts NULL. */
+solver_dyn *solver_dyn_create(const solver_model *model);
+void solver_dyn_destroy(solver_dyn *dyn);
+
+/* Angular velocity and acceleration of every body, velocity and acceleration of its origin
+ * and mass centre, for speeds qd and accelerations qdd (ncoord each; dependent coordinates
+ * of couplers are overwritten from their independent ones through the coupler function's
+ * first and second derivatives). Coordinate-dependent joint axes (SimmSpline knee
+ * translations) enter through f' and f'' of their functions. kin must hold
+ * solver_kinematics of the same q. Allocates nothing. HEXI_EINPUT when a value is not finite. */
+hexi_status solver_dynamics(const solver_model *model, const solver_kin *kin, const double *qd, const double *qdd,
+                            solver_dyn *dyn, hexi_error *err);
+
+/* Velocity and acceleration (m/s, m/s^2, ground) of a point fixed in body, at x (ground, m). */
+void solver_point_motion(const solver_dyn *dyn, const solver_kin *kin, int body, const double x[3], double v[3],
+                         double a[3]);
+
+/* Inverse dynamics of one frame: body_force/body_moment from gravity, inertia (from dyn)
+ * and the nload known loads; joint_force/joint_moment (the load each parent passes to its
+ * child: everything the child's subtree needs, without muscles); tau_c = sum over the
+ * joint axes a driven by coordinate c (or, through a coupler, by a dependent of c) of
+ * d(axis function)/dq_c times (axis . joint moment) for rotations or (axis . joint force)
+ * for translations — J^T (inertial - applied). Allocates nothing. */
+void solver_inverse_dynamics(const solver_model *model, const solver_kin *kin, solver_dyn *dyn, int nload,
+                             const solver_load *load);
+
+/* Compression of joint j along a body-fixed axis: -(joint force on the child) . (R_body axis),
+ * N; axis is a unit vector in body coordinates (the tibia's long axis y for the knee, whose
+ * child is the tibia, and for the ankle, whose parent is the tibia). */
+double solver_joint_compression(const solver_kin *kin, const solver_dyn *dyn, int joint, int body,
+                                const double axis[3]);
+
+
+/* Bodies of each external force of loads (applied_to, force expressed in, point expressed
+ * in; "ground" or empty = 0) into map (nforce x 3). HEXI_EINPUT naming the xml file, line and
+ * body when the model lacks one. */
+hexi_status solver_loads_map(const solver_model *model, const cadin_external_loads *loads, int *map,
+                             hexi_error *err);
+/* The external forces at time t (linear between the data rows, held beyond them) as loads
+ * in ground, for the frame's kinematics kin (bodies the columns are expressed in); out has
+ * loads->nforce entries. A force without a point acts at its body's origin. */
+void solver_loads_at(const solver_model *model, const solver_kin *kin, const cadin_external_loads *loads,
+                     const int *map, double t, solver_load *out);
+
+/* ---------------------------------------------------------------- equilibrium C f = d
+ *
+ * Rows: six per body other than the ground, body b at rows 6(b-1)..6(b-1)+5: force in
+ * ground x, y, z (N), then moment about the body's mass centre (N·m). Each column is the
+ * load that a unit value of its unknown puts on the bodies; d is body_force/body_moment.
+ * Columns, in this order:
+ *   muscles       unit tension along each straight piece of the active path, pulling both
+ *                 points of every piece whose ends are on different bodies; strength = max
+ *                 isometric force; unilateral
+ *   actuators     a +/- pair per coordinate that no muscle spans (lumbar), of unit
+ *                 generalized force (N·m or N), strength actuator_strength; unilateral.
+ *                 Joints from the ground with six mobilities (the pelvis) get none.
+ *   residuals     +/- pairs of forces along ground x, y, z at the mass centre of the
+ *                 residual body and moments about x, y, z; strengths residual_force N and
+ *                 residual_moment N·m; unilateral
+ *   couplers      one free generalized force per coordinate coupler (its constraint)
+ *   reactions     per joint the constrained directions: a basis of the wrenches (at the
+ *                 child-frame origin) that do no work on the joint's mobilities (its unlocked
+ *                 coordinates), 6 - k of them; free
+ *   extra         columns a caller declares (contact elements, kinematic-joint reactions
+ *                 between human and exoskeleton frames) and fills each frame with
+ *                 solver_eq_set_extra; no change to the assembly needed.
+ * The sparsity pattern (bodies of every column) is fixed by solver_eq_create; solver_eq_fill
+ * refills numbers. Conditional path points that are inactive leave zeros in the pattern. */
+
+#define SOLVER_ACTUATOR_STRENGTH 100.0 /* N·m (or N), joint-torque actuators, issue 4 */
+#define SOLVER_RESIDUAL_FORCE 10.0     /* N, pelvis residual forces, METHODS.md */
+#define SOLVER_RESIDUAL_MOMENT 10.0    /* N·m, pelvis residual moments, METHODS.md */
+
+typedef enum solver_column_type {
+  SOLVER_COL_MUSCLE = 0,
+  SOLVER_COL_ACTUATOR = 1,
+  SOLVER_COL_RESIDUAL = 2,
+  SOLVER_COL_COUPLER = 3,
+  SOLVER_COL_REACTION = 4,
+  SOLVER_COL_EXTRA = 5
+} solver_column_type;
+
+/* A column added by later work: a unit action of its unknown on body_a, equal and opposite
+ * on body_b (either may be the ground, SOLVER_GROUND, which has no equations). */
+typedef struct solver_extra_column {
+  const char *name;   /* copied */
+  int body_a, body_b; /* body ids; body_b = -1 when the action has no opposite in the model */
+  int kind;           /* solver_kind */
+  double strength;    /* N (unilateral) */
+  double upper;       /* activation bound, INFINITY when none */
+} solver_extra_column;
+
+typedef struct solver_eq_options {
+  double actuator_strength; /* default SOLVER_ACTUATOR_STRENGTH */
+  double residual_force;    /* default SOLVER_RESIDUAL_FORCE; 0 with residual_moment 0: no residual columns */
+  double residual_moment;   /* default SOLVER_RESIDUAL_MOMENT */
+  int residual_body;        /* body id; -1 (default): the child of the first joint from the ground with mobilities */
+  int nextra;               /* extra columns */
+  const solver_extra_column *extra; /* (nextra) */
+} solver_eq_options;
+
+solver_eq_options solver_eq_options_default(void);
+
+typedef struct solver_eq {
+  const solver_model *model; /* not owned; must outlive the equations */
+  solver_problem *prob;      /* owned: m = 6 (nbody - 1), pattern fixed, values per frame */
+  int col_muscle, col_actuator, col_residual, col_coupler, col_reaction, col_extra; /* first column of each group */
+  int nactuator, nresidual, nreaction, nextra;     /* column counts (muscles: model->nmuscle, couplers: ncoupler) */
+  int residual_body;         /* body of the residuals, -1 when none */
+  int *col_type;             /* solver_column_type (n) */
+  int *col_ref;              /* muscle, coordinate, residual direction 0..5, coupler, joint, or extra id (n) */
+  int *col_sign;             /* actuators and residuals: +1 or -1; reactions: index within the joint (n) */
+  int *block_body;           /* body of each 6-entry block of C: block k holds entries 6k..6k+5 (nnz / 6) */
+  int *joint_nmobile;        /* unlocked coordinates of each joint (njoint) */
+  int *joint_mobile;         /* their ids (njoint x 6) */
+  double *joint_dual;        /* per frame: wrench (F, M at the child-frame origin) of unit generalized force of each mobile coordinate (njoint x 6 x 6) */
+  double *joint_reaction;    /* per frame: reaction wrench basis (njoint x 6 x 6) */
+  int *extra_body;           /* body_a, body_b of each extra column (nextra x 2) */
+  int warnings;              /* frames where a joint's mobilities were degenerate */
+} solver_eq;
+
+/* Compile the equations' structure for model. NULL with err filled when out of memory or an
+ * extra column names a body out of range (HEXI_EINPUT). */
+solver_eq *solver_eq_create(const solver_model *model, const solver_eq_options *opt, hexi_error *err);
+void solver_eq_destroy(solver_eq *eq); /* accepts NULL */
+/* Refill C and d for one frame: kin and dyn of the frame (solver_kinematics, solver_dynamics),
+ * known loads. Extra columns are zeroed: set them afterwards. Allocates nothing. */
+void solver_eq_fill(solver_eq *eq, const solver_kin *kin, solver_dyn *dyn, int nload, const solver_load *load);
+/* Set extra column k (0-based among the extras) for this frame: a unit value of its unknown
+ * puts force (N per unit) at point (ground, m) and moment (N·m per unit) on body_a, and the
+ * opposite on body_b; dyn is the frame's (its mass centres are the moment points). Call after
+ * solver_eq_fill. */
+void solver_eq_set_extra(solver_eq *eq, const solver_dyn *dyn, int k, const double force[3], const double point[3],
+                         const double moment[3]);
+/* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
+double solver_eq_residual(const solver_eq *eq, const double *f);
+
 #ifdef __cplusplus
 }
 #endif

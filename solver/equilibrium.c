@@ -1,0 +1,540 @@
+/* equilibrium.c — the Newton–Euler equations C f = d of every segment (thesis eq. 6–8) in
+ * the recruitment solver's problem format: structure compiled once (solver_eq_create),
+ * numbers refilled per frame (solver_eq_fill). Columns and rows as documented in solver.h
+ * and docs/inverse-dynamics.md. */
+#include "solver/solver_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define MOBILITY_RTOL 1e-10 /* a joint's mobility vectors are dependent below this relative pivot */
+#define MAX_COLUMN_BODIES 64 /* bodies one column may touch (a muscle's path) */
+
+solver_eq_options solver_eq_options_default(void) {
+  solver_eq_options o = {SOLVER_ACTUATOR_STRENGTH, SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT, -1, 0, NULL};
+  return o;
+}
+
+void solver_eq_destroy(solver_eq *eq) {
+  if (!eq) return;
+  solver_problem_destroy(eq->prob);
+  free(eq->col_type);
+  free(eq->col_ref);
+  free(eq->col_sign);
+  free(eq->block_body);
+  free(eq->joint_nmobile);
+  free(eq->joint_mobile);
+  free(eq->joint_dual);
+  free(eq->joint_reaction);
+  free(eq->extra_body);
+  free(eq);
+}
+
+/* 1 when body b lies in the subtree of joint j (below its child). */
+static int in_subtree(const solver_model *m, int b, int j) {
+  for (int jj = m->body_joint[b]; jj >= 0; jj = m->body_joint[m->joint_parent[jj]])
+    if (jj == j) return 1;
+  return 0;
+}
+
+/* Add body b to the list (nb entries) unless it is the ground or there already. */
+static void add_body(int *list, int *nb, int b) {
+  if (b <= SOLVER_GROUND) return;
+  for (int i = 0; i < *nb; i++)
+    if (list[i] == b) return;
+  if (*nb < MAX_COLUMN_BODIES) list[(*nb)++] = b;
+}
+
+/* Bodies touched by column i of the layout being built. */
+static int column_bodies(const solver_model *m, const solver_eq *eq, const solver_extra_column *extra, int type,
+                         int ref, int *list) {
+  int nb = 0;
+  switch (type) {
+  case SOLVER_COL_MUSCLE:
+    for (int p = m->muscle_point_start[ref]; p < m->muscle_point_start[ref + 1]; p++) {
+      add_body(list, &nb, m->point_body[p]);
+      for (int k = 0; m->point_type[p] == CADIN_OSIM_MOVING && k < 3; k++) {
+        int c = m->point_coord[3 * p + k];
+        if (c < 0) continue;
+        add_body(list, &nb, m->joint_child[m->coord_joint[c]]);
+        add_body(list, &nb, m->joint_parent[m->coord_joint[c]]);
+      }
+    }
+    break;
+  case SOLVER_COL_ACTUATOR: {
+    int j = m->coord_joint[ref];
+    add_body(list, &nb, m->joint_child[j]);
+    add_body(list, &nb, m->joint_parent[j]);
+  } break;
+  case SOLVER_COL_RESIDUAL: add_body(list, &nb, eq->residual_body); break;
+  case SOLVER_COL_COUPLER: {
+    int jd = m->coord_joint[m->coupler_dep[ref]], ji = m->coord_joint[m->coupler_indep[ref]];
+    add_body(list, &nb, m->joint_child[jd]);
+    add_body(list, &nb, m->joint_parent[jd]);
+    add_body(list, &nb, m->joint_child[ji]);
+    add_body(list, &nb, m->joint_parent[ji]);
+  } break;
+  case SOLVER_COL_REACTION:
+    add_body(list, &nb, m->joint_child[ref]);
+    add_body(list, &nb, m->joint_parent[ref]);
+    break;
+  default:
+    add_body(list, &nb, extra[ref].body_a);
+    if (extra[ref].body_b >= 0) add_body(list, &nb, extra[ref].body_b);
+  }
+  return nb;
+}
+
+static char *name_of(const char *fmt, const char *a, const char *b) {
+  size_t len = strlen(fmt) + strlen(a) + strlen(b) + 1;
+  char *s = malloc(len);
+  if (s) snprintf(s, len, fmt, a, b);
+  return s;
+}
+
+/* Mobile (unlocked) coordinates of each joint: the coordinates of its axes. */
+static void joint_mobilities(const solver_model *m, solver_eq *eq) {
+  for (int j = 0; j < m->njoint; j++) {
+    int *mob = eq->joint_mobile + 6 * j, n = 0;
+    for (int a = 0; a < 6; a++) {
+      int c = m->joint_axis_coord[6 * j + a], seen = 0;
+      if (c < 0 || m->coord_locked[c]) continue;
+      for (int i = 0; i < n; i++) seen |= mob[i] == c;
+      if (!seen) mob[n++] = c;
+    }
+    eq->joint_nmobile[j] = n;
+  }
+}
+
+/* Coordinates that get joint-torque actuators: independent, unlocked, not spanned by any
+ * muscle, and not of a joint from the ground with six mobilities (balanced by residuals). */
+static int needs_actuator(const solver_model *m, const solver_eq *eq, int c) {
+  int j = m->coord_joint[c];
+  if (m->coord_locked[c] || m->coord_coupler[c] >= 0) return 0;
+  int mobile = 0;
+  for (int i = 0; i < eq->joint_nmobile[j]; i++) mobile |= eq->joint_mobile[6 * j + i] == c;
+  if (!mobile) return 0;
+  if (m->joint_parent[j] == SOLVER_GROUND && eq->joint_nmobile[j] == 6) return 0;
+  for (int i = 0; i < m->nmuscle; i++) {
+    int inside = 0, outside = 0;
+    for (int p = m->muscle_point_start[i]; p < m->muscle_point_start[i + 1]; p++) {
+      if (in_subtree(m, m->point_body[p], j)) inside = 1;
+      else outside = 1;
+    }
+    if (inside && outside) return 0;
+  }
+  return 1;
+}
+
+static int auto_residual_body(const solver_model *m, const solver_eq *eq) {
+  for (int j = 0; j < m->njoint; j++)
+    if (m->joint_parent[j] == SOLVER_GROUND && eq->joint_nmobile[j] > 0) return m->joint_child[j];
+  return -1;
+}
+
+solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_in, hexi_error *err) {
+  solver_eq_options opt = opt_in ? *opt_in : solver_eq_options_default();
+  for (int i = 0; i < opt.nextra; i++) {
+    const solver_extra_column *x = &opt.extra[i];
+    if (x->body_a < 0 || x->body_a >= m->nbody || x->body_b < -1 || x->body_b >= m->nbody) {
+      hexi_fail(err, HEXI_EINPUT, "extra column %d ('%s') names body %d or %d; bodies are 0..%d", i,
+                x->name ? x->name : "", x->body_a, x->body_b, m->nbody - 1);
+      return NULL;
+    }
+  }
+  solver_eq *eq = calloc(1, sizeof *eq);
+  if (!eq) goto oom;
+  eq->model = m;
+  size_t nj = (size_t)m->njoint + 1;
+  eq->joint_nmobile = calloc(nj, sizeof *eq->joint_nmobile);
+  eq->joint_mobile = calloc(6 * nj, sizeof *eq->joint_mobile);
+  eq->joint_dual = calloc(36 * nj, sizeof *eq->joint_dual);
+  eq->joint_reaction = calloc(36 * nj, sizeof *eq->joint_reaction);
+  if (!eq->joint_nmobile || !eq->joint_mobile || !eq->joint_dual || !eq->joint_reaction) goto oom;
+  joint_mobilities(m, eq);
+  eq->residual_body = opt.residual_force > 0 || opt.residual_moment > 0
+                          ? (opt.residual_body >= 0 ? opt.residual_body : auto_residual_body(m, eq))
+                          : -1;
+  int nact = 0;
+  for (int c = 0; c < m->ncoord; c++) nact += needs_actuator(m, eq, c);
+  eq->nactuator = 2 * nact;
+  eq->nresidual = eq->residual_body > 0 ? 12 : 0;
+  eq->nreaction = 0;
+  for (int j = 0; j < m->njoint; j++) eq->nreaction += 6 - eq->joint_nmobile[j];
+  eq->nextra = opt.nextra;
+  eq->col_muscle = 0;
+  eq->col_actuator = m->nmuscle;
+  eq->col_residual = eq->col_actuator + eq->nactuator;
+  eq->col_coupler = eq->col_residual + eq->nresidual;
+  eq->col_reaction = eq->col_coupler + m->ncoupler;
+  eq->col_extra = eq->col_reaction + eq->nreaction;
+  int n = eq->col_extra + eq->nextra;
+  eq->col_type = calloc((size_t)n + 1, sizeof *eq->col_type);
+  eq->col_ref = calloc((size_t)n + 1, sizeof *eq->col_ref);
+  eq->col_sign = calloc((size_t)n + 1, sizeof *eq->col_sign);
+  eq->extra_body = calloc(2 * (size_t)eq->nextra + 1, sizeof *eq->extra_body);
+  if (!eq->col_type || !eq->col_ref || !eq->col_sign || !eq->extra_body) goto oom;
+  for (int x = 0; x < eq->nextra; x++) {
+    eq->extra_body[2 * x] = opt.extra[x].body_a;
+    eq->extra_body[2 * x + 1] = opt.extra[x].body_b;
+  }
+  int i = 0;
+  for (int mu = 0; mu < m->nmuscle; mu++, i++) {
+    eq->col_type[i] = SOLVER_COL_MUSCLE;
+    eq->col_ref[i] = mu;
+  }
+  for (int c = 0; c < m->ncoord; c++)
+    if (needs_actuator(m, eq, c))
+      for (int s = 1; s >= -1; s -= 2, i++) {
+        eq->col_type[i] = SOLVER_COL_ACTUATOR;
+        eq->col_ref[i] = c;
+        eq->col_sign[i] = s;
+      }
+  for (int r = 0; r < eq->nresidual; r++, i++) {
+    eq->col_type[i] = SOLVER_COL_RESIDUAL;
+    eq->col_ref[i] = r / 2;
+    eq->col_sign[i] = r % 2 ? -1 : 1;
+  }
+  for (int c = 0; c < m->ncoupler; c++, i++) {
+    eq->col_type[i] = SOLVER_COL_COUPLER;
+    eq->col_ref[i] = c;
+  }
+  for (int j = 0; j < m->njoint; j++)
+    for (int r = 0; r < 6 - eq->joint_nmobile[j]; r++, i++) {
+      eq->col_type[i] = SOLVER_COL_REACTION;
+      eq->col_ref[i] = j;
+      eq->col_sign[i] = r;
+    }
+  for (int x = 0; x < eq->nextra; x++, i++) {
+    eq->col_type[i] = SOLVER_COL_EXTRA;
+    eq->col_ref[i] = x;
+  }
+  /* pattern: six rows per touched body, bodies in list order */
+  int list[MAX_COLUMN_BODIES], nblock = 0;
+  for (i = 0; i < n; i++) nblock += column_bodies(m, eq, opt.extra, eq->col_type[i], eq->col_ref[i], list);
+  eq->prob = solver_problem_create(6 * (m->nbody - 1), n, 6 * nblock);
+  eq->block_body = calloc((size_t)nblock + 1, sizeof *eq->block_body);
+  if (!eq->prob || !eq->block_body) goto oom;
+  solver_problem *p = eq->prob;
+  int blk = 0;
+  for (i = 0; i < n; i++) {
+    p->col_start[i] = 6 * blk;
+    int nb = column_bodies(m, eq, opt.extra, eq->col_type[i], eq->col_ref[i], list);
+    for (int k = 0; k < nb; k++, blk++) {
+      eq->block_body[blk] = list[k];
+      for (int r = 0; r < 6; r++) p->row[6 * blk + r] = 6 * (list[k] - 1) + r;
+    }
+    int type = eq->col_type[i], ref = eq->col_ref[i], sign = eq->col_sign[i];
+    static const char *axis_name[] = {"FX", "FY", "FZ", "MX", "MY", "MZ"};
+    char buf[32];
+    switch (type) {
+    case SOLVER_COL_MUSCLE:
+      p->strength[i] = m->muscle_max_isometric_force[ref];
+      p->name[i] = name_of("%s%s", m->muscle_name[ref], "");
+      break;
+    case SOLVER_COL_ACTUATOR:
+      p->strength[i] = opt.actuator_strength;
+      p->name[i] = name_of("%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
+      break;
+    case SOLVER_COL_RESIDUAL:
+      p->strength[i] = ref < 3 ? opt.residual_force : opt.residual_moment;
+      snprintf(buf, sizeof buf, "%s%s", axis_name[ref], sign > 0 ? "+" : "-");
+      p->name[i] = name_of("residual_%s_%s", m->body_name[eq->residual_body], buf);
+      break;
+    case SOLVER_COL_COUPLER:
+      p->kind[i] = SOLVER_FREE;
+      p->name[i] = name_of("coupler_%s%s", m->coupler_name[ref], "");
+      break;
+    case SOLVER_COL_REACTION:
+      p->kind[i] = SOLVER_FREE;
+      snprintf(buf, sizeof buf, "%d", sign);
+      p->name[i] = name_of("reaction_%s_%s", m->joint_name[ref], buf);
+      break;
+    default: {
+      const solver_extra_column *x = &opt.extra[ref];
+      p->kind[i] = x->kind;
+      p->strength[i] = x->strength;
+      p->upper[i] = x->upper;
+      p->name[i] = name_of("%s%s", x->name ? x->name : "extra", "");
+    }
+    }
+    if (!p->name[i]) goto oom;
+  }
+  p->col_start[n] = 6 * blk;
+  return eq;
+oom:
+  solver_eq_destroy(eq);
+  hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the equilibrium equations of model '%s'", m->name);
+  return NULL;
+}
+
+/* Add to column col the load force F at point x plus moment M on body b (ground skipped). */
+static void add_load(solver_eq *eq, const solver_dyn *d, int col, int b, const double F[3], const double x[3],
+                     const double M[3]) {
+  if (b <= SOLVER_GROUND) return;
+  solver_problem *p = eq->prob;
+  for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
+    if (eq->block_body[e / 6] != b) continue;
+    double r[3], t[3];
+    hexi_v3_sub(r, x, d->com_pos + 3 * b);
+    hexi_v3_cross(t, r, F);
+    for (int k = 0; k < 3; k++) {
+      p->val[e + k] += F[k];
+      p->val[e + 3 + k] += t[k] + M[k];
+    }
+    return;
+  }
+}
+
+/* Wrench W = (F, M at the origin of joint j's child frame), times s, on the child and its
+ * opposite on the parent. */
+static void add_joint_wrench(solver_eq *eq, const solver_kin *k, const solver_dyn *d, int col, int j,
+                             const double W[6], double s) {
+  const solver_model *m = eq->model;
+  double F[3], M[3], Fn[3], Mn[3];
+  hexi_v3_scale(F, W, s);
+  hexi_v3_scale(M, W + 3, s);
+  hexi_v3_scale(Fn, F, -1.0);
+  hexi_v3_scale(Mn, M, -1.0);
+  add_load(eq, d, col, m->joint_child[j], F, k->joint_origin + 3 * j, M);
+  add_load(eq, d, col, m->joint_parent[j], Fn, k->joint_origin + 3 * j, Mn);
+}
+
+/* Solve the n x n system G X = I in place (X into inv) by Gauss–Jordan with partial
+ * pivoting; 0 when a pivot is below MOBILITY_RTOL of the largest diagonal. */
+static int small_inverse(int n, double *G, double *inv) {
+  double scale = 0.0;
+  for (int i = 0; i < n; i++) scale = fmax(scale, fabs(G[i * n + i]));
+  for (int i = 0; i < n * n; i++) inv[i] = (i / n == i % n);
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int r = c + 1; r < n; r++)
+      if (fabs(G[r * n + c]) > fabs(G[piv * n + c])) piv = r;
+    if (!(fabs(G[piv * n + c]) > MOBILITY_RTOL * scale)) return 0;
+    for (int k = 0; k < n; k++) {
+      double t = G[c * n + k]; G[c * n + k] = G[piv * n + k]; G[piv * n + k] = t;
+      t = inv[c * n + k]; inv[c * n + k] = inv[piv * n + k]; inv[piv * n + k] = t;
+    }
+    double dinv = 1.0 / G[c * n + c];
+    for (int k = 0; k < n; k++) {
+      G[c * n + k] *= dinv;
+      inv[c * n + k] *= dinv;
+    }
+    for (int r = 0; r < n; r++) {
+      if (r == c) continue;
+      double f = G[r * n + c];
+      if (f == 0.0) continue;
+      for (int k = 0; k < n; k++) {
+        G[r * n + k] -= f * G[c * n + k];
+        inv[r * n + k] -= f * inv[c * n + k];
+      }
+    }
+  }
+  return 1;
+}
+
+/* Per joint: mobility twists S_c = (v of the child-frame origin, w) per unit speed of each
+ * mobile coordinate; their dual wrenches (W_c . S_l = delta_cl), and an orthonormal basis
+ * of the wrenches that do no work on any S_c (the reactions). Returns 0 when the
+ * mobilities were degenerate at this pose. */
+static int joint_frames(solver_eq *eq, const solver_kin *k, int j) {
+  const solver_model *m = eq->model;
+  int nmob = eq->joint_nmobile[j], ok = 1;
+  double S[36] = {0}, G[36], Ginv[36], Q[36];
+  for (int i = 0; i < nmob; i++) {
+    int c = eq->joint_mobile[6 * j + i];
+    for (int a = 0; a < 6; a++) {
+      if (m->joint_axis_coord[6 * j + a] != c) continue;
+      const double *u = k->joint_axis_g + 18 * j + 3 * a;
+      double s = k->joint_rate[6 * j + a];
+      double *dst = S + 6 * i + (a < 3 ? 3 : 0);
+      hexi_v3_axpy(dst, dst, s, u);
+    }
+  }
+  for (int r = 0; r < nmob; r++)
+    for (int c = 0; c < nmob; c++) {
+      double g = 0.0;
+      for (int e = 0; e < 6; e++) g += S[6 * r + e] * S[6 * c + e];
+      G[r * nmob + c] = g;
+    }
+  double *dual = eq->joint_dual + 36 * j;
+  memset(dual, 0, 36 * sizeof *dual);
+  if (nmob > 0 && small_inverse(nmob, G, Ginv)) {
+    for (int i = 0; i < nmob; i++)
+      for (int l = 0; l < nmob; l++)
+        for (int e = 0; e < 6; e++) dual[6 * i + e] += Ginv[i * nmob + l] * S[6 * l + e];
+  } else if (nmob > 0) {
+    ok = 0;
+  }
+  /* orthonormal basis of the mobilities, then complete it greedily from the unit vectors */
+  int nq = 0;
+  for (int i = 0; i < nmob; i++) {
+    double v[6];
+    memcpy(v, S + 6 * i, sizeof v);
+    for (int q = 0; q < nq; q++) {
+      double dot = 0.0;
+      for (int e = 0; e < 6; e++) dot += v[e] * Q[6 * q + e];
+      for (int e = 0; e < 6; e++) v[e] -= dot * Q[6 * q + e];
+    }
+    double norm = 0.0;
+    for (int e = 0; e < 6; e++) norm += v[e] * v[e];
+    norm = sqrt(norm);
+    if (norm > MOBILITY_RTOL) {
+      for (int e = 0; e < 6; e++) Q[6 * nq + e] = v[e] / norm;
+      nq++;
+    }
+  }
+  double *react = eq->joint_reaction + 36 * j;
+  for (int r = 0; r < 6 - nmob; r++) {
+    double best[6] = {0}, best_norm = -1.0;
+    for (int u = 0; u < 6; u++) {
+      double v[6] = {0};
+      v[u] = 1.0;
+      for (int q = 0; q < nq; q++)
+        for (int e = 0; e < 6; e++) v[e] -= Q[6 * q + u] * Q[6 * q + e];
+      double norm = 0.0;
+      for (int e = 0; e < 6; e++) norm += v[e] * v[e];
+      if (norm > best_norm + MOBILITY_RTOL) {
+        best_norm = norm;
+        memcpy(best, v, sizeof v);
+      }
+    }
+    best_norm = sqrt(best_norm);
+    if (nq >= 6 || !(best_norm > MOBILITY_RTOL)) {
+      ok = 0;
+      memset(react + 6 * r, 0, 6 * sizeof *react);
+      continue;
+    }
+    for (int e = 0; e < 6; e++) Q[6 * nq + e] = react[6 * r + e] = best[e] / best_norm;
+    nq++;
+  }
+  return ok;
+}
+
+/* Position of coordinate c among the mobilities of its joint, -1 when not mobile. */
+static int mobile_index(const solver_eq *eq, int j, int c) {
+  for (int i = 0; i < eq->joint_nmobile[j]; i++)
+    if (eq->joint_mobile[6 * j + i] == c) return i;
+  return -1;
+}
+
+/* Muscle column col (muscle mu): a unit tension along each straight piece between active
+ * points on different bodies pulls both ends towards each other. A MovingPathPoint also
+ * slides in its body as its coordinates change: the tension then does work on those
+ * coordinates, tension . R (d location / d q_c), put in as that generalized force through
+ * the dual wrench of q_c at its joint (as OpenSim's GeometryPath does). */
+static void fill_muscle(solver_eq *eq, const solver_kin *k, const solver_dyn *d, int col, int mu) {
+  const solver_model *m = eq->model;
+  static const double zero[3] = {0, 0, 0};
+  int prev = -1;
+  for (int q = m->muscle_point_start[mu]; q < m->muscle_point_start[mu + 1]; q++) {
+    if (!k->point_active[q]) continue;
+    double e[3];
+    if (prev >= 0 && m->point_body[prev] != m->point_body[q]) {
+      hexi_v3_sub(e, k->point_pos + 3 * q, k->point_pos + 3 * prev);
+      if (hexi_v3_normalize(e) > 0) {
+        double en[3];
+        hexi_v3_scale(en, e, -1.0);
+        add_load(eq, d, col, m->point_body[prev], e, k->point_pos + 3 * prev, zero);
+        add_load(eq, d, col, m->point_body[q], en, k->point_pos + 3 * q, zero);
+      }
+    }
+    prev = q;
+  }
+  /* moving points: force on point q = (unit towards next) - (unit from previous) */
+  prev = -1;
+  for (int q = m->muscle_point_start[mu]; q < m->muscle_point_start[mu + 1]; q++) {
+    if (!k->point_active[q]) continue;
+    if (m->point_type[q] == CADIN_OSIM_MOVING) {
+      double F[3] = {0, 0, 0}, e[3];
+      if (prev >= 0) {
+        hexi_v3_sub(e, k->point_pos + 3 * prev, k->point_pos + 3 * q);
+        if (hexi_v3_normalize(e) > 0) hexi_v3_add(F, F, e);
+      }
+      for (int nx = q + 1; nx < m->muscle_point_start[mu + 1]; nx++) {
+        if (!k->point_active[nx]) continue;
+        hexi_v3_sub(e, k->point_pos + 3 * nx, k->point_pos + 3 * q);
+        if (hexi_v3_normalize(e) > 0) hexi_v3_add(F, F, e);
+        break;
+      }
+      const double *R = k->body_R + 9 * m->point_body[q];
+      for (int c3 = 0; c3 < 3; c3++) {
+        int c = m->point_coord[3 * q + c3];
+        if (c < 0) continue;
+        int j = m->coord_joint[c], at = mobile_index(eq, j, c);
+        if (at < 0) continue;
+        double v[3];
+        cadin_osim_function_eval(&m->func[m->point_func[3 * q + c3]], k->q[c], v);
+        double gen = v[1] * (F[0] * R[c3] + F[1] * R[3 + c3] + F[2] * R[6 + c3]);
+        add_joint_wrench(eq, k, d, col, j, eq->joint_dual + 36 * j + 6 * at, gen);
+      }
+    }
+    prev = q;
+  }
+}
+
+void solver_eq_fill(solver_eq *eq, const solver_kin *k, solver_dyn *d, int nload, const solver_load *load) {
+  const solver_model *m = eq->model;
+  solver_problem *p = eq->prob;
+  solver_body_loads(m, k, d, nload, load);
+  for (int b = 1; b < m->nbody; b++)
+    for (int r = 0; r < 3; r++) {
+      p->d[6 * (b - 1) + r] = d->body_force[3 * b + r];
+      p->d[6 * (b - 1) + 3 + r] = d->body_moment[3 * b + r];
+    }
+  memset(p->val, 0, (size_t)p->col_start[p->n] * sizeof *p->val);
+  int degenerate = 0;
+  for (int j = 0; j < m->njoint; j++) degenerate |= !joint_frames(eq, k, j);
+  eq->warnings += degenerate;
+  static const double zero[3] = {0, 0, 0};
+  for (int i = 0; i < eq->col_extra; i++) {
+    int ref = eq->col_ref[i], sign = eq->col_sign[i];
+    switch (eq->col_type[i]) {
+    case SOLVER_COL_MUSCLE: fill_muscle(eq, k, d, i, ref); break;
+    case SOLVER_COL_ACTUATOR: {
+      int j = m->coord_joint[ref];
+      add_joint_wrench(eq, k, d, i, j, eq->joint_dual + 36 * j + 6 * mobile_index(eq, j, ref), sign);
+    } break;
+    case SOLVER_COL_RESIDUAL: {
+      double v[3] = {0, 0, 0};
+      v[ref % 3] = sign;
+      int b = eq->residual_body;
+      add_load(eq, d, i, b, ref < 3 ? v : zero, d->com_pos + 3 * b, ref < 3 ? zero : v);
+    } break;
+    case SOLVER_COL_COUPLER: {
+      int dep = m->coupler_dep[ref], ind = m->coupler_indep[ref];
+      int jd = m->coord_joint[dep], ji = m->coord_joint[ind], id = mobile_index(eq, jd, dep),
+          ii = mobile_index(eq, ji, ind);
+      if (id >= 0) add_joint_wrench(eq, k, d, i, jd, eq->joint_dual + 36 * jd + 6 * id, 1.0);
+      if (ii >= 0) add_joint_wrench(eq, k, d, i, ji, eq->joint_dual + 36 * ji + 6 * ii, -k->coupler_rate[ref]);
+    } break;
+    default: /* SOLVER_COL_REACTION */
+      add_joint_wrench(eq, k, d, i, ref, eq->joint_reaction + 36 * ref + 6 * sign, 1.0);
+    }
+  }
+}
+
+void solver_eq_set_extra(solver_eq *eq, const solver_dyn *d, int x, const double force[3], const double point[3],
+                         const double moment[3]) {
+  solver_problem *p = eq->prob;
+  int col = eq->col_extra + x;
+  memset(p->val + p->col_start[col], 0, (size_t)(p->col_start[col + 1] - p->col_start[col]) * sizeof *p->val);
+  double Fn[3], Mn[3];
+  hexi_v3_scale(Fn, force, -1.0);
+  hexi_v3_scale(Mn, moment, -1.0);
+  add_load(eq, d, col, eq->extra_body[2 * x], force, point, moment);
+  if (eq->extra_body[2 * x + 1] >= 0) add_load(eq, d, col, eq->extra_body[2 * x + 1], Fn, point, Mn);
+}
+
+double solver_eq_residual(const solver_eq *eq, const double *f) {
+  const solver_problem *p = eq->prob;
+  double worst = 0.0;
+  for (int r = 0; r < p->m; r++) {
+    double s = -p->d[r];
+    for (int i = 0; i < p->n; i++)
+      for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++)
+        if (p->row[e] == r) s += p->val[e] * f[i];
+    worst = fmax(worst, fabs(s));
+  }
+  return worst;
+}
