@@ -1,0 +1,190 @@
+/* hexi id --model MODEL.osim --motion MOTION.mot [--external-loads LOADS.xml] -o OUT.sto:
+ * inverse dynamics (net generalized forces per coordinate, no muscles) of a recorded motion,
+ * in OpenSim's ID output format (docs/inverse-dynamics.md). */
+#include "app/cli.h"
+#include "cad_in/cad_in.h"
+#include "solver/solver.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef HEXI_DATA_DIR
+#define HEXI_DATA_DIR "data"
+#endif
+#define DEFAULT_MODEL "models/gait2392_thelen2003muscle.osim"
+#define DEFAULT_LOWPASS_HZ 6.0 /* issue 4: default cut-off of the coordinate filter */
+
+typedef struct id_run {
+  cadin_osim_model *spec;
+  solver_model *model;
+  solver_kin *kin;
+  solver_dyn *dyn;
+  cadin_motion *motion;
+  cadin_motion_frames frames;
+  cadin_external_loads *loads;
+  int *load_map;      /* (nforce x 3) */
+  solver_load *load;  /* (nforce) */
+  int *col;           /* motion column of each coordinate, -1: default value (ncoord) */
+  double *time;       /* frame times, s */
+  double *q, *qd, *qdd;
+} id_run;
+
+static void id_free(id_run *r) {
+  cadin_osim_free(r->spec);
+  solver_dyn_destroy(r->dyn);
+  solver_kin_destroy(r->kin);
+  solver_model_destroy(r->model);
+  cadin_motion_free(r->motion);
+  cadin_motion_frames_free(&r->frames);
+  cadin_external_loads_free(r->loads);
+  free(r->load_map);
+  free(r->load);
+  free(r->col);
+  free(r->time);
+  free(r->q);
+  free(r->qd);
+  free(r->qdd);
+}
+
+/* Map coordinates to motion columns (dependent coordinates of couplers and locked ones may be
+ * absent), convert degrees, and pick the frames in [t0, t1]. */
+static hexi_status prepare_motion(id_run *r, const char *path, double t0, double t1, double lowpass, hexi_error *err) {
+  const solver_model *m = r->model;
+  cadin_motion *mo = r->motion;
+  int *rot = calloc((size_t)mo->ncol + 1, sizeof *rot);
+  r->col = calloc((size_t)m->ncoord + 1, sizeof *r->col);
+  r->time = calloc((size_t)mo->nrow, sizeof *r->time);
+  if (!rot || !r->col || !r->time) {
+    free(rot);
+    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory reading %s", path);
+  }
+  for (int c = 0; c < m->ncoord; c++) {
+    r->col[c] = cadin_motion_column(mo, m->coord_name[c]);
+    if (r->col[c] < 0 && !m->coord_locked[c] && m->coord_coupler[c] < 0) {
+      free(rot);
+      return hexi_fail(err, HEXI_EINPUT, "%s: no column for coordinate '%s' of model '%s'; give every unlocked "
+                       "coordinate a column named after it", path, m->coord_name[c], m->name);
+    }
+    if (r->col[c] >= 0) rot[r->col[c]] = m->coord_motion[c] != CADIN_OSIM_TRANSLATIONAL;
+  }
+  cadin_motion_to_radians(mo, rot);
+  free(rot);
+  int n = 0;
+  for (int i = 0; i < mo->nrow; i++)
+    if (mo->time[i] >= t0 && mo->time[i] <= t1) r->time[n++] = mo->time[i];
+  if (n == 0)
+    return hexi_fail(err, HEXI_EINPUT, "%s: no rows between --from %g s and --to %g s (the motion runs %g .. %g s)",
+                     path, t0, t1, mo->time[0], mo->time[mo->nrow - 1]);
+  return cadin_motion_frames_make(mo, r->time, n, lowpass, &r->frames, err);
+}
+
+static void write_header(FILE *fp, const solver_model *m, int nrow) {
+  fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
+          m->ncoord + 1);
+  for (int c = 0; c < m->ncoord; c++)
+    fprintf(fp, "\t%s_%s", m->coord_name[c], m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
+  fprintf(fp, "\n");
+}
+
+/* One frame: coordinates, kinematics, loads, inverse dynamics. */
+static hexi_status id_frame(id_run *r, int f, hexi_error *err) {
+  const solver_model *m = r->model;
+  const cadin_motion_frames *fr = &r->frames;
+  for (int c = 0; c < m->ncoord; c++) {
+    int col = r->col[c];
+    size_t at = (size_t)f * fr->ncol + (size_t)col;
+    r->q[c] = col >= 0 ? fr->q[at] : m->coord_default[c];
+    r->qd[c] = col >= 0 ? fr->qd[at] : 0.0;
+    r->qdd[c] = col >= 0 ? fr->qdd[at] : 0.0;
+  }
+  hexi_status st = solver_kinematics(m, r->q, r->kin, err);
+  if (!st) st = solver_dynamics(m, r->kin, r->qd, r->qdd, r->dyn, err);
+  if (st) return st;
+  int nload = r->loads ? r->loads->nforce : 0;
+  if (nload) solver_loads_at(m, r->kin, r->loads, r->load_map, fr->time[f], r->load);
+  solver_inverse_dynamics(m, r->kin, r->dyn, nload, r->load);
+  return HEXI_OK;
+}
+
+int cmd_id(int argc, char **argv) {
+  const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL;
+  double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
+  char default_model[4096];
+  const char *data = getenv("HEXI_DATA");
+  snprintf(default_model, sizeof default_model, "%s/%s", data && *data ? data : HEXI_DATA_DIR, DEFAULT_MODEL);
+  const cli_opt opts[] = {
+      {"model", CLI_STRING, &model_path, 0, "MODEL.osim", NULL, "the bundled gait2392", "OpenSim model"},
+      {"motion", CLI_STRING, &motion_path, 0, "MOTION.mot", NULL, NULL,
+       "coordinates over time (.mot/.sto, columns named after the coordinates; required)"},
+      {"external-loads", CLI_STRING, &loads_path, 0, "LOADS.xml", NULL, "none",
+       "OpenSim ExternalLoads (its datafile is relative to the xml)"},
+      {"lowpass", CLI_DOUBLE, &lowpass, 0, "HZ", "Hz", "6",
+       "cut-off of the zero-lag 4th-order Butterworth on the coordinates; 0: no filter"},
+      {"from", CLI_DOUBLE, &t0, 0, "T0", "s", "first row", "first time to analyse"},
+      {"to", CLI_DOUBLE, &t1, 0, "T1", "s", "last row", "last time to analyse"},
+      {"output", CLI_STRING, &out_path, 0, "OUT.sto", NULL, NULL, "where to write the generalized forces (required)",
+       NULL, "o"},
+      {0}};
+  const char *pos[1];
+  int npos;
+  int rc = cli_parse("id", "--motion MOTION.mot [--model MODEL.osim] [--external-loads LOADS.xml] -o OUT.sto",
+                     "Inverse dynamics of a motion: the net generalized force of every coordinate (N m for\n"
+                     "rotational, N for translational) that the motion, gravity and the external loads need,\n"
+                     "at every row of the motion in [--from, --to], in OpenSim's ID .sto layout\n"
+                     "(<coordinate>_moment, <coordinate>_force). No muscles.",
+                     opts, argc, argv, pos, 0, 0, &npos);
+  if (rc) return rc < 0 ? 0 : rc;
+  hexi_error err;
+  hexi_error_clear(&err);
+  if (!motion_path || !out_path) {
+    fprintf(stderr, "hexi id: missing %s; see 'hexi id --help'\n", !motion_path ? "--motion MOTION.mot" : "-o OUT.sto");
+    return 2;
+  }
+  if (!model_path) model_path = default_model;
+  if (t1 < t0) {
+    fprintf(stderr, "hexi id: --from %g s is after --to %g s; give T0 <= T1\n", t0, t1);
+    return 2;
+  }
+  id_run r;
+  memset(&r, 0, sizeof r);
+  hexi_outfile out;
+  hexi_status st = hexi_output_path_check(out_path, &err);
+  if (!st) st = cadin_osim_read(model_path, &r.spec, &err);
+  if (!st) st = solver_model_compile(r.spec, &r.model, &err);
+  if (!st) st = cadin_motion_read(motion_path, &r.motion, &err);
+  if (!st) st = prepare_motion(&r, motion_path, t0, t1, lowpass, &err);
+  if (!st && loads_path) st = cadin_external_loads_read(loads_path, &r.loads, &err);
+  if (st) goto done;
+  const solver_model *m = r.model;
+  int nforce = r.loads ? r.loads->nforce : 0;
+  r.kin = solver_kin_create(m);
+  r.dyn = solver_dyn_create(m);
+  r.load_map = calloc(3 * (size_t)nforce + 1, sizeof *r.load_map);
+  r.load = calloc((size_t)nforce + 1, sizeof *r.load);
+  r.q = calloc((size_t)m->ncoord + 1, sizeof *r.q);
+  r.qd = calloc((size_t)m->ncoord + 1, sizeof *r.qd);
+  r.qdd = calloc((size_t)m->ncoord + 1, sizeof *r.qdd);
+  if (!r.kin || !r.dyn || !r.load_map || !r.load || !r.q || !r.qd || !r.qdd) {
+    st = hexi_fail(&err, HEXI_ECOMPUTE, "out of memory for inverse dynamics of %s", motion_path);
+    goto done;
+  }
+  if (r.loads && (st = solver_loads_map(m, r.loads, r.load_map, &err))) goto done;
+  if ((st = hexi_outfile_open(&out, out_path, &err))) goto done;
+  write_header(out.fp, m, r.frames.nframe);
+  for (int f = 0; f < r.frames.nframe && !st; f++) {
+    st = id_frame(&r, f, &err);
+    if (st) break;
+    fprintf(out.fp, "%.8f", r.frames.time[f]);
+    for (int c = 0; c < m->ncoord; c++) fprintf(out.fp, "\t%.10g", r.dyn->tau[c]);
+    fprintf(out.fp, "\n");
+  }
+  if (st) hexi_outfile_abort(&out);
+  else st = hexi_outfile_commit(&out, &err);
+  if (!st)
+    hexi_note("%s: %d frames of %d coordinates, %g .. %g s, coordinates low-passed at %g Hz%s", out_path,
+              r.frames.nframe, m->ncoord, r.frames.time[0], r.frames.time[r.frames.nframe - 1], lowpass,
+              lowpass > 0 ? "" : " (no filter)");
+done:
+  id_free(&r);
+  return st ? cli_report("id", &err) : 0;
+}
