@@ -78,6 +78,38 @@ static hexi_status prepare_motion(id_run *r, const char *path, double t0, double
   return cadin_motion_frames_make(mo, r->time, n, lowpass, &r->frames, err);
 }
 
+/* The tibia next to joint j (its child or its parent), by OpenSim's body names "tibia_*";
+ * -1 when neither is a tibia. */
+static int tibia_of(const solver_model *m, int j) {
+  int b[2] = {m->joint_child[j], m->joint_parent[j]};
+  for (int i = 0; i < 2; i++)
+    if (strncmp(m->body_name[b[i]], "tibia", 5) == 0) return b[i];
+  return -1;
+}
+
+static void write_loads_header(FILE *fp, const solver_model *m) {
+  static const char *comp[] = {"fx", "fy", "fz", "mx", "my", "mz"};
+  fprintf(fp, "time_s");
+  for (int j = 0; j < m->njoint; j++) {
+    for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s_%s", m->joint_name[j], comp[c], c < 3 ? "N" : "Nm");
+    if (tibia_of(m, j) >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
+  }
+  fprintf(fp, "\n");
+}
+
+static void write_loads_row(FILE *fp, const id_run *r, double t) {
+  static const double tibia_axis[3] = {0, 1, 0}; /* gait2392's tibia: y along the shank, up */
+  const solver_model *m = r->model;
+  fprintf(fp, "%.8f", t);
+  for (int j = 0; j < m->njoint; j++) {
+    for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_force[3 * j + c]);
+    for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_moment[3 * j + c]);
+    int tib = tibia_of(m, j);
+    if (tib >= 0) fprintf(fp, ",%.10g", solver_joint_compression(r->kin, r->dyn, j, tib, tibia_axis));
+  }
+  fprintf(fp, "\n");
+}
+
 static void write_header(FILE *fp, const solver_model *m, int nrow) {
   fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
           m->ncoord + 1);
@@ -107,7 +139,7 @@ static hexi_status id_frame(id_run *r, int f, hexi_error *err) {
 }
 
 int cmd_id(int argc, char **argv) {
-  const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL;
+  const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL;
   double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
   char default_model[4096];
   const char *data = getenv("HEXI_DATA");
@@ -124,6 +156,8 @@ int cmd_id(int argc, char **argv) {
       {"to", CLI_DOUBLE, &t1, 0, "T1", "s", "last row", "last time to analyse"},
       {"output", CLI_STRING, &out_path, 0, "OUT.sto", NULL, NULL, "where to write the generalized forces (required)",
        NULL, "o"},
+      {"joint-loads", CLI_STRING, &joint_path, 0, "LOADS.csv", NULL, "none",
+       "also write each joint's force and moment (parent on child, ground axes) and the tibia compression"},
       {0}};
   const char *pos[1];
   int npos;
@@ -147,8 +181,9 @@ int cmd_id(int argc, char **argv) {
   }
   id_run r;
   memset(&r, 0, sizeof r);
-  hexi_outfile out;
+  hexi_outfile out, jout;
   hexi_status st = hexi_output_path_check(out_path, &err);
+  if (!st && joint_path) st = hexi_output_path_check(joint_path, &err);
   if (!st) st = cadin_osim_read(model_path, &r.spec, &err);
   if (!st) st = solver_model_compile(r.spec, &r.model, &err);
   if (!st) st = cadin_motion_read(motion_path, &r.motion, &err);
@@ -170,16 +205,30 @@ int cmd_id(int argc, char **argv) {
   }
   if (r.loads && (st = solver_loads_map(m, r.loads, r.load_map, &err))) goto done;
   if ((st = hexi_outfile_open(&out, out_path, &err))) goto done;
+  if (joint_path && (st = hexi_outfile_open(&jout, joint_path, &err))) {
+    hexi_outfile_abort(&out);
+    goto done;
+  }
   write_header(out.fp, m, r.frames.nframe);
+  if (joint_path) write_loads_header(jout.fp, m);
   for (int f = 0; f < r.frames.nframe && !st; f++) {
     st = id_frame(&r, f, &err);
     if (st) break;
     fprintf(out.fp, "%.8f", r.frames.time[f]);
     for (int c = 0; c < m->ncoord; c++) fprintf(out.fp, "\t%.10g", r.dyn->tau[c]);
     fprintf(out.fp, "\n");
+    if (joint_path) write_loads_row(jout.fp, &r, r.frames.time[f]);
   }
-  if (st) hexi_outfile_abort(&out);
-  else st = hexi_outfile_commit(&out, &err);
+  if (st) {
+    hexi_outfile_abort(&out);
+    if (joint_path) hexi_outfile_abort(&jout);
+  } else {
+    st = hexi_outfile_commit(&out, &err);
+    if (joint_path) {
+      if (st) hexi_outfile_abort(&jout);
+      else st = hexi_outfile_commit(&jout, &err);
+    }
+  }
   if (!st)
     hexi_note("%s: %d frames of %d coordinates, %g .. %g s, coordinates low-passed at %g Hz%s", out_path,
               r.frames.nframe, m->ncoord, r.frames.time[0], r.frames.time[r.frames.nframe - 1], lowpass,

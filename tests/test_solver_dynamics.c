@@ -301,6 +301,36 @@ static void pendulum_equilibrium(void **state) {
   unload(&f);
 }
 
+/* The coupled slider: the coupler's free column passes the slide's generalized force to flex;
+ * solved muscle forces times their moment arms about flex (which include the coupled slide)
+ * give the net flex moment of inverse dynamics, and C f = d. */
+static void coupler_equilibrium(void **state) {
+  fixture f = load(PIN_SLIDER, NULL);
+  int flex = coord(&f, "flex");
+  f.q[flex] = -0.6;
+  f.qd[flex] = 0.3;
+  run(&f);
+  solver_inverse_dynamics(f.m, f.k, f.d, 0, NULL);
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_eq *eq = solver_eq_create(f.m, NULL, &err);
+  assert_non_null(eq);
+  assert_int_equal(eq->nactuator, 0);
+  assert_int_equal(eq->nresidual, 0);
+  assert_int_equal(eq->nreaction, 6 + 5 + 5);
+  solver_eq_fill(eq, f.k, f.d, 0, NULL);
+  solver_workspace *ws = NULL;
+  solver_result res = solve(eq, &ws);
+  assert_true(solver_eq_residual(eq, res.f) < NE_TOL);
+  double arm[2];
+  solver_moment_arms(f.m, f.k, flex, arm);
+  double moment = res.f[0] * arm[0] + res.f[1] * arm[1];
+  assert_close(moment, f.d->tau[flex], 1e-6 * fabs(f.d->tau[flex]));
+  solver_workspace_destroy(ws);
+  solver_eq_destroy(eq);
+  unload(&f);
+}
+
 /* Generalized force of coordinate c from the loads in column col of C: sum over bodies of
  * F . d(com)/dq + M . d(theta)/dq by central differences of the kinematics. */
 static double column_generalized_force(fixture *f, const solver_eq *eq, int col, int c) {
@@ -480,6 +510,30 @@ static void id_sto(void **state) {
   double mg = 75.1646 * 9.80665;
   assert_true(fabs(v[5]) < 0.05 * mg);
   free(text);
+  /* joint loads: standing at t = 0 the right ankle pushes the tibia up with the plate's
+   * 368.558 N less the foot's weight (talus, calcaneus, toes 1.5666 kg), within what the
+   * filtered foot accelerations add */
+  const char *jl = test_tmp("squat_joint_loads.csv");
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s --to 0.5 -o %s --joint-loads %s", SQUAT, SQUAT_LOADS,
+           out, jl);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  text = test_read_file(jl, &len);
+  assert_non_null(text);
+  char *hdr_end = strchr(text, '\n');
+  assert_non_null(hdr_end);
+  *hdr_end = 0;
+  int col = -1, ncol = 0;
+  for (char *tok = strtok(text, ","); tok; tok = strtok(NULL, ","), ncol++)
+    if (strcmp(tok, "ankle_r_tibia_compression_N") == 0) col = ncol;
+  assert_true(col > 0);
+  assert_non_null(strstr(hdr_end + 1, "\n"));
+  p = hdr_end + 1;
+  for (int i = 0; i <= col; i++) {
+    v[0] = strtod(p, &p);
+    if (*p == ',') p++;
+  }
+  assert_close(v[0], 368.55842362 - 1.5666 * 9.80665, 1.0);
+  free(text);
   /* a loads file naming a body the model lacks */
   const char *xml = test_tmp("bad_loads.xml"), *bad_out = test_tmp("bad.sto");
   char buf[8192];
@@ -503,6 +557,7 @@ int main(void) {
       cmocka_unit_test(free_fall),             cmocka_unit_test(pendulum_equilibrium),
       cmocka_unit_test(gait_muscle_columns),   cmocka_unit_test(gait_standing_mg),
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
+      cmocka_unit_test(coupler_equilibrium),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
