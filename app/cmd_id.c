@@ -110,6 +110,24 @@ static void write_loads_row(FILE *fp, const id_run *r, double t) {
   fprintf(fp, "\n");
 }
 
+static void write_muscles_header(FILE *fp, const solver_problem *p) {
+  fprintf(fp, "time_s,status,objective");
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%s_N", p->name[i]);
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%s_activation", p->name[i]);
+  fprintf(fp, "\n");
+}
+
+static void write_muscles_row(FILE *fp, const solver_problem *p, const solver_result *res, double t) {
+  fprintf(fp, "%.8f,%s,%.10g", t, solver_status_name(res->status), res->objective);
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%.10g", res->f[i]);
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%.10g", res->activation[i]);
+  fprintf(fp, "\n");
+}
+
 static void write_header(FILE *fp, const solver_model *m, int nrow) {
   fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
           m->ncoord + 1);
@@ -139,7 +157,8 @@ static hexi_status id_frame(id_run *r, int f, hexi_error *err) {
 }
 
 int cmd_id(int argc, char **argv) {
-  const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL;
+  const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
+             *muscle_path = NULL, *method_text = "fast";
   double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
   char default_model[4096];
   const char *data = getenv("HEXI_DATA");
@@ -158,6 +177,10 @@ int cmd_id(int argc, char **argv) {
        NULL, "o"},
       {"joint-loads", CLI_STRING, &joint_path, 0, "LOADS.csv", NULL, "none",
        "also write each joint's force and moment (parent on child, ground axes) and the tibia compression"},
+      {"muscles", CLI_STRING, &muscle_path, 0, "MUSCLES.csv", NULL, "none",
+       "also recruit the muscles each frame (C f = d, polynomial p = 3, fast solver) and write forces and activations"},
+      {"solver", CLI_STRING, &method_text, 0, "fast|ipopt", NULL, "fast",
+       "recruitment solver for --muscles; frames the fast path does not finish are solved by Ipopt"},
       {0}};
   const char *pos[1];
   int npos;
@@ -181,9 +204,14 @@ int cmd_id(int argc, char **argv) {
   }
   id_run r;
   memset(&r, 0, sizeof r);
-  hexi_outfile out, jout;
+  hexi_outfile out, jout, mout;
+  solver_eq *eq = NULL;
+  solver_workspace *ws = NULL;
+  int nbad = 0, nfallback = 0;
+  solver_options sopt = solver_options_default();
   hexi_status st = hexi_output_path_check(out_path, &err);
   if (!st && joint_path) st = hexi_output_path_check(joint_path, &err);
+  if (!st && muscle_path) st = hexi_output_path_check(muscle_path, &err);
   if (!st) st = cadin_osim_read(model_path, &r.spec, &err);
   if (!st) st = solver_model_compile(r.spec, &r.model, &err);
   if (!st) st = cadin_motion_read(motion_path, &r.motion, &err);
@@ -204,13 +232,28 @@ int cmd_id(int argc, char **argv) {
     goto done;
   }
   if (r.loads && (st = solver_loads_map(m, r.loads, r.load_map, &err))) goto done;
+  if (muscle_path) {
+    if ((st = solver_method_parse(method_text, &sopt.method, &err))) goto done;
+    eq = solver_eq_create(m, NULL, &err);
+    ws = eq ? solver_workspace_create(eq->prob, &err) : NULL;
+    if (!ws) {
+      st = err.status ? err.status : HEXI_ECOMPUTE;
+      goto done;
+    }
+  }
   if ((st = hexi_outfile_open(&out, out_path, &err))) goto done;
   if (joint_path && (st = hexi_outfile_open(&jout, joint_path, &err))) {
     hexi_outfile_abort(&out);
     goto done;
   }
+  if (muscle_path && (st = hexi_outfile_open(&mout, muscle_path, &err))) {
+    hexi_outfile_abort(&out);
+    if (joint_path) hexi_outfile_abort(&jout);
+    goto done;
+  }
   write_header(out.fp, m, r.frames.nframe);
   if (joint_path) write_loads_header(jout.fp, m);
+  if (muscle_path) write_muscles_header(mout.fp, eq->prob);
   for (int f = 0; f < r.frames.nframe && !st; f++) {
     st = id_frame(&r, f, &err);
     if (st) break;
@@ -218,22 +261,43 @@ int cmd_id(int argc, char **argv) {
     for (int c = 0; c < m->ncoord; c++) fprintf(out.fp, "\t%.10g", r.dyn->tau[c]);
     fprintf(out.fp, "\n");
     if (joint_path) write_loads_row(jout.fp, &r, r.frames.time[f]);
-  }
-  if (st) {
-    hexi_outfile_abort(&out);
-    if (joint_path) hexi_outfile_abort(&jout);
-  } else {
-    st = hexi_outfile_commit(&out, &err);
-    if (joint_path) {
-      if (st) hexi_outfile_abort(&jout);
-      else st = hexi_outfile_commit(&jout, &err);
+    if (muscle_path) {
+      solver_result res;
+      solver_eq_fill(eq, r.kin, r.dyn, r.loads ? r.loads->nforce : 0, r.load);
+      st = solver_solve(eq->prob, &sopt, ws, &res, &err);
+      if (sopt.method == SOLVER_FAST && (st == HEXI_ECOMPUTE || (!st && res.status != SOLVER_OPTIMAL))) {
+        /* the reference solver for the frames the fast path does not finish */
+        solver_options ref = sopt;
+        ref.method = SOLVER_IPOPT;
+        hexi_error_clear(&err);
+        st = solver_solve(eq->prob, &ref, ws, &res, &err);
+        solver_workspace_reset(ws);
+        nfallback++;
+      }
+      if (st) break;
+      nbad += res.status != SOLVER_OPTIMAL;
+      write_muscles_row(mout.fp, eq->prob, &res, r.frames.time[f]);
     }
+  }
+  hexi_outfile *files[3] = {&out, joint_path ? &jout : NULL, muscle_path ? &mout : NULL};
+  for (int i = 0; i < 3; i++) {
+    if (!files[i]) continue;
+    if (st) hexi_outfile_abort(files[i]);
+    else st = hexi_outfile_commit(files[i], &err);
   }
   if (!st)
     hexi_note("%s: %d frames of %d coordinates, %g .. %g s, coordinates low-passed at %g Hz%s", out_path,
               r.frames.nframe, m->ncoord, r.frames.time[0], r.frames.time[r.frames.nframe - 1], lowpass,
               lowpass > 0 ? "" : " (no filter)");
+  if (!st && nfallback)
+    hexi_note("%s: %d of %d frames solved by Ipopt after the fast path did not finish", muscle_path, nfallback,
+              r.frames.nframe);
+  if (!st && nbad)
+    hexi_warn("%s: %d of %d frames were not solved to optimality (status column); the muscles, actuators and "
+              "residuals could not balance them", muscle_path, nbad, r.frames.nframe);
 done:
+  solver_workspace_destroy(ws);
+  solver_eq_destroy(eq);
   id_free(&r);
   return st ? cli_report("id", &err) : 0;
 }

@@ -481,6 +481,65 @@ static void gait_knee_compression(void **state) {
   unload(&f);
 }
 
+/* Value in the first data row of a CSV file under column name; NAN when absent. */
+static double csv_first(const char *path, const char *name) {
+  size_t len;
+  char *text = test_read_file(path, &len);
+  assert_non_null(text);
+  char *row = strchr(text, '\n');
+  assert_non_null(row);
+  *row++ = 0;
+  int col = -1, n = 0;
+  for (char *tok = strtok(text, ","); tok; tok = strtok(NULL, ","), n++)
+    if (strcmp(tok, name) == 0) col = n;
+  double v = NAN;
+  for (int i = 0; col >= 0 && i <= col; i++) {
+    v = strtod(row, &row);
+    while (*row && *row != ',' && *row != '\n') row++; /* the status column is text */
+    if (*row == ',') row++;
+  }
+  free(text);
+  return v;
+}
+
+/* hexi id --muscles on three squat frames: every frame optimal, and the pelvis residuals
+ * carry exactly what inverse dynamics leaves at the pelvis (whole-body balance fixes them:
+ * muscles and reactions are internal): forces = pelvis_tx/ty_force, moment about the pelvis
+ * mass centre plus the lever of the force to the pelvis origin = pelvis_tilt_moment. */
+static void id_muscles(void **state) {
+  const char *out = test_tmp("squat_rec.sto"), *csv = test_tmp("squat_rec.csv"), *log = test_tmp("squat_rec.log");
+  char args[8192];
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1 --to 1.02 -o %s --muscles %s", SQUAT,
+           SQUAT_LOADS, out, csv);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  size_t len;
+  char *text = test_read_file(csv, &len);
+  assert_non_null(text);
+  int rows = 0, optimal = 0;
+  for (char *p = strchr(text, '\n'); p && p[1]; p = strchr(p + 1, '\n')) {
+    rows++;
+    optimal += strncmp(strchr(p + 1, ',') + 1, "optimal,", 8) == 0;
+  }
+  assert_int_equal(rows, 3);
+  assert_int_equal(optimal, 3);
+  free(text);
+  text = test_read_file(out, &len);
+  char *row = strstr(text, "\n1.00000000\t");
+  assert_non_null(row);
+  double tau[7];
+  char *p = row + 1;
+  for (int i = 0; i < 7; i++) tau[i] = strtod(p, &p);
+  free(text);
+  double fx = csv_first(csv, "residual_pelvis_FX+_N") - csv_first(csv, "residual_pelvis_FX-_N");
+  double fy = csv_first(csv, "residual_pelvis_FY+_N") - csv_first(csv, "residual_pelvis_FY-_N");
+  double mz = csv_first(csv, "residual_pelvis_MZ+_N") - csv_first(csv, "residual_pelvis_MZ-_N");
+  assert_true(csv_first(csv, "soleus_r_N") > 0.0);
+  assert_close(fx, tau[4], 1e-6 * fabs(tau[4]) + 1e-6);
+  assert_close(fy, tau[5], 1e-6 * fabs(tau[5]) + 1e-6);
+  const double pelvis_com_x = -0.0707; /* gait2392, m; the pelvis is not turned in the squat */
+  assert_close(mz + pelvis_com_x * fy, tau[1], 1e-6 * fabs(tau[1]));
+}
+
 /* hexi id on the bundled squat: OpenSim's ID header and columns, one row per motion row in
  * [--from, --to], and a model lacking a loads body is bad input with nothing written. */
 static void id_sto(void **state) {
@@ -557,7 +616,7 @@ int main(void) {
       cmocka_unit_test(free_fall),             cmocka_unit_test(pendulum_equilibrium),
       cmocka_unit_test(gait_muscle_columns),   cmocka_unit_test(gait_standing_mg),
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
-      cmocka_unit_test(coupler_equilibrium),
+      cmocka_unit_test(coupler_equilibrium),   cmocka_unit_test(id_muscles),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
