@@ -56,12 +56,6 @@ void solver_dyn_destroy(solver_dyn *d) {
   free(d);
 }
 
-static void rot_vec(double r[3], const double R[9], const double v[3]) {
-  double x = R[0] * v[0] + R[1] * v[1] + R[2] * v[2], y = R[3] * v[0] + R[4] * v[1] + R[5] * v[2],
-         z = R[6] * v[0] + R[7] * v[1] + R[8] * v[2];
-  hexi_v3_set(r, x, y, z);
-}
-
 /* Velocity v and acceleration a of a point at offset r from a frame point moving with
  * (v0, a0), on a body turning with w, alpha: rigid-body transfer. */
 static void transfer(const double v0[3], const double a0[3], const double w[3], const double alpha[3],
@@ -111,7 +105,7 @@ hexi_status solver_dynamics(const solver_model *m, const solver_kin *k, const do
     const double *axis = k->joint_axis_g + 18 * j, *oM = k->joint_origin + 3 * j;
     /* origin of F, fixed in the parent */
     double r[3], vF[3], aF[3], t[3], vM[3], aM[3], trate[3] = {0, 0, 0}, taccel[3] = {0, 0, 0}, x[3];
-    rot_vec(r, k->body_R + 9 * pb, m->joint_parent_p + 3 * j);
+    solver_mat_vec(r, k->body_R + 9 * pb, m->joint_parent_p + 3 * j);
     transfer(d->body_v + 3 * pb, d->body_a + 3 * pb, wp, alp, r, vF, aF);
     /* translations along axes fixed in F: t = o_M - o_F */
     hexi_v3_add(x, k->body_p + 3 * pb, r);
@@ -141,7 +135,7 @@ hexi_status solver_dynamics(const solver_model *m, const solver_kin *k, const do
   }
   for (int b = 0; b < m->nbody; b++) {
     double r[3];
-    rot_vec(r, k->body_R + 9 * b, m->body_com + 3 * b);
+    solver_mat_vec(r, k->body_R + 9 * b, m->body_com + 3 * b);
     hexi_v3_add(d->com_pos + 3 * b, k->body_p + 3 * b, r);
     transfer(d->body_v + 3 * b, d->body_a + 3 * b, d->body_w + 3 * b, d->body_alpha + 3 * b, r, d->com_v + 3 * b,
              d->com_a + 3 * b);
@@ -169,10 +163,10 @@ void solver_body_loads(const solver_model *m, const solver_kin *k, solver_dyn *d
       wb[i] = R[i] * w[0] + R[3 + i] * w[1] + R[6 + i] * w[2];
       ab[i] = R[i] * al[0] + R[3 + i] * al[1] + R[6 + i] * al[2];
     }
-    rot_vec(Iw, Ib, wb);
-    rot_vec(Ia, Ib, ab);
-    rot_vec(Iw, R, Iw);
-    rot_vec(Ia, R, Ia);
+    solver_mat_vec(Iw, Ib, wb);
+    solver_mat_vec(Ia, Ib, ab);
+    solver_mat_vec(Iw, R, Iw);
+    solver_mat_vec(Ia, R, Ia);
     hexi_v3_cross(t, w, Iw);
     hexi_v3_add(M, Ia, t);
   }
@@ -185,14 +179,6 @@ void solver_body_loads(const solver_model *m, const solver_kin *k, solver_dyn *d
     hexi_v3_sub(d->body_moment + 3 * b, d->body_moment + 3 * b, t);
     hexi_v3_sub(d->body_moment + 3 * b, d->body_moment + 3 * b, load[l].torque);
   }
-}
-
-/* d q_other / d q_coord: 1 for coord itself, the coupler's slope for its dependents. */
-static double coord_rate(const solver_model *m, const solver_kin *k, int other, int coord) {
-  if (other == coord) return 1.0;
-  if (other < 0) return 0.0;
-  int c = m->coord_coupler[other];
-  return c >= 0 && m->coupler_indep[c] == coord ? k->coupler_rate[c] : 0.0;
 }
 
 void solver_inverse_dynamics(const solver_model *m, const solver_kin *k, solver_dyn *d, int nload,
@@ -222,7 +208,7 @@ void solver_inverse_dynamics(const solver_model *m, const solver_kin *k, solver_
     double tau = 0.0;
     for (int j = 0; j < m->njoint; j++)
       for (int a = 0; a < 6; a++) {
-        double s = coord_rate(m, k, m->joint_axis_coord[6 * j + a], c);
+        double s = solver_coord_rate(m, k, m->joint_axis_coord[6 * j + a], c);
         if (s == 0.0) continue;
         const double *u = k->joint_axis_g + 18 * j + 3 * a;
         tau += s * k->joint_rate[6 * j + a] * hexi_v3_dot(u, a < 3 ? d->joint_moment + 3 * j : d->joint_force + 3 * j);
@@ -233,7 +219,7 @@ void solver_inverse_dynamics(const solver_model *m, const solver_kin *k, solver_
 
 double solver_joint_compression(const solver_kin *k, const solver_dyn *d, int joint, int body, const double axis[3]) {
   double u[3];
-  rot_vec(u, k->body_R + 9 * body, axis);
+  solver_mat_vec(u, k->body_R + 9 * body, axis);
   return -hexi_v3_dot(d->joint_force + 3 * joint, u);
 }
 
@@ -282,10 +268,10 @@ void solver_loads_at(const solver_model *m, const solver_kin *k, const cadin_ext
       if (x->col_torque[0] >= 0) T[i] = table_at(loads->data, x->col_torque[i], t);
     }
     out[f].body = map[3 * f];
-    rot_vec(out[f].force, k->body_R + 9 * fb, F);
-    rot_vec(out[f].torque, k->body_R + 9 * fb, T);
+    solver_mat_vec(out[f].force, k->body_R + 9 * fb, F);
+    solver_mat_vec(out[f].torque, k->body_R + 9 * fb, T);
     if (x->col_point[0] >= 0) {
-      rot_vec(out[f].point, k->body_R + 9 * pb, P);
+      solver_mat_vec(out[f].point, k->body_R + 9 * pb, P);
       hexi_v3_add(out[f].point, out[f].point, k->body_p + 3 * pb);
     } else {
       hexi_v3_copy(out[f].point, k->body_p + 3 * out[f].body);

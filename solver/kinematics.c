@@ -2,7 +2,7 @@
  * of a compiled model for one vector of coordinate values (OpenSim's CustomJoint
  * SpatialTransform; conventions in solver.h). Allocates nothing.
  */
-#include "solver/solver.h"
+#include "solver/solver_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -58,12 +58,6 @@ static void mat_mul_t(double r[9], const double a[9], const double b[9]) {
       r[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
 }
 
-static void mat_vec(double r[3], const double a[9], const double v[3]) {
-  double x = a[0] * v[0] + a[1] * v[1] + a[2] * v[2], y = a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
-         z = a[6] * v[0] + a[7] * v[1] + a[8] * v[2];
-  r[0] = x; r[1] = y; r[2] = z;
-}
-
 /* Rotation by angle about the unit axis u (Rodrigues). */
 static void axis_angle(double R[9], const double u[3], double angle) {
   double c = cos(angle), s = sin(angle), t = 1.0 - c;
@@ -91,7 +85,7 @@ static void joint_transform(const solver_model *m, int j, const double *q, doubl
     double v = func_eval(m, m->joint_axis_func[6 * j + a], m->joint_axis_coord[6 * j + a], q, &rate[a]);
     const double *u = m->joint_axis + 18 * j + 3 * a;
     if (a < 3) {
-      mat_vec(axis_F + 3 * a, R, u);
+      solver_mat_vec(axis_F + 3 * a, R, u);
       if (v == 0.0) continue;
       double Ra[9], Rn[9];
       axis_angle(Ra, u, v);
@@ -122,17 +116,17 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     joint_transform(m, j, k->q, R_FM, p_FM, axis_F, k->joint_rate + 6 * j);
     mat_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
     mat_mul(R_GM, R_GF, R_FM);
-    for (int a = 0; a < 6; a++) mat_vec(k->joint_axis_g + 18 * j + 3 * a, R_GF, axis_F + 3 * a);
+    for (int a = 0; a < 6; a++) solver_mat_vec(k->joint_axis_g + 18 * j + 3 * a, R_GF, axis_F + 3 * a);
     /* origin of M: p_parent + R_parent p_PF + R_GF p_FM */
     double *pc = k->body_p + 3 * cb, *Rc = k->body_R + 9 * cb;
-    mat_vec(v, Rp, m->joint_parent_p + 3 * j);
+    solver_mat_vec(v, Rp, m->joint_parent_p + 3 * j);
     hexi_v3_add(pc, pp, v);
-    mat_vec(v, R_GF, p_FM);
+    solver_mat_vec(v, R_GF, p_FM);
     hexi_v3_add(pc, pc, v);
     hexi_v3_copy(k->joint_origin + 3 * j, pc);
     /* child body: R_GC = R_GM R_CM^T, p_C = p_M - R_GC p_CM */
     mat_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
-    mat_vec(v, Rc, m->joint_child_p + 3 * j);
+    solver_mat_vec(v, Rc, m->joint_child_p + 3 * j);
     hexi_v3_sub(pc, pc, v);
   }
   for (int p = 0; p < m->npoint; p++) {
@@ -148,7 +142,7 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     }
     int b = m->point_body[p];
     double *x = k->point_pos + 3 * p;
-    mat_vec(x, k->body_R + 9 * b, loc);
+    solver_mat_vec(x, k->body_R + 9 * b, loc);
     hexi_v3_add(x, x, k->body_p + 3 * b);
   }
   for (int i = 0; i < m->nmuscle; i++) {
@@ -168,8 +162,7 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
   return HEXI_OK;
 }
 
-/* d q_other / d q_coord: 1 for coord itself, the coupler's slope for its dependents. */
-static double coord_rate(const solver_model *m, const solver_kin *k, int other, int coord) {
+double solver_coord_rate(const solver_model *m, const solver_kin *k, int other, int coord) {
   if (other == coord) return 1.0;
   if (other < 0) return 0.0;
   int c = m->coord_coupler[other];
@@ -185,16 +178,16 @@ static void point_rate(const solver_model *m, const solver_kin *k, int p, int co
     double dloc[3];
     for (int c = 0; c < 3; c++) {
       int pc = m->point_coord[3 * p + c];
-      double s = coord_rate(m, k, pc, coord), rate = 0.0;
+      double s = solver_coord_rate(m, k, pc, coord), rate = 0.0;
       if (s != 0.0) func_eval(m, m->point_func[3 * p + c], pc, k->q, &rate);
       dloc[c] = s * rate;
     }
-    mat_vec(dloc, k->body_R + 9 * b, dloc);
+    solver_mat_vec(dloc, k->body_R + 9 * b, dloc);
     hexi_v3_add(dx, dx, dloc);
   }
   for (int j = m->body_joint[b]; j >= 0; j = m->body_joint[m->joint_parent[j]]) {
     for (int a = 0; a < 6; a++) {
-      double s = coord_rate(m, k, m->joint_axis_coord[6 * j + a], coord) * k->joint_rate[6 * j + a];
+      double s = solver_coord_rate(m, k, m->joint_axis_coord[6 * j + a], coord) * k->joint_rate[6 * j + a];
       if (s == 0.0) continue;
       const double *u = k->joint_axis_g + 18 * j + 3 * a;
       if (a < 3) { /* turning about u through the joint's M origin */

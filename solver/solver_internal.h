@@ -113,4 +113,15 @@ hexi_status solver_lp_phase1(const solver_problem *prob, solver_workspace *ws, s
 void solver_body_loads(const solver_model *model, const solver_kin *kin, solver_dyn *dyn, int nload,
                        const solver_load *load);
 
+/* d q_other / d q_coord (kinematics.c): 1 for coord itself, the coupler's slope for its
+ * dependents, 0 otherwise (and for other < 0). */
+double solver_coord_rate(const solver_model *model, const solver_kin *kin, int other, int coord);
+
+/* r = R v (3 x 3 row-major); r may alias v. */
+static inline void solver_mat_vec(double r[3], const double R[9], const double v[3]) {
+  double x = R[0] * v[0] + R[1] * v[1] + R[2] * v[2], y = R[3] * v[0] + R[4] * v[1] + R[5] * v[2],
+         z = R[6] * v[0] + R[7] * v[1] + R[8] * v[2];
+  r[0] = x; r[1] = y; r[2] = z;
+}
+
 #endif

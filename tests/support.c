@@ -1,5 +1,8 @@
 #include "support.h"
 
+#include "cad_in/cad_in.h"
+#include "solver/solver.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,4 +75,17 @@ void test_write_text(const char *path, const char *text) {
   assert_non_null(fp);
   assert_true(fputs(text, fp) >= 0);
   assert_int_equal(fclose(fp), 0);
+}
+
+struct solver_model *test_load_model(const char *path, const char *text) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  cadin_osim_model *spec = NULL;
+  solver_model *model = NULL;
+  hexi_status st = text ? cadin_osim_read_memory(text, strlen(text), path, &spec, &err)
+                        : cadin_osim_read(path, &spec, &err);
+  if (!st) st = solver_model_compile(spec, &model, &err);
+  cadin_osim_free(spec);
+  if (st) fail_msg("%s", err.msg);
+  return model;
 }

@@ -23,6 +23,9 @@ int test_run_hexi_split(const char *args, const char *out_path, const char *err_
 /* Read a whole file into a NUL-terminated malloc'd buffer; NULL if unreadable. */
 char *test_read_file(const char *path, size_t *len);
 int test_file_exists(const char *path);
+/* An OpenSim model compiled from path, or from text (named path in messages) when text is
+ * not NULL; fails the test on any error. Free with solver_model_destroy. */
+struct solver_model *test_load_model(const char *path, const char *text);
 /* Write text to path (replacing it); fails the test when it cannot. */
 void test_write_text(const char *path, const char *text);
 /* Angle between two vectors, rad. */

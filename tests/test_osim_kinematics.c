@@ -28,15 +28,8 @@ typedef struct fixture {
 } fixture;
 
 static fixture load(const char *path, const char *text) {
-  hexi_error err;
-  hexi_error_clear(&err);
-  cadin_osim_model *spec = NULL;
-  hexi_status st = text ? cadin_osim_read_memory(text, strlen(text), path, &spec, &err)
-                        : cadin_osim_read(path, &spec, &err);
   fixture f = {0};
-  if (!st) st = solver_model_compile(spec, &f.m, &err);
-  if (st) fail_msg("%s", err.msg);
-  cadin_osim_free(spec);
+  f.m = test_load_model(path, text);
   f.k = solver_kin_create(f.m);
   f.q = calloc((size_t)f.m->ncoord, sizeof *f.q);
   assert_non_null(f.k);
