@@ -124,6 +124,19 @@ static void state_at(fixture *f, const double *q0, const double *qd0, double t, 
   free(qds);
 }
 
+/* Rate of turning from rotations Rp and Rm a step h after and before R0: the axial vector
+ * of (Rp - Rm) / (2h) R0^T = [w]x. */
+static void rotation_rate(const double Rp[9], const double Rm[9], const double R0[9], double h, double w[3]) {
+  double W[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double s = 0;
+      for (int k = 0; k < 3; k++) s += (Rp[3 * i + k] - Rm[3 * i + k]) / (2 * h) * R0[3 * j + k];
+      W[3 * i + j] = s;
+    }
+  hexi_v3_set(w, W[7], W[2], W[3]);
+}
+
 /* Every body's mass-centre velocity and acceleration, angular velocity and acceleration
  * against central differences of positions and rotations along a quadratic path. */
 static void check_fd(fixture *f) {
@@ -145,17 +158,9 @@ static void check_fd(fixture *f) {
       assert_close(f->d->com_a[3 * b + i], a, FD_ACC_TOL);
       assert_close(f->d->body_alpha[3 * b + i], (wp[3 * b + i] - wm[3 * b + i]) / (2 * FD_STEP), FD_ACC_TOL);
     }
-    /* dR/dt R^T = [w]x */
-    double W[9];
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        double s = 0;
-        for (int k = 0; k < 3; k++) s += (Rp[9 * b + 3 * i + k] - Rm[9 * b + 3 * i + k]) / (2 * FD_STEP) * R0[9 * b + 3 * j + k];
-        W[3 * i + j] = s;
-      }
-    assert_close(f->d->body_w[3 * b + 0], W[7], FD_VEL_TOL);
-    assert_close(f->d->body_w[3 * b + 1], W[2], FD_VEL_TOL);
-    assert_close(f->d->body_w[3 * b + 2], W[3], FD_VEL_TOL);
+    double w[3];
+    rotation_rate(Rp + 9 * b, Rm + 9 * b, R0 + 9 * b, FD_STEP, w);
+    for (int i = 0; i < 3; i++) assert_close(f->d->body_w[3 * b + i], w[i], FD_VEL_TOL);
   }
   free(q0); free(qd0); free(c0); free(cp); free(cm); free(R0); free(Rp); free(Rm); free(w0); free(wp); free(wm);
 }
@@ -344,14 +349,8 @@ static double column_generalized_force(fixture *f, const solver_eq *eq, int col,
   double gf = 0.0;
   for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
     int b = eq->block_body[e / 6];
-    double W[9];
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        double s = 0;
-        for (int k = 0; k < 3; k++) s += (Rp[9 * b + 3 * i + k] - Rm[9 * b + 3 * i + k]) / (2 * ARM_STEP) * R0[9 * b + 3 * j + k];
-        W[3 * i + j] = s;
-      }
-    double dtheta[3] = {W[7], W[2], W[3]};
+    double dtheta[3];
+    rotation_rate(Rp + 9 * b, Rm + 9 * b, R0 + 9 * b, ARM_STEP, dtheta);
     for (int i = 0; i < 3; i++)
       gf += p->val[e + i] * (cp[3 * b + i] - cm[3 * b + i]) / (2 * ARM_STEP) + p->val[e + 3 + i] * dtheta[i];
   }
