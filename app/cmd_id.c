@@ -128,6 +128,28 @@ static void write_muscles_row(FILE *fp, const solver_problem *p, const solver_re
   fprintf(fp, "\n");
 }
 
+/* Warn once per coordinate whose filtered values leave its range (the model may not be
+ * valid there; the numbers are still computed). */
+static void warn_ranges(const id_run *r, const char *path) {
+  const solver_model *m = r->model;
+  const cadin_motion_frames *fr = &r->frames;
+  for (int c = 0; c < m->ncoord; c++) {
+    if (r->col[c] < 0) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int f = 0; f < fr->nframe; f++) {
+      double v = fr->q[(size_t)f * fr->ncol + (size_t)r->col[c]];
+      lo = fmin(lo, v);
+      hi = fmax(hi, v);
+    }
+    const double *range = m->coord_range + 2 * c;
+    if (lo >= range[0] && hi <= range[1]) continue;
+    int rot = m->coord_motion[c] != CADIN_OSIM_TRANSLATIONAL;
+    double s = rot ? 180.0 / 3.14159265358979323846 : 1.0;
+    hexi_warn("%s: coordinate '%s' reaches %.4g .. %.4g %s, outside its range %.4g .. %.4g %s in the model", path,
+              m->coord_name[c], lo * s, hi * s, rot ? "deg" : "m", range[0] * s, range[1] * s, rot ? "deg" : "m");
+  }
+}
+
 static void write_header(FILE *fp, const solver_model *m, int nrow) {
   fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
           m->ncoord + 1);
@@ -232,6 +254,7 @@ int cmd_id(int argc, char **argv) {
     goto done;
   }
   if (r.loads && (st = solver_loads_map(m, r.loads, r.load_map, &err))) goto done;
+  warn_ranges(&r, motion_path);
   if (muscle_path) {
     if ((st = solver_method_parse(method_text, &sopt.method, &err))) goto done;
     eq = solver_eq_create(m, NULL, &err);
@@ -292,6 +315,9 @@ int cmd_id(int argc, char **argv) {
   if (!st && nfallback)
     hexi_note("%s: %d of %d frames solved by Ipopt after the fast path did not finish", muscle_path, nfallback,
               r.frames.nframe);
+  if (!st && eq && eq->warnings)
+    hexi_warn("%s: in %d frames a joint's mobilities were degenerate (a coordinate whose axes do not move the "
+              "joint there); its actuator and coupler columns are zero in those frames", muscle_path, eq->warnings);
   if (!st && nbad)
     hexi_warn("%s: %d of %d frames were not solved to optimality (status column); the muscles, actuators and "
               "residuals could not balance them", muscle_path, nbad, r.frames.nframe);

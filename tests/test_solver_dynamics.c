@@ -601,6 +601,34 @@ static void id_sto(void **state) {
   assert_false(test_file_exists(bad_out));
 }
 
+/* A knee angle outside gait2392's range (-120 .. 10 deg) is a warning naming the
+ * coordinate; the output is still written. */
+static void id_range_warning(void **state) {
+  solver_model *m = test_load_model(GAIT2392, NULL);
+  static char text[16384];
+  size_t at = (size_t)snprintf(text, sizeof text, "range\nversion=1\nnRows=5\nnColumns=%d\ninDegrees=yes\nendheader\ntime",
+                               m->ncoord + 1);
+  for (int c = 0; c < m->ncoord; c++) at += (size_t)snprintf(text + at, sizeof text - at, "\t%s", m->coord_name[c]);
+  for (int r = 0; r < 5; r++) {
+    at += (size_t)snprintf(text + at, sizeof text - at, "\n%g", 0.01 * r);
+    for (int c = 0; c < m->ncoord; c++)
+      at += (size_t)snprintf(text + at, sizeof text - at, "\t%g", strcmp(m->coord_name[c], "knee_angle_r") ? 0.0 : 30.0);
+  }
+  snprintf(text + at, sizeof text - at, "\n");
+  solver_model_destroy(m);
+  const char *mot = test_tmp("range.mot"), *out = test_tmp("range.sto"), *log = test_tmp("range.log");
+  test_write_text(mot, text);
+  char args[8192];
+  snprintf(args, sizeof args, "id --motion %s -o %s", mot, out);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  size_t len;
+  char *msg = test_read_file(log, &len);
+  assert_non_null(msg);
+  assert_non_null(strstr(msg, "coordinate 'knee_angle_r' reaches 30 .. 30 deg, outside its range"));
+  free(msg);
+  assert_true(test_file_exists(out));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(gait_accelerations_fd), cmocka_unit_test(coupler_accelerations_fd),
@@ -609,6 +637,7 @@ int main(void) {
       cmocka_unit_test(gait_muscle_columns),   cmocka_unit_test(gait_standing_mg),
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
       cmocka_unit_test(coupler_equilibrium),   cmocka_unit_test(id_muscles),
+      cmocka_unit_test(id_range_warning),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
