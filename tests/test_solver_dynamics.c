@@ -451,6 +451,62 @@ static void gait_standing_mg(void **state) {
   unload(&f);
 }
 
+/* A crouched gait2392 standing on free heel forces, recruited: at every leg and back
+ * coordinate the solved muscle forces times their moment arms give the net moment that
+ * inverse dynamics finds with the solved heel forces as known loads (through the knee's
+ * spline translations and the vasti's moving path points). */
+static void gait_recruited_moments(void **state) {
+  fixture f = load(GAIT2392, NULL);
+  solver_model_default_q(f.m, f.q);
+  f.q[coord(&f, "hip_flexion_r")] = f.q[coord(&f, "hip_flexion_l")] = 40 * DEG;
+  f.q[coord(&f, "knee_angle_r")] = f.q[coord(&f, "knee_angle_l")] = -60 * DEG;
+  f.q[coord(&f, "ankle_angle_r")] = f.q[coord(&f, "ankle_angle_l")] = 20 * DEG;
+  f.q[coord(&f, "lumbar_extension")] = -10 * DEG;
+  run(&f);
+  int calcn[2] = {solver_model_body(f.m, "calcn_r"), solver_model_body(f.m, "calcn_l")};
+  solver_extra_column extra[6];
+  for (int i = 0; i < 6; i++) extra[i] = (solver_extra_column){"heel", calcn[i / 3], SOLVER_GROUND, SOLVER_FREE, 0.0, INFINITY};
+  solver_eq_options opt = solver_eq_options_default();
+  opt.nextra = 6;
+  opt.extra = extra;
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_eq *eq = solver_eq_create(f.m, &opt, &err);
+  assert_non_null(eq);
+  solver_eq_fill(eq, f.k, f.d, 0, NULL);
+  static const double zero[3] = {0, 0, 0};
+  for (int i = 0; i < 6; i++) {
+    double force[3] = {0, 0, 0};
+    force[i % 3] = 1.0;
+    solver_eq_set_extra(eq, f.d, i, force, f.k->body_p + 3 * calcn[i / 3], zero);
+  }
+  solver_workspace *ws = NULL;
+  solver_result res = solve(eq, &ws);
+  assert_true(solver_eq_residual(eq, res.f) < NE_TOL);
+  solver_load heel[2];
+  for (int s = 0; s < 2; s++) {
+    heel[s] = (solver_load){calcn[s], {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int i = 0; i < 3; i++) heel[s].force[i] = res.f[eq->col_extra + 3 * s + i];
+    hexi_v3_copy(heel[s].point, f.k->body_p + 3 * calcn[s]);
+  }
+  solver_inverse_dynamics(f.m, f.k, f.d, 2, heel);
+  const char *coords[] = {"hip_flexion_r", "hip_adduction_r", "knee_angle_r", "ankle_angle_r", "knee_angle_l",
+                          "lumbar_extension"};
+  double *arm = malloc(f.m->nmuscle * sizeof *arm);
+  for (size_t ci = 0; ci < sizeof coords / sizeof coords[0]; ci++) {
+    int c = coord(&f, coords[ci]);
+    solver_moment_arms(f.m, f.k, c, arm);
+    double moment = 0.0;
+    for (int i = 0; i < f.m->nmuscle; i++) moment += res.f[eq->col_muscle + i] * arm[i];
+    assert_close(moment, f.d->tau[c], 1e-6 * (1.0 + fabs(f.d->tau[c])));
+  }
+  assert_true(fabs(f.d->tau[coord(&f, "knee_angle_r")]) > 20.0); /* a real knee moment in a crouch, N m */
+  free(arm);
+  solver_workspace_destroy(ws);
+  solver_eq_destroy(eq);
+  unload(&f);
+}
+
 /* Knee compression along the tibia in quiet standing carries the weight above it. */
 static void gait_knee_compression(void **state) {
   fixture f = load(GAIT2392, NULL);
@@ -637,7 +693,7 @@ int main(void) {
       cmocka_unit_test(gait_muscle_columns),   cmocka_unit_test(gait_standing_mg),
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
       cmocka_unit_test(coupler_equilibrium),   cmocka_unit_test(id_muscles),
-      cmocka_unit_test(id_range_warning),
+      cmocka_unit_test(id_range_warning),      cmocka_unit_test(gait_recruited_moments),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
