@@ -78,6 +78,8 @@ static hexi_status prepare_motion(id_run *r, const char *path, double t0, double
   return cadin_motion_frames_make(mo, r->time, n, lowpass, &r->frames, err);
 }
 
+static const double TIBIA_AXIS[3] = {0, 1, 0}; /* gait2392's tibia: body y along the shank, up */
+
 /* The tibia next to joint j (its child or its parent), by OpenSim's body names "tibia_*";
  * -1 when neither is a tibia. */
 static int tibia_of(const solver_model *m, int j) {
@@ -98,33 +100,50 @@ static void write_loads_header(FILE *fp, const solver_model *m) {
 }
 
 static void write_loads_row(FILE *fp, const id_run *r, double t) {
-  static const double tibia_axis[3] = {0, 1, 0}; /* gait2392's tibia: y along the shank, up */
   const solver_model *m = r->model;
   fprintf(fp, "%.8f", t);
   for (int j = 0; j < m->njoint; j++) {
     for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_force[3 * j + c]);
     for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_moment[3 * j + c]);
     int tib = tibia_of(m, j);
-    if (tib >= 0) fprintf(fp, ",%.10g", solver_joint_compression(r->kin, r->dyn, j, tib, tibia_axis));
+    if (tib >= 0) fprintf(fp, ",%.10g", solver_joint_compression(r->kin, r->dyn, j, tib, TIBIA_AXIS));
   }
   fprintf(fp, "\n");
 }
 
-static void write_muscles_header(FILE *fp, const solver_problem *p) {
+static void write_muscles_header(FILE *fp, const solver_eq *eq) {
+  const solver_problem *p = eq->prob;
   fprintf(fp, "time_s,status,objective");
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%s_N", p->name[i]);
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%s_activation", p->name[i]);
+  const solver_model *m = eq->model;
+  for (int j = 0; j < m->njoint; j++) {
+    if (eq->joint_nmobile[j] == 6) continue;
+    fprintf(fp, ",%s_reaction_fx_N,%s_reaction_fy_N,%s_reaction_fz_N", m->joint_name[j], m->joint_name[j],
+            m->joint_name[j]);
+    if (tibia_of(m, j) >= 0) fprintf(fp, ",%s_reaction_tibia_compression_N", m->joint_name[j]);
+  }
   fprintf(fp, "\n");
 }
 
-static void write_muscles_row(FILE *fp, const solver_problem *p, const solver_result *res, double t) {
+static void write_muscles_row(FILE *fp, const solver_eq *eq, const solver_kin *kin, const solver_result *res, double t) {
+  const solver_problem *p = eq->prob;
   fprintf(fp, "%.8f,%s,%.10g", t, solver_status_name(res->status), res->objective);
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%.10g", res->f[i]);
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) fprintf(fp, ",%.10g", res->activation[i]);
+  const solver_model *m = eq->model;
+  for (int j = 0; j < m->njoint; j++) {
+    if (eq->joint_nmobile[j] == 6) continue;
+    double F[3], M[3];
+    solver_eq_joint_reaction(eq, res->f, j, F, M);
+    fprintf(fp, ",%.10g,%.10g,%.10g", F[0], F[1], F[2]);
+    int tib = tibia_of(m, j);
+    if (tib >= 0) fprintf(fp, ",%.10g", solver_axial_compression(kin, F, tib, TIBIA_AXIS));
+  }
   fprintf(fp, "\n");
 }
 
@@ -276,7 +295,7 @@ int cmd_id(int argc, char **argv) {
   }
   write_header(out.fp, m, r.frames.nframe);
   if (joint_path) write_loads_header(jout.fp, m);
-  if (muscle_path) write_muscles_header(mout.fp, eq->prob);
+  if (muscle_path) write_muscles_header(mout.fp, eq);
   for (int f = 0; f < r.frames.nframe && !st; f++) {
     st = id_frame(&r, f, &err);
     if (st) break;
@@ -299,7 +318,7 @@ int cmd_id(int argc, char **argv) {
       }
       if (st) break;
       nbad += res.status != SOLVER_OPTIMAL;
-      write_muscles_row(mout.fp, eq->prob, &res, r.frames.time[f]);
+      write_muscles_row(mout.fp, eq, r.kin, &res, r.frames.time[f]);
     }
   }
   hexi_outfile *files[3] = {&out, joint_path ? &jout : NULL, muscle_path ? &mout : NULL};

@@ -217,10 +217,14 @@ void solver_inverse_dynamics(const solver_model *m, const solver_kin *k, solver_
   }
 }
 
-double solver_joint_compression(const solver_kin *k, const solver_dyn *d, int joint, int body, const double axis[3]) {
+double solver_axial_compression(const solver_kin *k, const double force[3], int body, const double axis[3]) {
   double u[3];
   solver_mat_vec(u, k->body_R + 9 * body, axis);
-  return -hexi_v3_dot(d->joint_force + 3 * joint, u);
+  return -hexi_v3_dot(force, u);
+}
+
+double solver_joint_compression(const solver_kin *k, const solver_dyn *d, int joint, int body, const double axis[3]) {
+  return solver_axial_compression(k, d->joint_force + 3 * joint, body, axis);
 }
 
 hexi_status solver_loads_map(const solver_model *m, const cadin_external_loads *loads, int *map, hexi_error *err) {

@@ -526,6 +526,17 @@ void solver_eq_set_extra(solver_eq *eq, const solver_dyn *d, int x, const double
   if (eq->extra_body[2 * x + 1] >= 0) add_load(eq, d, col, eq->extra_body[2 * x + 1], Fn, point, Mn);
 }
 
+void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, double force[3], double moment[3]) {
+  hexi_v3_set(force, 0, 0, 0);
+  hexi_v3_set(moment, 0, 0, 0);
+  for (int i = eq->col_reaction; i < eq->col_extra; i++) {
+    if (eq->col_ref[i] != joint) continue;
+    const double *W = eq->joint_reaction + 36 * joint + 6 * eq->col_sign[i];
+    hexi_v3_axpy(force, force, f[i], W);
+    hexi_v3_axpy(moment, moment, f[i], W + 3);
+  }
+}
+
 double solver_eq_residual(const solver_eq *eq, const double *f) {
   const solver_problem *p = eq->prob;
   double worst = 0.0;

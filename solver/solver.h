@@ -403,6 +403,9 @@ void solver_inverse_dynamics(const solver_model *model, const solver_kin *kin, s
  * child is the tibia, and for the ankle, whose parent is the tibia). */
 double solver_joint_compression(const solver_kin *kin, const solver_dyn *dyn, int joint, int body,
                                 const double axis[3]);
+/* The same for any force on a joint's child (a solved reaction, solver_eq_joint_reaction):
+ * -force . (R_body axis), N. */
+double solver_axial_compression(const solver_kin *kin, const double force[3], int body, const double axis[3]);
 
 
 /* Bodies of each external force of loads (applied_to, force expressed in, point expressed
@@ -506,6 +509,12 @@ void solver_eq_fill(solver_eq *eq, const solver_kin *kin, solver_dyn *dyn, int n
  * solver_eq_fill. */
 void solver_eq_set_extra(solver_eq *eq, const solver_dyn *dyn, int k, const double force[3], const double point[3],
                          const double moment[3]);
+/* The constraint reaction of joint j in a solution f (n) of the equations filled last: the
+ * force (N) and moment (N·m, about the joint's child-frame origin) that the parent exerts
+ * on the child through the joint's reaction columns, ground axes. Muscles, actuators and
+ * couplers are not included: this is the load on the joint's surfaces (with
+ * solver_joint_compression's sign convention, -force . tibia axis is the compression). */
+void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, double force[3], double moment[3]);
 /* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
 double solver_eq_residual(const solver_eq *eq, const double *f);
 

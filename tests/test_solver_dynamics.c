@@ -451,6 +451,8 @@ static void gait_standing_mg(void **state) {
   unload(&f);
 }
 
+static double mg_of(const fixture *f) { return solver_model_total_mass(f->m) * hexi_v3_norm(f->m->gravity); }
+
 /* A crouched gait2392 standing on free heel forces, recruited: at every leg and back
  * coordinate the solved muscle forces times their moment arms give the net moment that
  * inverse dynamics finds with the solved heel forces as known loads (through the knee's
@@ -501,6 +503,25 @@ static void gait_recruited_moments(void **state) {
     assert_close(moment, f.d->tau[c], 1e-6 * (1.0 + fabs(f.d->tau[c])));
   }
   assert_true(fabs(f.d->tau[coord(&f, "knee_angle_r")]) > 20.0); /* a real knee moment in a crouch, N m */
+  /* the knee's reaction plus the muscle forces on the shank and foot = the net knee force;
+   * the muscles press the joint: its compression exceeds the net one */
+  int knee = solver_model_joint(f.m, "knee_r"), tibia = solver_model_body(f.m, "tibia_r");
+  double react[3], react_m[3], sum[3];
+  solver_eq_joint_reaction(eq, res.f, knee, react, react_m);
+  hexi_v3_copy(sum, react);
+  const solver_problem *p = eq->prob;
+  for (int i = eq->col_muscle; i < eq->col_muscle + f.m->nmuscle; i++)
+    for (int e = p->col_start[i]; e < p->col_start[i + 1]; e += 6) {
+      int b = eq->block_body[e / 6], below = 0;
+      for (int j = f.m->body_joint[b]; j >= 0; j = f.m->body_joint[f.m->joint_parent[j]]) below |= j == knee;
+      if (below)
+        for (int k = 0; k < 3; k++) sum[k] += res.f[i] * p->val[e + k];
+    }
+  for (int k = 0; k < 3; k++) assert_close(sum[k], f.d->joint_force[3 * knee + k], 1e-6 * (1.0 + mg_of(&f)));
+  static const double y[3] = {0, 1, 0};
+  double net = solver_joint_compression(f.k, f.d, knee, tibia, y);
+  double with_muscles = solver_axial_compression(f.k, react, tibia, y);
+  assert_true(with_muscles > net + 100.0);
   free(arm);
   solver_workspace_destroy(ws);
   solver_eq_destroy(eq);
