@@ -5,6 +5,7 @@
 #include "cad_in/cad_in.h"
 #include "solver/solver.h"
 
+#include <cjson/cJSON.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -169,6 +170,56 @@ static void warn_ranges(const id_run *r, const char *path) {
   }
 }
 
+/* JSON form of MUSCLES: a header object with the unknowns, then one object per frame. */
+static void write_muscles_json_header(FILE *fp, const solver_eq *eq) {
+  const solver_problem *p = eq->prob;
+  cJSON *names = cJSON_CreateArray(), *strength = cJSON_CreateArray();
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) {
+      cJSON_AddItemToArray(names, cJSON_CreateString(p->name[i]));
+      cJSON_AddItemToArray(strength, cJSON_CreateNumber(p->strength[i]));
+    }
+  char *a = cJSON_PrintUnformatted(names), *b = cJSON_PrintUnformatted(strength);
+  fprintf(fp, "{\"model\": \"%s\",\n\"criterion\": \"poly:3\",\n\"unknowns\": %s,\n\"strength_N\": %s,\n\"frames\": [",
+          eq->model->name, a ? a : "[]", b ? b : "[]");
+  free(a);
+  free(b);
+  cJSON_Delete(names);
+  cJSON_Delete(strength);
+}
+
+static void write_muscles_json_row(FILE *fp, const solver_eq *eq, const solver_kin *kin, const solver_result *res,
+                                   double t, int first) {
+  const solver_problem *p = eq->prob;
+  const solver_model *m = eq->model;
+  cJSON *o = cJSON_CreateObject(), *force = cJSON_CreateArray(), *act = cJSON_CreateArray(),
+        *reac = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "time_s", t);
+  cJSON_AddStringToObject(o, "status", solver_status_name(res->status));
+  cJSON_AddNumberToObject(o, "objective", res->objective);
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) {
+      cJSON_AddItemToArray(force, cJSON_CreateNumber(res->f[i]));
+      cJSON_AddItemToArray(act, cJSON_CreateNumber(res->activation[i]));
+    }
+  cJSON_AddItemToObject(o, "force_N", force);
+  cJSON_AddItemToObject(o, "activation", act);
+  for (int j = 0; j < m->njoint; j++) {
+    if (eq->joint_nmobile[j] == 6) continue;
+    double F[3], M[3];
+    solver_eq_joint_reaction(eq, res->f, j, F, M);
+    cJSON *e = cJSON_AddObjectToObject(reac, m->joint_name[j]);
+    cJSON_AddItemToObject(e, "force_N", cJSON_CreateDoubleArray(F, 3));
+    int tib = tibia_of(m, j);
+    if (tib >= 0) cJSON_AddNumberToObject(e, "tibia_compression_N", solver_axial_compression(kin, F, tib, TIBIA_AXIS));
+  }
+  cJSON_AddItemToObject(o, "reactions", reac);
+  char *text = cJSON_PrintUnformatted(o);
+  fprintf(fp, "%s\n%s", first ? "" : ",", text ? text : "{}");
+  free(text);
+  cJSON_Delete(o);
+}
+
 static void write_header(FILE *fp, const solver_model *m, int nrow) {
   fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
           m->ncoord + 1);
@@ -218,8 +269,8 @@ int cmd_id(int argc, char **argv) {
        NULL, "o"},
       {"joint-loads", CLI_STRING, &joint_path, 0, "LOADS.csv", NULL, "none",
        "also write each joint's force and moment (parent on child, ground axes) and the tibia compression"},
-      {"muscles", CLI_STRING, &muscle_path, 0, "MUSCLES.csv", NULL, "none",
-       "also recruit the muscles each frame (C f = d, polynomial p = 3, fast solver) and write forces and activations"},
+      {"muscles", CLI_STRING, &muscle_path, 0, "MUSCLES.csv|.json", NULL, "none",
+       "also recruit the muscles each frame (C f = d, polynomial p = 3) and write forces, activations, reactions"},
       {"solver", CLI_STRING, &method_text, 0, "fast|ipopt", NULL, "fast",
        "recruitment solver for --muscles; frames the fast path does not finish are solved by Ipopt"},
       {0}};
@@ -229,7 +280,8 @@ int cmd_id(int argc, char **argv) {
                      "Inverse dynamics of a motion: the net generalized force of every coordinate (N m for\n"
                      "rotational, N for translational) that the motion, gravity and the external loads need,\n"
                      "at every row of the motion in [--from, --to], in OpenSim's ID .sto layout\n"
-                     "(<coordinate>_moment, <coordinate>_force). No muscles.",
+                     "(<coordinate>_moment, <coordinate>_force). With --muscles, also the muscle recruitment\n"
+                     "of every frame (forces, activations, joint reactions).",
                      opts, argc, argv, pos, 0, 0, &npos);
   if (rc) return rc < 0 ? 0 : rc;
   hexi_error err;
@@ -295,8 +347,14 @@ int cmd_id(int argc, char **argv) {
   }
   write_header(out.fp, m, r.frames.nframe);
   if (joint_path) write_loads_header(jout.fp, m);
-  if (muscle_path) write_muscles_header(mout.fp, eq);
+  char ext[16];
+  int json = muscle_path && strcmp(hexi_path_ext(muscle_path, ext, sizeof ext), "json") == 0;
+  if (muscle_path && json) write_muscles_json_header(mout.fp, eq);
+  else if (muscle_path) write_muscles_header(mout.fp, eq);
+  hexi_progress prog;
+  if (muscle_path) hexi_progress_begin(&prog, "recruiting frames", r.frames.nframe);
   for (int f = 0; f < r.frames.nframe && !st; f++) {
+    if (muscle_path) hexi_progress_update(&prog, f);
     st = id_frame(&r, f, &err);
     if (st) break;
     fprintf(out.fp, "%.8f", r.frames.time[f]);
@@ -318,9 +376,12 @@ int cmd_id(int argc, char **argv) {
       }
       if (st) break;
       nbad += res.status != SOLVER_OPTIMAL;
-      write_muscles_row(mout.fp, eq, r.kin, &res, r.frames.time[f]);
+      if (json) write_muscles_json_row(mout.fp, eq, r.kin, &res, r.frames.time[f], f == 0);
+      else write_muscles_row(mout.fp, eq, r.kin, &res, r.frames.time[f]);
     }
   }
+  if (muscle_path) hexi_progress_end(&prog);
+  if (json && !st) fprintf(mout.fp, "\n]}\n");
   hexi_outfile *files[3] = {&out, joint_path ? &jout : NULL, muscle_path ? &mout : NULL};
   for (int i = 0; i < 3; i++) {
     if (!files[i]) continue;

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cjson/cJSON.h>
+
 #include "cad_in/cad_in.h"
 #include "solver/solver.h"
 
@@ -607,6 +609,29 @@ static void id_muscles(void **state) {
   assert_close(fy, tau[5], 1e-6 * fabs(tau[5]) + 1e-6);
   const double pelvis_com_x = -0.0707; /* gait2392, m; the pelvis is not turned in the squat */
   assert_close(mz + pelvis_com_x * fy, tau[1], 1e-6 * fabs(tau[1]));
+  /* the same frames as JSON: the unknowns once, then forces, activations and reactions per frame */
+  const char *js = test_tmp("squat_rec.json");
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1 --to 1.02 -o %s --muscles %s --quiet", SQUAT,
+           SQUAT_LOADS, out, js);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  text = test_read_file(js, &len);
+  cJSON *doc = cJSON_Parse(text);
+  free(text);
+  assert_non_null(doc);
+  cJSON *frames = cJSON_GetObjectItem(doc, "frames"), *names = cJSON_GetObjectItem(doc, "unknowns");
+  assert_int_equal(cJSON_GetArraySize(frames), 3);
+  cJSON *first = cJSON_GetArrayItem(frames, 0);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(first, "force_N")), cJSON_GetArraySize(names));
+  assert_string_equal(cJSON_GetObjectItem(first, "status")->valuestring, "optimal");
+  cJSON *knee = cJSON_GetObjectItem(cJSON_GetObjectItem(first, "reactions"), "knee_r");
+  assert_non_null(cJSON_GetObjectItem(knee, "tibia_compression_N"));
+  int mu = -1;
+  for (int i = 0; i < cJSON_GetArraySize(names); i++)
+    if (strcmp(cJSON_GetArrayItem(names, i)->valuestring, "soleus_r") == 0) mu = i;
+  assert_true(mu >= 0);
+  assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(first, "force_N"), mu)->valuedouble, csv_first(csv, "soleus_r_N"),
+               1e-6);
+  cJSON_Delete(doc);
 }
 
 /* hexi id on the bundled squat: OpenSim's ID header and columns, one row per motion row in
