@@ -405,6 +405,32 @@ static void gait_muscle_columns(void **state) {
   unload(&f);
 }
 
+/* gait2392's equations for the frame in f, with six free columns: forces along ground x, y, z
+ * from the ground on each heel (calcn[0], calcn[1]) at the calcaneus origin, filled. */
+static solver_eq *heel_equations(fixture *f, const int calcn[2]) {
+  char names[6][32]; /* copied by solver_eq_create */
+  solver_extra_column extra[6];
+  for (int i = 0; i < 6; i++) {
+    snprintf(names[i], sizeof names[i], "heel_%c_%c", i < 3 ? 'r' : 'l', "xyz"[i % 3]);
+    extra[i] = (solver_extra_column){names[i], calcn[i / 3], SOLVER_GROUND, SOLVER_FREE, 0.0, INFINITY};
+  }
+  solver_eq_options opt = solver_eq_options_default();
+  opt.nextra = 6;
+  opt.extra = extra;
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_eq *eq = solver_eq_create(f->m, &opt, &err);
+  assert_non_null(eq);
+  solver_eq_fill(eq, f->k, f->d, 0, NULL);
+  static const double zero[3] = {0, 0, 0};
+  for (int i = 0; i < 6; i++) {
+    double force[3] = {0, 0, 0};
+    force[i % 3] = 1.0;
+    solver_eq_set_extra(eq, f->d, i, force, f->k->body_p + 3 * calcn[i / 3], zero);
+  }
+  return eq;
+}
+
 /* Standing gait2392, pelvis free: the net vertical force needed at the pelvis is m g; with
  * free forces under the heels as extra columns, the solved vertical load (feet plus pelvis
  * residuals) is m g too, and C f = d. */
@@ -416,30 +442,11 @@ static void gait_standing_mg(void **state) {
   double mg = solver_model_total_mass(f.m) * -f.m->gravity[1];
   assert_true(fabs(f.d->tau[coord(&f, "pelvis_ty")] - mg) <= MG_RTOL * mg);
   int calcn[2] = {solver_model_body(f.m, "calcn_r"), solver_model_body(f.m, "calcn_l")};
-  solver_extra_column extra[6];
-  char names[6][32];
-  for (int i = 0; i < 6; i++) {
-    snprintf(names[i], sizeof names[i], "heel_%c_%c", i < 3 ? 'r' : 'l', "xyz"[i % 3]);
-    extra[i] = (solver_extra_column){names[i], calcn[i / 3], SOLVER_GROUND, SOLVER_FREE, 0.0, INFINITY};
-  }
-  solver_eq_options opt = solver_eq_options_default();
-  opt.nextra = 6;
-  opt.extra = extra;
-  hexi_error err;
-  hexi_error_clear(&err);
-  solver_eq *eq = solver_eq_create(f.m, &opt, &err);
-  assert_non_null(eq);
+  solver_eq *eq = heel_equations(&f, calcn);
   assert_int_equal(eq->prob->m, 6 * 12);
   assert_int_equal(eq->nactuator, 0); /* gait2392's erector spinae and obliques span the lumbar joint */
   assert_int_equal(eq->nresidual, 12);
   assert_int_equal(eq->residual_body, solver_model_body(f.m, "pelvis"));
-  solver_eq_fill(eq, f.k, f.d, 0, NULL);
-  for (int i = 0; i < 6; i++) {
-    double force[3] = {0, 0, 0};
-    force[i % 3] = 1.0;
-    static const double zero[3] = {0, 0, 0};
-    solver_eq_set_extra(eq, f.d, i, force, f.k->body_p + 3 * calcn[i / 3], zero);
-  }
   solver_workspace *ws = NULL;
   solver_result res = solve(eq, &ws);
   assert_true(solver_eq_residual(eq, res.f) < NE_TOL);
@@ -468,22 +475,7 @@ static void gait_recruited_moments(void **state) {
   f.q[coord(&f, "lumbar_extension")] = -10 * DEG;
   run(&f);
   int calcn[2] = {solver_model_body(f.m, "calcn_r"), solver_model_body(f.m, "calcn_l")};
-  solver_extra_column extra[6];
-  for (int i = 0; i < 6; i++) extra[i] = (solver_extra_column){"heel", calcn[i / 3], SOLVER_GROUND, SOLVER_FREE, 0.0, INFINITY};
-  solver_eq_options opt = solver_eq_options_default();
-  opt.nextra = 6;
-  opt.extra = extra;
-  hexi_error err;
-  hexi_error_clear(&err);
-  solver_eq *eq = solver_eq_create(f.m, &opt, &err);
-  assert_non_null(eq);
-  solver_eq_fill(eq, f.k, f.d, 0, NULL);
-  static const double zero[3] = {0, 0, 0};
-  for (int i = 0; i < 6; i++) {
-    double force[3] = {0, 0, 0};
-    force[i % 3] = 1.0;
-    solver_eq_set_extra(eq, f.d, i, force, f.k->body_p + 3 * calcn[i / 3], zero);
-  }
+  solver_eq *eq = heel_equations(&f, calcn);
   solver_workspace *ws = NULL;
   solver_result res = solve(eq, &ws);
   assert_true(solver_eq_residual(eq, res.f) < NE_TOL);
