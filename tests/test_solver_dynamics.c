@@ -107,8 +107,10 @@ static int coord(const fixture *f, const char *name) {
 }
 
 /* Kinematics along q(t) = q0 + qd t + qdd t^2 / 2 at time t; mass centres into com
- * (nbody x 3), rotations into R (nbody x 9), angular velocities into w (nbody x 3). */
-static void state_at(fixture *f, const double *q0, const double *qd0, double t, double *com, double *R, double *w) {
+ * (nbody x 3), rotations into R (nbody x 9), angular velocities into w (nbody x 3), body
+ * origins into org (nbody x 3). */
+static void state_at(fixture *f, const double *q0, const double *qd0, double t, double *com, double *R, double *w,
+                     double *org) {
   int n = f->m->ncoord;
   double *qs = malloc(n * sizeof *qs), *qds = malloc(n * sizeof *qds);
   for (int c = 0; c < n; c++) {
@@ -122,6 +124,7 @@ static void state_at(fixture *f, const double *q0, const double *qd0, double t, 
   memcpy(com, f->d->com_pos, 3 * f->m->nbody * sizeof *com);
   memcpy(R, f->k->body_R, 9 * f->m->nbody * sizeof *R);
   memcpy(w, f->d->body_w, 3 * f->m->nbody * sizeof *w);
+  memcpy(org, f->k->body_p, 3 * f->m->nbody * sizeof *org);
   free(qs);
   free(qds);
 }
@@ -149,9 +152,10 @@ static void check_fd(fixture *f) {
   double *c0 = malloc(3 * nb * sizeof *c0), *cp = malloc(3 * nb * sizeof *cp), *cm = malloc(3 * nb * sizeof *cm);
   double *R0 = malloc(9 * nb * sizeof *R0), *Rp = malloc(9 * nb * sizeof *Rp), *Rm = malloc(9 * nb * sizeof *Rm);
   double *w0 = malloc(3 * nb * sizeof *w0), *wp = malloc(3 * nb * sizeof *wp), *wm = malloc(3 * nb * sizeof *wm);
-  state_at(f, q0, qd0, FD_STEP, cp, Rp, wp);
-  state_at(f, q0, qd0, -FD_STEP, cm, Rm, wm);
-  state_at(f, q0, qd0, 0.0, c0, R0, w0);
+  double *op = malloc(3 * nb * sizeof *op), *om = malloc(3 * nb * sizeof *om), *o0 = malloc(3 * nb * sizeof *o0);
+  state_at(f, q0, qd0, FD_STEP, cp, Rp, wp, op);
+  state_at(f, q0, qd0, -FD_STEP, cm, Rm, wm, om);
+  state_at(f, q0, qd0, 0.0, c0, R0, w0, o0);
   for (int b = 1; b < nb; b++) {
     for (int i = 0; i < 3; i++) {
       double v = (cp[3 * b + i] - cm[3 * b + i]) / (2 * FD_STEP);
@@ -163,7 +167,22 @@ static void check_fd(fixture *f) {
     double w[3];
     rotation_rate(Rp + 9 * b, Rm + 9 * b, R0 + 9 * b, FD_STEP, w);
     for (int i = 0; i < 3; i++) assert_close(f->d->body_w[3 * b + i], w[i], FD_VEL_TOL);
+    /* a point fixed in the body, away from its origin and mass centre */
+    static const double r[3] = {0.05, -0.1, 0.02};
+    double xp[3], xm[3], x0[3], v[3], a[3];
+    for (int i = 0; i < 3; i++) {
+      const double *Pp = Rp + 9 * b + 3 * i, *Pm = Rm + 9 * b + 3 * i, *P0 = R0 + 9 * b + 3 * i;
+      xp[i] = op[3 * b + i] + Pp[0] * r[0] + Pp[1] * r[1] + Pp[2] * r[2];
+      xm[i] = om[3 * b + i] + Pm[0] * r[0] + Pm[1] * r[1] + Pm[2] * r[2];
+      x0[i] = o0[3 * b + i] + P0[0] * r[0] + P0[1] * r[1] + P0[2] * r[2];
+    }
+    solver_point_motion(f->d, f->k, b, x0, v, a);
+    for (int i = 0; i < 3; i++) {
+      assert_close(v[i], (xp[i] - xm[i]) / (2 * FD_STEP), FD_VEL_TOL);
+      assert_close(a[i], (xp[i] - 2 * x0[i] + xm[i]) / (FD_STEP * FD_STEP), FD_ACC_TOL);
+    }
   }
+  free(op); free(om); free(o0);
   free(q0); free(qd0); free(c0); free(cp); free(cm); free(R0); free(Rp); free(Rm); free(w0); free(wp); free(wm);
 }
 
