@@ -45,11 +45,6 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
 void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda, double *b,
              const int *ldb, int *info);
-void dsymm_(const char *side, const char *uplo, const int *m, const int *n, const double *alpha, const double *a,
-            const int *lda, const double *b, const int *ldb, const double *beta, double *c, const int *ldc);
-void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
-            const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
-            const int *ldc);
 void dgemv_(const char *t, const int *m, const int *n, const double *alpha, const double *a, const int *lda,
             const double *x, const int *incx, const double *beta, double *y, const int *incy);
 void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, const double *a, const int *lda,
@@ -131,17 +126,57 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
     ws->group_col[q] = c;
   }
   ws->group_start[ws->ngroup] = nk;
+  /* the entries of B B^T that some group touches, by column (symmetric, rows ascending) */
+  int m = p->m;
+  memset(ws->hmark, 0, (size_t)m * m);
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int c0 = ws->group_col[ws->group_start[gi]];
+    for (int ka = p->col_start[c0]; ka < p->col_start[c0 + 1]; ka++)
+      for (int kb = p->col_start[c0]; kb < p->col_start[c0 + 1]; kb++) ws->hmark[(size_t)p->row[ka] * m + p->row[kb]] = 1;
+  }
+  int e = 0;
+  for (int j = 0; j < m; j++) {
+    ws->hpat_start[j] = e;
+    for (int k = 0; k < m; k++)
+      if (ws->hmark[(size_t)j * m + k]) ws->hpat_row[e++] = k;
+  }
+  ws->hpat_start[m] = e;
   ws->pat_valid = 1;
 }
 
-/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g.
- * Works group by group: the multipliers of the group's rows are gathered once, the
- * group's contribution to the gradient is scattered once. */
-static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
-                        double *act, double *grad) {
+/* One group of columns with the same rows: gather the group's multipliers once, then per
+ * column t = b^T lam, the activation, its share of g, and its contribution to the gradient,
+ * scattered once. Always inlined, so that a constant power pw (p = 2, 3) and a constant
+ * length (the twelve rows of a contact element) turn into straight-line code. */
+static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const solver_workspace *ws, const int *rows,
+                                              int len, int q0, int q1, double pw, const double *lam, double *tval,
+                                              double *act, double *grad) {
+  double lg[SOLVER_GROUP_MAX_LEN], ag[SOLVER_GROUP_MAX_LEN], gsum = 0;
+  for (int e = 0; e < len; e++) {
+    lg[e] = lam[rows[e]];
+    ag[e] = 0;
+  }
+  for (int q = q0; q < q1; q++) {
+    int i = ws->group_col[q];
+    const double *b = ws->bval + p->col_start[i];
+    double t = dot4(b, lg, len), a = 0;
+    tval[i] = t;
+    if (t > 0) {
+      a = solver_act_of_t(t, pw);
+      if (a > p->upper[i]) a = p->upper[i];
+      gsum += t * a - solver_act_pow(a, pw);
+      for (int e = 0; e < len; e++) ag[e] += b[e] * a;
+    }
+    act[i] = a;
+  }
+  for (int e = 0; e < len; e++) grad[rows[e]] -= ag[e];
+  return gsum;
+}
+
+static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const solver_workspace *ws, double pw,
+                                                const double *lam, double *tval, double *act, double *grad) {
   int m = p->m;
-  double pw = p->criterion.power, g = 0;
-  double *lg = ws->gbuf, *ag = ws->gbuf + SOLVER_GROUP_MAX_LEN;
+  double g = 0;
   for (int j = 0; j < m; j++) {
     grad[j] = ws->dsc[j];
     g += lam[j] * ws->dsc[j];
@@ -162,26 +197,21 @@ static double dual_eval(const solver_problem *p, const solver_workspace *ws, con
       act[c0] = a;
       continue;
     }
-    for (int e = 0; e < len; e++) {
-      lg[e] = lam[rows[e]];
-      ag[e] = 0;
-    }
-    for (int q = q0; q < q1; q++) {
-      int i = ws->group_col[q];
-      const double *b = ws->bval + p->col_start[i];
-      double t = dot4(b, lg, len), a = 0;
-      tval[i] = t;
-      if (t > 0) {
-        a = solver_act_of_t(t, pw);
-        if (a > p->upper[i]) a = p->upper[i];
-        g -= t * a - solver_act_pow(a, pw);
-        for (int e = 0; e < len; e++) ag[e] += b[e] * a;
-      }
-      act[i] = a;
-    }
-    for (int e = 0; e < len; e++) grad[rows[e]] -= ag[e];
+    if (len == SOLVER_CONTACT_LEN) g -= dual_group(p, ws, rows, SOLVER_CONTACT_LEN, q0, q1, pw, lam, tval, act, grad);
+    else g -= dual_group(p, ws, rows, len, q0, q1, pw, lam, tval, act, grad);
   }
   return g;
+}
+
+/* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g. Works
+ * group by group (see dual_group); specialised for p = 3 and p = 2, whose closed forms need
+ * a square root or nothing instead of pow(). */
+SOLVER_VECTOR_CLONES static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
+                        double *act, double *grad) {
+  double pw = p->criterion.power;
+  if (pw == 3.0) return dual_eval_pw(p, ws, 3.0, lam, tval, act, grad);
+  if (pw == 2.0) return dual_eval_pw(p, ws, 2.0, lam, tval, act, grad);
+  return dual_eval_pw(p, ws, pw, lam, tval, act, grad);
 }
 
 static double norm2(const double *v, int n) {
@@ -262,6 +292,116 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
 
+/* G = w b b^T (first) or G += w b b^T on a dense len x len block (full square: straight-line,
+ * vectorisable; setting on the first element saves clearing the block). */
+static SOLVER_ALWAYS_INLINE void block_rank1(double *restrict G, const double *restrict b, double w, int len,
+                                             int first) {
+  for (int ea = 0; ea < len; ea++) {
+    double wa = w * b[ea];
+    double *restrict Grow = G + (size_t)ea * len;
+    if (first)
+      for (int eb = 0; eb < len; eb++) Grow[eb] = wa * b[eb];
+    else
+      for (int eb = 0; eb < len; eb++) Grow[eb] += wa * b[eb];
+  }
+}
+
+/* The curvature w~ of element i in the Newton matrix: da/dt at max(a, afloor), 0 when the
+ * element is off or at its upper bound. */
+static inline double newton_weight(const solver_problem *p, const double *act, int i, double afloor, double pw) {
+  if (!(act[i] > 0) || act[i] >= p->upper[i]) return 0;
+  return solver_act_curv(act[i] > afloor ? act[i] : afloor, pw);
+}
+
+/* Add a dense len x len block over rows[] into H (m x m, column-major, both triangles); a
+ * row repeated within the pattern simply meets itself more than once. */
+static void scatter_block(double *restrict H, int m, const int *rows, int len, const double *restrict G) {
+  for (int ea = 0; ea < len; ea++) {
+    double *col = H + (size_t)rows[ea] * m;
+    const double *Grow = G + (size_t)ea * len;
+    for (int eb = 0; eb < len; eb++) col[rows[eb]] += Grow[eb];
+  }
+}
+
+/* Hk (upper triangle, kd x kd) = Zt HZt^T, summed over the m rows in a fixed order. */
+SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, int kd) {
+  double *Hk = ws->Hk;
+  if (ws->nfree == 0) { /* Z = I: HZ holds H (upper triangle) */
+    memcpy(Hk, ws->HZ, sizeof(double) * (size_t)kd * kd);
+    return;
+  }
+  memset(Hk, 0, sizeof(double) * (size_t)kd * kd);
+  for (int j = 0; j < m; j++) {
+    const double *zj = ws->Zt + (size_t)j * kd, *hj = ws->HZ + (size_t)j * kd;
+    for (int c2 = 0; c2 < kd; c2++) {
+      double v = hj[c2];
+      if (v == 0) continue;
+      double *col = Hk + (size_t)c2 * kd;
+      for (int c1 = 0; c1 <= c2; c1++) col[c1] += zj[c1] * v;
+    }
+  }
+}
+
+/* The reduced Newton matrix Z^T B W~ B^T Z (upper triangle in ws->Hk, kd x kd), W~ the capped
+ * curvatures (newton_weight). H = B W~ B^T (both triangles) is accumulated per group on a
+ * dense block and scattered once; then HZ = H Z only over the entries of H that some group can touch (the
+ * pattern ws->hpat, built with the groups), stored transposed (HZt, kd x m, ws->HZ) so that
+ * every update is a contiguous axpy of length kd; Hk = Z^T (H Z). Written by hand rather than
+ * with dsymm/dgemm: H is sparse in blocks and the reference BLAS does not vectorise these
+ * small products; the fixed order keeps results bit-reproducible on every machine. */
+SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver_workspace *ws, const double *act, int kd) {
+  int m = p->m, n = p->n;
+  double pw = p->criterion.power, *restrict H = ws->H;
+  memset(H, 0, sizeof(double) * (size_t)m * m);
+  double amax = 0;
+  for (int i = 0; i < n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
+  double afloor = ACT_FLOOR_REL * amax;
+  double *G = ws->gbuf;
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
+    int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
+    const int *rows = p->row + k00;
+    if (len > SOLVER_GROUP_MAX_LEN) { /* a long column (a group of its own): straight into H */
+      double w = newton_weight(p, act, c0, afloor, pw);
+      if (w == 0) continue;
+      const double *b = ws->bval + k00;
+      for (int ea = 0; ea < len; ea++)
+        for (int eb = 0; eb < len; eb++) H[(size_t)rows[ea] * m + rows[eb]] += w * b[ea] * b[eb];
+      continue;
+    }
+    int any = 0;
+    for (int q = q0; q < q1; q++) {
+      int i = ws->group_col[q];
+      double w = newton_weight(p, act, i, afloor, pw);
+      if (w == 0) continue;
+      const double *b = ws->bval + p->col_start[i];
+      if (len == SOLVER_CONTACT_LEN && any) block_rank1(G, b, w, SOLVER_CONTACT_LEN, 0);
+      else if (len == SOLVER_CONTACT_LEN) block_rank1(G, b, w, SOLVER_CONTACT_LEN, 1);
+      else block_rank1(G, b, w, len, !any);
+      any = 1;
+    }
+    if (any) scatter_block(H, m, rows, len, G);
+  }
+  if (ws->nfree == 0) { /* no reactions, Z = I: the reduced matrix is H itself */
+    memcpy(ws->HZ, H, sizeof(double) * (size_t)m * m);
+    reduced_from_hz(ws, m, kd);
+    return;
+  }
+  for (int j = 0; j < m; j++) {
+    double *hz = ws->HZ + (size_t)j * kd;
+    memset(hz, 0, sizeof(double) * (size_t)kd);
+    for (int e = ws->hpat_start[j]; e < ws->hpat_start[j + 1]; e++) {
+      int k = ws->hpat_row[e];
+      double h = H[(size_t)j * m + k];
+      if (h == 0) continue;
+      const double *zk = ws->Zt + (size_t)k * kd;
+      for (int c = 0; c < kd; c++) hz[c] += h * zk[c];
+    }
+  }
+  reduced_from_hz(ws, m, kd);
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
@@ -270,6 +410,8 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   if (st) return st;
   int r = ws->rank, kd = m - r;
   const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
+  for (int c = 0; c < kd; c++) /* Zt = Z^T (kd x m), for the Newton matrix */
+    for (int k = 0; k < m; k++) ws->Zt[(size_t)k * kd + c] = Z[(size_t)c * m + k];
   double dnorm = fmax(1.0, norm2(ws->dsc, m));
   double *lam = ws->lam, *act = ws->activation;
   /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear
@@ -279,22 +421,14 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   int warm = opt->warm_start && ws->have_prev;
   double g;
   if (kd > 0 && warm) {
-    for (int j = 0; j < m; j++) ws->rhs[j] = ws->lambda_prev[j] / ws->rscale[j];
+    for (int j = 0; j < m; j++) {
+      double l1 = ws->lambda_prev[j], v = l1;
+      if (ws->have_prev2) v = 2 * l1 - ws->lambda_prev2[j];
+      ws->rhs[j] = v / ws->rscale[j];
+    }
     dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
     dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
     g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
-    if (ws->have_prev2) {
-      for (int j = 0; j < m; j++) ws->rhs[j] = (2 * ws->lambda_prev[j] - ws->lambda_prev2[j]) / ws->rscale[j];
-      dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
-      dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->lam_try, &one);
-      double g2 = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
-      if (g2 > g) {
-        g = g2;
-        memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
-        memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
-        memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
-      }
-    }
   } else if (kd > 0) {
     dgemv_("T", &m, &kd, &done, Z, &m, ws->dsc, &one, &zero, ws->x, &one);
     dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
@@ -329,51 +463,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
      * (from this solve or the previous frame) while those keep cutting the residual fast. */
     int chord = chord_ok && ws->chol_valid && ws->chol_kd == kd;
     if (!chord) {
-      /* H = B W~ B^T over the elements that are on and below their upper bound (upper triangle). */
-      memset(ws->H, 0, sizeof(double) * (size_t)m * m);
-      double amax = 0;
-      for (int i = 0; i < n; i++)
-        if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
-      double afloor = ACT_FLOOR_REL * amax;
-      double *G = ws->gbuf + 2 * SOLVER_GROUP_MAX_LEN;
-      for (int gi = 0; gi < ws->ngroup; gi++) {
-        int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
-        int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
-        const int *rows = p->row + k00;
-        int big = len > SOLVER_GROUP_MAX_LEN, any = 0;
-        if (!big) memset(G, 0, sizeof(double) * (size_t)len * len);
-        for (int q = q0; q < q1; q++) {
-          int i = ws->group_col[q];
-          if (!(act[i] > 0) || act[i] >= p->upper[i]) continue;
-          double a = act[i] > afloor ? act[i] : afloor;
-          double w = solver_act_curv(a, pw);
-          const double *b = ws->bval + p->col_start[i];
-          any = 1;
-          for (int ea = 0; ea < len; ea++) {
-            double wa = w * b[ea];
-            if (big) { /* long column: straight into H */
-              for (int eb = ea; eb < len; eb++) {
-                int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
-                ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * wa * b[eb];
-              }
-            } else {
-              double *Grow = G + (size_t)ea * len;
-              for (int eb = ea; eb < len; eb++) Grow[eb] += wa * b[eb];
-            }
-          }
-        }
-        if (big || !any) continue;
-        /* scatter the group's block into the upper triangle of H; a row repeated within the
-         * pattern meets itself twice off the diagonal of the block */
-        for (int ea = 0; ea < len; ea++)
-          for (int eb = ea; eb < len; eb++) {
-            int ra = rows[ea], rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
-            ws->H[(size_t)hi * m + lo] += (eb == ea || ra != rb ? 1.0 : 2.0) * G[(size_t)ea * len + eb];
-          }
-      }
-      /* Reduced Hessian Z^T H Z (kd x kd). */
-      dsymm_("L", "U", &m, &kd, &done, ws->H, &m, Z, &m, &zero, ws->HZ, &m);
-      dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+      reduced_hessian(p, ws, act, kd);
       double dmax = 0;
       for (int c = 0; c < kd; c++) dmax = fmax(dmax, ws->Hk[(size_t)c * kd + c]);
       if (!(dmax > 0)) dmax = 1;
@@ -381,7 +471,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       int info = 1;
       for (int tries = 0; info && tries < 8; tries++) {
         if (tries) {
-          dgemm_("T", "N", &kd, &kd, &m, &done, Z, &m, ws->HZ, &m, &zero, ws->Hk, &kd);
+          reduced_from_hz(ws, m, kd);
           nu = fmin(nu * 100, NU_MAX);
         }
         for (int c = 0; c < kd; c++) ws->Hk[(size_t)c * kd + c] += nu * dmax;
@@ -454,7 +544,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
     g = g_try;
     resid = resid_try;
-    chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
+    chord_ok = resid <= CHORD_RATE * resid_before;
     converged = resid <= opt->tol;
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));

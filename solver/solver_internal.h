@@ -26,7 +26,8 @@ struct solver_workspace {
   /* dual Newton iteration, scaled units */
   double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
   double *tval, *act_try;                                       /* (n) */
-  double *H, *Hk, *HZ;  /* Hessian of the dual in row space, reduced, and H*Z (m x m) */
+  double *H, *Hk, *HZ;  /* Hessian of the dual in row space (H), reduced (Hk, kd x kd), and (H Z)^T
+                         * (HZ, kd x m; H itself when there are no reactions) (m x m each) */
   /* reactions: A = dense scaled reaction columns (m x nfree), pivoted QR A P = Q R */
   double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree_max), column-major */
   double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree_max) */
@@ -45,7 +46,11 @@ struct solver_workspace {
   struct solver_colkey *keys; /* sort scratch (n) */
   int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
   int pat_valid;
-  double *gbuf;        /* dense block and row vectors of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
+  double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
+  unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
+  int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..
+                               * hpat_start[j+1]) ascending (m+1), (m x m) */
+  double *Zt;          /* Z^T, kd x m column-major: row k of Z is the contiguous Zt[k kd .. (k+1) kd) (m x m) */
   int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
@@ -58,7 +63,7 @@ struct solver_workspace {
  * a^p - t a for t > 0; act_pow: a^p; act_curv: da/dt = a^(2-p) / (p (p-1)). */
 static inline double solver_act_of_t(double t, double p) {
   if (p == 2.0) return 0.5 * t;
-  if (p == 3.0) return sqrt(t / 3.0);
+  if (p == 3.0) return sqrt(t * (1.0 / 3.0));
   if (p == 4.0) return cbrt(0.25 * t);
   if (p == 5.0) return sqrt(sqrt(0.2 * t));
   return pow(t / p, 1.0 / (p - 1.0));
@@ -80,6 +85,25 @@ static inline double solver_act_curv(double a, double p) {
 
 /* Longest column handled as a dense block; longer columns are treated entry by entry. */
 #define SOLVER_GROUP_MAX_LEN 48
+/* Entries of a contact element's column (six equations on each of two segments): the
+ * length the inner loops are specialised for. */
+#define SOLVER_CONTACT_LEN 12
+
+/* The hot loops of the fast path are built twice, for AVX2 and for baseline x86-64, and the
+ * loader picks one for the machine. Only element-wise loops vectorise (no FMA contraction
+ * and no reassociation under -std=c11), so both builds give the same bits. */
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#define SOLVER_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SOLVER_VECTOR_CLONES
+#endif
+
+/* Inlined even when large, so that constant arguments specialise the body. */
+#if defined(__GNUC__)
+#define SOLVER_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SOLVER_ALWAYS_INLINE inline
+#endif
 
 struct solver_colkey {
   unsigned long long hash; /* of the column's length and rows */
