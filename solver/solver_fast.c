@@ -126,6 +126,13 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
     ws->group_col[q] = c;
   }
   ws->group_start[ws->ngroup] = nk;
+  for (int gi = 0, off = 0; gi <= ws->ngroup; gi++) { /* where each group's transposed block starts */
+    ws->bt_off[gi] = off;
+    if (gi < ws->ngroup) {
+      int c0 = ws->group_col[ws->group_start[gi]];
+      off += (ws->group_start[gi + 1] - ws->group_start[gi]) * (p->col_start[c0 + 1] - p->col_start[c0]);
+    }
+  }
   /* the entries of B B^T that some group touches, by column (symmetric, rows ascending) */
   int m = p->m;
   memset(ws->hmark, 0, (size_t)m * m);
@@ -144,32 +151,32 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
   ws->pat_valid = 1;
 }
 
-/* One group of columns with the same rows: gather the group's multipliers once, then per
- * column t = b^T lam, the activation, its share of g, and its contribution to the gradient,
- * scattered once. Always inlined, so that a constant power pw (p = 2, 3) and a constant
- * length (the twelve rows of a contact element) turn into straight-line code. */
+/* One group of k columns with the same rows, stored transposed (bt: entry e of the group's
+ * q-th column at bt[e k + q]): t = B_g^T lam as len contiguous updates of length k, then per
+ * column the activation and its share of g, then the group's contribution to the gradient
+ * as len dot products of length k. Contiguous in k, so the loops vectorise; always inlined,
+ * so that a constant power pw (p = 2, 3) turns into straight-line code. */
 static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const solver_workspace *ws, const int *rows,
-                                              int len, int q0, int q1, double pw, const double *lam, double *tval,
-                                              double *act, double *grad) {
-  double lg[SOLVER_GROUP_MAX_LEN], ag[SOLVER_GROUP_MAX_LEN], gsum = 0;
+                                              int len, int q0, int q1, const double *restrict bt, double pw,
+                                              const double *lam, double *tval, double *act, double *grad) {
+  int k = q1 - q0;
+  double *restrict t = ws->gt, *restrict a = ws->ga, gsum = 0;
+  for (int q = 0; q < k; q++) t[q] = 0;
   for (int e = 0; e < len; e++) {
-    lg[e] = lam[rows[e]];
-    ag[e] = 0;
+    double l = lam[rows[e]];
+    const double *restrict br = bt + (size_t)e * k;
+    for (int q = 0; q < k; q++) t[q] += l * br[q];
   }
-  for (int q = q0; q < q1; q++) {
-    int i = ws->group_col[q];
-    const double *b = ws->bval + p->col_start[i];
-    double t = dot4(b, lg, len), a = 0;
-    tval[i] = t;
-    if (t > 0) {
-      a = solver_act_of_t(t, pw);
-      if (a > p->upper[i]) a = p->upper[i];
-      gsum += t * a - solver_act_pow(a, pw);
-      for (int e = 0; e < len; e++) ag[e] += b[e] * a;
-    }
-    act[i] = a;
+  for (int q = 0; q < k; q++) {
+    int i = ws->group_col[q0 + q];
+    /* branch-free (the sign of t is a coin toss across a group): t <= 0 gives a = 0 */
+    double tq = t[q], tp = tq > 0 ? tq : 0, aq = solver_act_of_t(tp, pw), up = p->upper[i];
+    aq = aq < up ? aq : up;
+    tval[i] = tq;
+    gsum += tp * aq - solver_act_pow(aq, pw);
+    a[q] = act[i] = aq;
   }
-  for (int e = 0; e < len; e++) grad[rows[e]] -= ag[e];
+  for (int e = 0; e < len; e++) grad[rows[e]] -= dot4(bt + (size_t)e * k, a, k);
   return gsum;
 }
 
@@ -197,8 +204,7 @@ static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const s
       act[c0] = a;
       continue;
     }
-    if (len == SOLVER_CONTACT_LEN) g -= dual_group(p, ws, rows, SOLVER_CONTACT_LEN, q0, q1, pw, lam, tval, act, grad);
-    else g -= dual_group(p, ws, rows, len, q0, q1, pw, lam, tval, act, grad);
+    g -= dual_group(p, ws, rows, len, q0, q1, ws->bt + ws->bt_off[gi], pw, lam, tval, act, grad);
   }
   return g;
 }
@@ -232,6 +238,16 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
     if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
   }
   build_groups(p, ws);
+  for (int gi = 0; gi < ws->ngroup; gi++) { /* the grouped columns, transposed (see dual_group) */
+    int q0 = ws->group_start[gi], k = ws->group_start[gi + 1] - q0, c0 = ws->group_col[q0];
+    int len = p->col_start[c0 + 1] - p->col_start[c0];
+    if (len > SOLVER_GROUP_MAX_LEN) continue;
+    double *bt = ws->bt + ws->bt_off[gi];
+    for (int q = 0; q < k; q++) {
+      const double *b = ws->bval + p->col_start[ws->group_col[q0 + q]];
+      for (int e = 0; e < len; e++) bt[(size_t)e * k + q] = b[e];
+    }
+  }
   for (int i = 0; i < n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL && p->col_start[i + 1] == p->col_start[i]) {
       ws->tval[i] = 0;
@@ -290,20 +306,6 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   dgemv_("T", &m, &r, &done, ws->Q, &m, ws->grad, &one, &zero, ws->x, &one);
   dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
-}
-
-/* G = w b b^T (first) or G += w b b^T on a dense len x len block (full square: straight-line,
- * vectorisable; setting on the first element saves clearing the block). */
-static SOLVER_ALWAYS_INLINE void block_rank1(double *restrict G, const double *restrict b, double w, int len,
-                                             int first) {
-  for (int ea = 0; ea < len; ea++) {
-    double wa = w * b[ea];
-    double *restrict Grow = G + (size_t)ea * len;
-    if (first)
-      for (int eb = 0; eb < len; eb++) Grow[eb] = wa * b[eb];
-    else
-      for (int eb = 0; eb < len; eb++) Grow[eb] += wa * b[eb];
-  }
 }
 
 /* The curvature w~ of element i in the Newton matrix: da/dt at max(a, afloor), 0 when the
@@ -370,18 +372,21 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
         for (int eb = 0; eb < len; eb++) H[(size_t)rows[ea] * m + rows[eb]] += w * b[ea] * b[eb];
       continue;
     }
-    int any = 0;
-    for (int q = q0; q < q1; q++) {
-      int i = ws->group_col[q];
-      double w = newton_weight(p, act, i, afloor, pw);
-      if (w == 0) continue;
-      const double *b = ws->bval + p->col_start[i];
-      if (len == SOLVER_CONTACT_LEN && any) block_rank1(G, b, w, SOLVER_CONTACT_LEN, 0);
-      else if (len == SOLVER_CONTACT_LEN) block_rank1(G, b, w, SOLVER_CONTACT_LEN, 1);
-      else block_rank1(G, b, w, len, !any);
-      any = 1;
+    int any = 0, k = q1 - q0;
+    double *restrict w = ws->gt, *restrict wb = ws->ga;
+    for (int q = 0; q < k; q++) {
+      w[q] = newton_weight(p, act, ws->group_col[q0 + q], afloor, pw);
+      any |= w[q] != 0;
     }
-    if (any) scatter_block(H, m, rows, len, G);
+    if (!any) continue;
+    /* G = B_g W B_g^T: upper triangle as dot products over the group's columns, mirrored */
+    const double *bt = ws->bt + ws->bt_off[gi];
+    for (int ea = 0; ea < len; ea++) {
+      const double *restrict ba = bt + (size_t)ea * k;
+      for (int q = 0; q < k; q++) wb[q] = w[q] * ba[q];
+      for (int eb = ea; eb < len; eb++) G[(size_t)ea * len + eb] = G[(size_t)eb * len + ea] = dot4(wb, bt + (size_t)eb * k, k);
+    }
+    scatter_block(H, m, rows, len, G);
   }
   if (ws->nfree == 0) { /* no reactions, Z = I: the reduced matrix is H itself */
     memcpy(ws->HZ, H, sizeof(double) * (size_t)m * m);
@@ -544,7 +549,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
     g = g_try;
     resid = resid_try;
-    chord_ok = resid <= CHORD_RATE * resid_before;
+    chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
     converged = resid <= opt->tol;
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));

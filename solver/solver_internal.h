@@ -46,6 +46,11 @@ struct solver_workspace {
   struct solver_colkey *keys; /* sort scratch (n) */
   int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
   int pat_valid;
+  double *bt;          /* the scaled entries of the grouped columns, group by group, transposed: group g
+                        * of k columns and len rows at bt_off[g], entry e of its q-th column at
+                        * [e k + q] (nnz) */
+  int *bt_off;         /* (n+1) */
+  double *gt, *ga;     /* per-column scratch of one group (n each) */
   double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
   unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
   int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..

@@ -14,7 +14,7 @@ void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
   double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale,  ws->dsc,     ws->bval,  ws->lam,
                    ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
-                   ws->tval,  ws->act_try,    ws->H, ws->Zt,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
+                   ws->tval,  ws->act_try,    ws->H, ws->Zt, ws->bt, ws->gt, ws->ga,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
                    ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
   for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
   free(ws->infeasible_row);
@@ -26,6 +26,7 @@ void solver_workspace_destroy(solver_workspace *ws) {
   free(ws->pat_row);
   free(ws->gbuf);
   free(ws->hmark);
+  free(ws->bt_off);
   free(ws->hpat_start);
   free(ws->hpat_row);
   free(ws->free_col);
@@ -74,6 +75,10 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->Hk = dalloc(mm, &ok);
   ws->HZ = dalloc(mm, &ok);
   ws->Zt = dalloc(mm, &ok);
+  ws->bt = dalloc(nnz, &ok);
+  ws->gt = dalloc(n, &ok);
+  ws->ga = dalloc(n, &ok);
+  ws->bt_off = calloc((size_t)n + 1, sizeof(int));
   ws->hmark = calloc(mm, 1);
   ws->hpat_start = calloc((size_t)m + 1, sizeof(int));
   ws->hpat_row = calloc(mm, sizeof(int));
@@ -95,7 +100,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
   ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
   if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
-      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->hpat_start || !ws->hpat_row)
+      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->hpat_start || !ws->hpat_row)
     goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
