@@ -69,16 +69,32 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
- * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. */
+ * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. With GCC
+ * or Clang the four sums are one vector (the same operations lane by lane, so the same
+ * bits), which the compiler does not find by itself. */
+#if defined(__GNUC__)
+typedef double dot4_vec __attribute__((vector_size(4 * sizeof(double))));
+#endif
 static inline double dot4(const double *x, const double *y, int len) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   int e = 0;
+#if defined(__GNUC__)
+  dot4_vec acc = {0, 0, 0, 0};
+  for (; e + 4 <= len; e += 4) {
+    dot4_vec xv, yv;
+    memcpy(&xv, x + e, sizeof xv);
+    memcpy(&yv, y + e, sizeof yv);
+    acc += xv * yv;
+  }
+  double s0 = acc[0], s1 = acc[1], s2 = acc[2], s3 = acc[3];
+#else
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   for (; e + 4 <= len; e += 4) {
     s0 += x[e] * y[e];
     s1 += x[e + 1] * y[e + 1];
     s2 += x[e + 2] * y[e + 2];
     s3 += x[e + 3] * y[e + 3];
   }
+#endif
   for (; e < len; e++) s0 += x[e] * y[e];
   return (s0 + s1) + (s2 + s3);
 }
