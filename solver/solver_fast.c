@@ -365,8 +365,9 @@ SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, in
  * dense block and scattered once; then HZ = H Z only over the entries of H that some group can touch (the
  * pattern ws->hpat, built with the groups), stored transposed (HZt, kd x m, ws->HZ) so that
  * every update is a contiguous axpy of length kd; Hk = Z^T (H Z). Written by hand rather than
- * with dsymm/dgemm: H is sparse in blocks and the reference BLAS does not vectorise these
- * small products; the fixed order keeps results bit-reproducible on every machine. */
+ * with dsymm/dgemm: the pattern skips the blocks of H that no element couples, the reference
+ * BLAS does not vectorise products this small, and the fixed order keeps results
+ * bit-reproducible on every machine. */
 SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver_workspace *ws, const double *act, int kd) {
   int m = p->m, n = p->n;
   double pw = p->criterion.power, *restrict H = ws->H;

@@ -90,9 +90,6 @@ static inline double solver_act_curv(double a, double p) {
 
 /* Longest column handled as a dense block; longer columns are treated entry by entry. */
 #define SOLVER_GROUP_MAX_LEN 48
-/* Entries of a contact element's column (six equations on each of two segments): the
- * length the inner loops are specialised for. */
-#define SOLVER_CONTACT_LEN 12
 
 /* The hot loops of the fast path are built twice, for AVX2 and for baseline x86-64, and the
  * loader picks one for the machine. Only element-wise loops vectorise (no FMA contraction
@@ -103,7 +100,7 @@ static inline double solver_act_curv(double a, double p) {
 #define SOLVER_VECTOR_CLONES
 #endif
 
-/* Inlined even when large, so that constant arguments specialise the body. */
+/* Inlined even when large, so that a constant power specialises the body. */
 #if defined(__GNUC__)
 #define SOLVER_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
