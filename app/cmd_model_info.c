@@ -1,5 +1,5 @@
 /* hexi model-info MODEL: what hexi reads from an OpenSim model — bodies, joints,
- * coordinates, muscles, with counts and the total mass (docs/models.md); with --height
+ * coordinates, muscles, with counts and the total mass (docs/model.md); with --height
  * and --mass, the model scaled to that subject by the length–mass–fat law (docs/scaling.md). */
 #include "app/cli.h"
 #include "cad_in/cad_in.h"
@@ -267,7 +267,7 @@ int cmd_model_info(int argc, char **argv) {
                      "Describe an OpenSim 4 model as hexi reads it: bodies with mass properties, joints, coordinates "
                      "with ranges, muscles with their parameters and path, counts and total mass; lengths at the "
                      "default pose. Without MODEL, the bundled gait2392 model. With --height and --mass, the model "
-                     "scaled to that subject by the length-mass-fat law first. See docs/models.md, docs/scaling.md.",
+                     "scaled to that subject by the length-mass-fat law first. See docs/model.md, docs/scaling.md.",
                      opts, argc, argv, pos, 0, 1, &npos);
   if (rc) return rc < 0 ? 0 : rc;
   int scale = seen_height || seen_mass;

@@ -85,7 +85,7 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
 /* An OpenSim 4 model as read from its .osim file: a specification (plain data,
  * names as in the file, SI units, line numbers for messages), no physics. It is
  * compiled into an immutable model by solver_model_compile (solver.h), which
- * resolves the names to ids. What is read and what is skipped: docs/models.md. */
+ * resolves the names to ids. What is read and what is skipped: docs/model.md. */
 
 #define CADIN_OSIM_NAME 128 /* longest name kept, including the NUL */
 

@@ -3,7 +3,7 @@
  * coordinates, coordinate couplers, Thelen2003/Millard2012 muscles with their
  * GeometryPath. Elements that affect the mechanics but are not supported are errors
  * naming the element and its line; elements that do not (display geometry, markers,
- * controllers, probes, contact geometry, appearance) are skipped. See docs/models.md.
+ * controllers, probes, contact geometry, appearance) are skipped. See docs/model.md.
  */
 #include "cad_in/cad_in.h"
 

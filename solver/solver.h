@@ -199,7 +199,7 @@ solver_problem *solver_example_random(const solver_example_shape *shape, unsigne
  * immutable model: sizes, id-indexed arrays, names resolved to ids. Kinematics for a
  * vector of coordinate values fill a solver_kin (one per worker, reused, no allocation).
  *
- * Frames and conventions (OpenSim's, docs/models.md):
+ * Frames and conventions (OpenSim's, docs/model.md):
  *   - body 0 is the ground; rotations are 3 x 3 row-major, R maps body components to
  *     ground components (v_ground = R v_body);
  *   - a joint connects its parent frame F (fixed in the parent body at joint_parent_p,
