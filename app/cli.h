@@ -19,7 +19,7 @@ typedef struct cli_opt {
   cli_type type;
   void *dest;         /* where the value goes (see cli_type) */
   int count;          /* CLI_DOUBLES: how many comma-separated numbers */
-  const char *meta;   /* value placeholder in --help ("M", "DX,DY,DZ") */
+  const char *meta;   /* name of the value shown in --help ("M", "DX,DY,DZ") */
   const char *unit;   /* unit of the value ("m", "deg", NULL when none) */
   const char *defval; /* default as shown in --help, NULL when none / required */
   const char *help;   /* one-line meaning */
