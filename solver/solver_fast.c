@@ -35,6 +35,7 @@
  * solvers work in the n-dimensional primal and are what this path is measured against. */
 #include "solver/solver_internal.h"
 
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -70,7 +71,10 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
 #define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
-#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
+#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier, */
+#define STALL_GAIN 1e-9       /* ... or the dual have risen by this fraction of max(1, |g|) */
+#define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
+#define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
@@ -262,6 +266,31 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
 
+/* First-order estimate of the roundoff floor of the residual at lam (scaled units, not yet
+ * divided by dnorm). t_i = b_i . lam is rounded by about eps sum_e |b_ie lam_e|, and the
+ * activation moves by at most min(a'(t) dt, a(dt)) — a(t) = (t/p)^(1/(p-1)) is steep just
+ * after an element switches on, so with large multipliers (weak residuals carrying what the
+ * muscles cannot, activations >> 1) the floor can lie far above opt->tol. Returns
+ * || sum_i |b_i| da_i ||; overwrites ws->rhs. */
+static double resid_floor(const solver_problem *p, solver_workspace *ws, const double *lam, const double *act) {
+  double pw = p->criterion.power;
+  for (int j = 0; j < p->m; j++) ws->rhs[j] = 0;
+  for (int i = 0; i < p->n; i++) {
+    if (p->kind[i] != SOLVER_UNILATERAL || act[i] >= p->upper[i]) continue;
+    double t = 0, dt = 0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      t += ws->bval[k] * lam[p->row[k]];
+      dt += fabs(ws->bval[k] * lam[p->row[k]]);
+    }
+    dt *= DBL_EPSILON;
+    if (!(dt > 0) || t < -dt) continue;
+    double da = solver_act_of_t(dt, pw);
+    if (act[i] > 0) da = fmin(da, solver_act_curv(act[i], pw) * dt);
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] += fabs(ws->bval[k]) * da;
+  }
+  return norm2(ws->rhs, p->m);
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
@@ -317,13 +346,17 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   }
   double nu = NU_INIT;
   int it = 0, converged = resid <= opt->tol;
-  double resid_mark = resid;
+  double resid_mark = resid, g_mark = g;
   int chord_ok = 1;
   while (!converged && it < opt->max_iter) {
     it++;
     if (it % STALL_WINDOW == 0) {
-      if (resid > STALL_FACTOR * resid_mark) break; /* no real progress: stalled */
+      /* Stalled only when neither measure moves: on large activations (weak residuals carrying
+       * what the muscles cannot) the ascent climbs steadily while the residual, which is not
+       * monotone along it, stays within a factor of two over a window. */
+      if (resid > STALL_FACTOR * resid_mark && g - g_mark <= STALL_GAIN * fmax(1.0, fabs(g))) break;
       resid_mark = resid;
+      g_mark = g;
     }
     /* Newton step with a fresh Hessian, or a chord step with the last factorisation
      * (from this solve or the previous frame) while those keep cutting the residual fast. */
@@ -455,7 +488,10 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     g = g_try;
     resid = resid_try;
     chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
-    converged = resid <= opt->tol;
+    /* converged at opt->tol, or at the roundoff floor when that lies above it (the attainable
+     * accuracy; the KKT residuals reported say what it was) */
+    converged = resid <= opt->tol ||
+                (resid <= FLOOR_CAP && resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */

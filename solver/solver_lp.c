@@ -1,7 +1,17 @@
 /* LPs with GLPK: the min/max criterion, and the phase-1 LP that diagnoses infeasibility
  * by finding the smallest (L1) imbalance of the scaled equations and naming the rows that
  * keep one. Rows are scaled as in the fast path (largest |N_i C_ji| of a row becomes 1) and
- * unilateral unknowns are activations, so both LPs are well scaled. */
+ * unilateral unknowns are activations, so both LPs are well scaled.
+ *
+ * Safeguards (gait2392 with weak pelvis residuals broke each of them):
+ * - no glp_scale_prob: on these rows (muscle entries N C ~ 1e3 next to joint-reaction entries
+ *   ~1e-5 .. 1) GLPK's automatic scaling blows the reaction columns up by many orders, and
+ *   its simplex then reports "optimal" for points that miss the equations by 1e-1, or
+ *   "no feasible solution" / "unbounded" for the phase-1 LP, which has neither;
+ * - the phase-1 LP starts from the basis of the imbalance columns (one per row, of the sign
+ *   of d_j): feasible and the identity, so GLPK never runs its own phase 1 on it;
+ * - every answer is checked against the equations in double precision (lp_check), and the
+ *   rows are named from that check, not from GLPK's imbalance variables. */
 #include "solver/solver_internal.h"
 
 #include <glpk.h>
@@ -79,8 +89,7 @@ static int lp_run(lp_build *b, int *iterations) {
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
-  parm.presolve = GLP_OFF;
-  glp_scale_prob(b->lp, GLP_SF_AUTO);
+  parm.presolve = GLP_OFF; /* keeps the basis set by the caller; no glp_scale_prob: see the top */
   int rc = glp_simplex(b->lp, &parm);
   *iterations += glp_get_it_cnt(b->lp);
   return rc;
@@ -93,6 +102,23 @@ static void lp_forces(const solver_problem *p, const lp_build *b, double *f) {
     f[i] = p->kind[i] == SOLVER_UNILATERAL ? x * p->strength[i] : x;
     if (p->kind[i] == SOLVER_UNILATERAL && f[i] < 0) f[i] = 0;
   }
+}
+
+/* Imbalance of the scaled equations at the LP's point: ws->rhs[j] = rscale_j d_j - (scaled C x)_j
+ * over the unknowns' columns (not the imbalance columns). Returns the largest
+ * |ws->rhs[j]| / max(1, |rscale_j d_j|). */
+static double lp_check(const solver_problem *p, solver_workspace *ws, const lp_build *b) {
+  for (int j = 0; j < p->m; j++) ws->rhs[j] = ws->rscale[j] * p->d[j];
+  for (int i = 0; i < p->n; i++) {
+    if (!b->colid[i]) continue;
+    double x = glp_get_col_prim(b->lp, b->colid[i]);
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++)
+      ws->rhs[p->row[k]] -= ws->rscale[p->row[k]] * s * p->val[k] * x;
+  }
+  double worst = 0;
+  for (int j = 0; j < p->m; j++) worst = fmax(worst, fabs(ws->rhs[j]) / fmax(1.0, fabs(ws->rscale[j] * p->d[j])));
+  return worst;
 }
 
 hexi_status solver_lp_phase1(const solver_problem *p, solver_workspace *ws, solver_result *res, int *feasible,
@@ -112,18 +138,30 @@ hexi_status solver_lp_phase1(const solver_problem *p, solver_workspace *ws, solv
       glp_set_col_bnds(b.lp, c, GLP_LO, 0, 0);
       glp_set_obj_coef(b.lp, c, 1.0);
       lp_push(&b, j + 1, c, s ? -1.0 : 1.0);
+      /* starting basis: the imbalance column that carries rscale_j d_j with the right sign */
+      glp_set_col_stat(b.lp, c, (s == 0) == (p->d[j] >= 0) ? GLP_BS : GLP_NL);
     }
+    glp_set_row_stat(b.lp, j + 1, GLP_NS);
   }
+  for (int c = 1; c <= base; c++) glp_set_col_stat(b.lp, c, glp_get_col_type(b.lp, c) == GLP_FR ? GLP_NF : GLP_NL);
   int rc = lp_run(&b, &res->iterations);
   if (rc || glp_get_status(b.lp) != GLP_OPT) {
     int status = glp_get_status(b.lp);
     lp_free(&b);
     return hexi_fail(err, HEXI_ECOMPUTE, "the phase-1 LP (GLPK) failed (code %d, status %d)", rc, status);
   }
+  /* The rows GLPK leaves unbalanced must be the rows its point leaves unbalanced. */
+  lp_check(p, ws, &b);
   for (int j = 0; j < p->m; j++) {
-    double e = glp_get_col_prim(b.lp, base + 2 * j + 1) + glp_get_col_prim(b.lp, base + 2 * j + 2);
-    if (e > SOLVER_INFEASIBLE_TOL * fmax(1.0, fabs(ws->rscale[j] * p->d[j])))
-      ws->infeasible_row[res->ninfeasible_row++] = j;
+    double e = glp_get_col_prim(b.lp, base + 2 * j + 1) - glp_get_col_prim(b.lp, base + 2 * j + 2);
+    double tol = SOLVER_INFEASIBLE_TOL * fmax(1.0, fabs(ws->rscale[j] * p->d[j]));
+    if (fabs(e - ws->rhs[j]) > tol) {
+      lp_free(&b);
+      return hexi_fail(err, HEXI_ECOMPUTE,
+                       "the phase-1 LP (GLPK) is numerically unreliable: its imbalance of row %d is %.3g, its "
+                       "forces leave %.3g (scaled units)", j, e, ws->rhs[j]);
+    }
+    if (fabs(ws->rhs[j]) > tol) ws->infeasible_row[res->ninfeasible_row++] = j;
   }
   if (res->ninfeasible_row) {
     *feasible = 0;
@@ -159,6 +197,13 @@ hexi_status solver_lp_minmax(const solver_problem *p, solver_workspace *ws, solv
   int rc = lp_run(&b, &res->iterations);
   int status = glp_get_status(b.lp);
   if (rc == 0 && status == GLP_OPT) {
+    double resid = lp_check(p, ws, &b);
+    if (resid > SOLVER_INFEASIBLE_TOL) {
+      lp_free(&b);
+      return hexi_fail(err, HEXI_ECOMPUTE,
+                       "the min/max LP (GLPK) is numerically unreliable: its optimum misses the equations by %.3g "
+                       "(scaled, relative)", resid);
+    }
     lp_forces(p, &b, ws->f);
     for (int j = 0; j < p->m; j++) ws->lambda[j] = ws->rscale[j] * glp_get_row_dual(b.lp, j + 1);
     lp_free(&b);
