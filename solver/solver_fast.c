@@ -75,6 +75,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define STALL_GAIN 1e-9       /* ... or the dual have risen by this fraction of max(1, |g|) */
 #define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
 #define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
+#define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
@@ -291,6 +292,47 @@ static double resid_floor(const solver_problem *p, solver_workspace *ws, const d
   return norm2(ws->rhs, p->m);
 }
 
+/* Primal polish after convergence at the roundoff floor (resid above opt->tol): Newton
+ * corrections applied to the activations directly, a += W~ B^T Z x with x from the kept
+ * factor of the reduced Hessian, rather than through a(t(lambda)), whose rounding set the
+ * floor. lam moves by Z x as well, so stationarity stays to second order. Each correction is
+ * kept only if it lowers the residual. Updates lam, act, ws->grad, ws->zg and *resid. */
+static void polish(const solver_problem *p, solver_workspace *ws, const double *Z, int kd, double dnorm,
+                   double *resid) {
+  int m = p->m, n = p->n, one = 1, info = 0;
+  double pw = p->criterion.power, done = 1, zero = 0, amax = 0;
+  if (kd == 0 || !ws->chol_valid || ws->chol_kd != kd) return;
+  for (int i = 0; i < n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) amax = fmax(amax, ws->activation[i]);
+  double afloor = ACT_FLOOR_REL * amax;
+  for (int s = 0; s < POLISH_STEPS; s++) {
+    memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
+    dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
+    if (info) return;
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    for (int j = 0; j < m; j++) ws->grad_try[j] = ws->dsc[j];
+    for (int i = 0; i < n; i++) {
+      if (p->kind[i] != SOLVER_UNILATERAL) continue;
+      double a = ws->activation[i];
+      if (a > 0 && a < p->upper[i]) {
+        double dt = 0;
+        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) dt += ws->bval[k] * ws->dlam[p->row[k]];
+        a = fmin(fmax(a + solver_act_curv(a > afloor ? a : afloor, pw) * dt, 0.0), p->upper[i]);
+      }
+      ws->act_try[i] = a;
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->grad_try[p->row[k]] -= ws->bval[k] * a;
+    }
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    double r = norm2(ws->rhs, kd) / dnorm;
+    if (!(r < *resid)) return;
+    *resid = r;
+    for (int j = 0; j < m; j++) ws->lam[j] += ws->dlam[j];
+    memcpy(ws->activation, ws->act_try, sizeof(double) * (size_t)n);
+    memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
+  }
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
@@ -496,6 +538,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
   }
+  if (converged && resid > opt->tol) polish(p, ws, Z, kd, dnorm, &resid);
   res->iterations = it;
   /* Primal: unilateral forces from activations, reactions by least squares, multipliers
    * back in original units. */
