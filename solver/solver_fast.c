@@ -29,7 +29,9 @@
  * Between Newton steps, chord steps reuse the last factorisation (kept across frames) while
  * they cut the residual tenfold. A dual that grows without bound along a ray means no
  * admissible f balances d: the iteration stops when lambda diverges and the phase-1 LP
- * names the rows; a feasible problem on which the iteration stalls goes to Ipopt.
+ * names the rows; a feasible problem on which the iteration stalls goes to Ipopt. Where the
+ * rounding of t = B^T lambda (large multipliers) keeps the residual above opt->tol, it is
+ * accepted at its estimated floor and then polished in the primal (resid_floor, polish).
  *
  * Written by hand because no Debian library solves this dual structure: general NLP/QP
  * solvers work in the n-dimensional primal and are what this path is measured against. */
@@ -72,9 +74,10 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier, */
-#define STALL_GAIN 1e-9       /* ... or the dual have risen by this fraction of max(1, |g|) */
+#define STALL_GAIN 1e-6       /* ... or the dual have risen by this fraction of max(1, |g|) */
 #define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
 #define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
+#define FLOOR_SLOW 0.1        /* the floor is looked at only after a step that cut the residual less than this */
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
@@ -531,9 +534,10 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     resid = resid_try;
     chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
     /* converged at opt->tol, or at the roundoff floor when that lies above it (the attainable
-     * accuracy; the KKT residuals reported say what it was) */
-    converged = resid <= opt->tol ||
-                (resid <= FLOOR_CAP && resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
+     * accuracy; the KKT residuals reported say what it was) — looked at only once the residual
+     * stops falling fast, so a quadratically converging solve never pays for the estimate */
+    converged = resid <= opt->tol || (resid <= FLOOR_CAP && resid > FLOOR_SLOW * resid_before &&
+                                      resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */

@@ -34,6 +34,14 @@ static solver_problem *load(int k) {
   return p;
 }
 
+static solver_workspace *workspace(const solver_problem *p) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_workspace *ws = solver_workspace_create(p, &err);
+  assert_non_null(ws);
+  return ws;
+}
+
 static void assert_kkt(const solver_result *r) {
   assert_int_equal(r->status, SOLVER_OPTIMAL);
   assert_true(r->kkt_primal <= KKT_TOL);
@@ -61,15 +69,11 @@ static void fast_equals_ipopt(void **state) {
   (void)state;
   solver_problem *p[NFRAME];
   for (int k = 0; k < NFRAME; k++) p[k] = load(k);
-  hexi_error err;
-  hexi_error_clear(&err);
-  solver_workspace *warm = solver_workspace_create(p[0], &err);
-  assert_non_null(warm);
+  solver_workspace *warm = workspace(p[0]);
   int n = p[0]->n;
   double *aref = malloc(sizeof(double) * (size_t)n), *afast = malloc(sizeof(double) * (size_t)n);
   for (int k = 0; k < NFRAME; k++) {
-    solver_workspace *ws = solver_workspace_create(p[k], &err);
-    assert_non_null(ws);
+    solver_workspace *ws = workspace(p[k]);
     solver_result ref = solve(p[k], ws, SOLVER_IPOPT, 0, aref);
     assert_kkt(&ref);
     double amax = 0;
@@ -98,10 +102,7 @@ static void phase1_finds_feasible(void **state) {
   (void)state;
   for (int k = 0; k < NFRAME; k++) {
     solver_problem *p = load(k);
-    hexi_error err;
-    hexi_error_clear(&err);
-    solver_workspace *ws = solver_workspace_create(p, &err);
-    assert_non_null(ws);
+    solver_workspace *ws = workspace(p);
     solver_result r = solve(p, ws, SOLVER_FAST, CUT_OFF_ITER, NULL);
     assert_int_equal(r.status, SOLVER_OPTIMAL);
     assert_int_equal(r.method, SOLVER_IPOPT);
@@ -113,16 +114,13 @@ static void phase1_finds_feasible(void **state) {
 }
 
 /* The min/max LP (GLPK) meets the equations, and its optimum is at most the largest
- * activation of the polynomial optimum (an admissible point), and at least the largest
- * activation its own forces have. */
+ * activation of the polynomial optimum (an admissible point) and equal to the largest
+ * activation of its own forces. */
 static void minmax_meets_equations(void **state) {
   (void)state;
   for (int k = 0; k < NFRAME; k++) {
     solver_problem *p = load(k);
-    hexi_error err;
-    hexi_error_clear(&err);
-    solver_workspace *ws = solver_workspace_create(p, &err);
-    assert_non_null(ws);
+    solver_workspace *ws = workspace(p);
     double *act = malloc(sizeof(double) * (size_t)p->n);
     solve(p, ws, SOLVER_IPOPT, 0, act);
     double apoly = 0;
