@@ -29,12 +29,15 @@
  * Between Newton steps, chord steps reuse the last factorisation (kept across frames) while
  * they cut the residual tenfold. A dual that grows without bound along a ray means no
  * admissible f balances d: the iteration stops when lambda diverges and the phase-1 LP
- * names the rows; a feasible problem on which the iteration stalls goes to Ipopt.
+ * names the rows; a feasible problem on which the iteration stalls goes to Ipopt. Where the
+ * rounding of t = B^T lambda (large multipliers) keeps the residual above opt->tol, it is
+ * accepted at its estimated floor and then polished in the primal (resid_floor, polish).
  *
  * Written by hand because no Debian library solves this dual structure: general NLP/QP
  * solvers work in the n-dimensional primal and are what this path is measured against. */
 #include "solver/solver_internal.h"
 
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -65,7 +68,12 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
 #define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
-#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier */
+#define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier, */
+#define STALL_GAIN 1e-6       /* ... or the dual have risen by this fraction of max(1, |g|) */
+#define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
+#define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
+#define FLOOR_SLOW 0.1        /* the floor is looked at only after a step that cut the residual less than this */
+#define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
@@ -424,6 +432,72 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
   reduced_from_hz(ws, m, kd);
 }
 
+/* First-order estimate of the roundoff floor of the residual at lam (scaled units, not yet
+ * divided by dnorm). t_i = b_i . lam is rounded by about eps sum_e |b_ie lam_e|, and the
+ * activation moves by at most min(a'(t) dt, a(dt)) — a(t) = (t/p)^(1/(p-1)) is steep just
+ * after an element switches on, so with large multipliers (weak residuals carrying what the
+ * muscles cannot, activations >> 1) the floor can lie far above opt->tol. Returns
+ * || sum_i |b_i| da_i ||; overwrites ws->rhs. */
+static double resid_floor(const solver_problem *p, solver_workspace *ws, const double *lam, const double *act) {
+  double pw = p->criterion.power;
+  for (int j = 0; j < p->m; j++) ws->rhs[j] = 0;
+  for (int i = 0; i < p->n; i++) {
+    if (p->kind[i] != SOLVER_UNILATERAL || act[i] >= p->upper[i]) continue;
+    double t = 0, dt = 0;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      t += ws->bval[k] * lam[p->row[k]];
+      dt += fabs(ws->bval[k] * lam[p->row[k]]);
+    }
+    dt *= DBL_EPSILON;
+    if (!(dt > 0) || t < -dt) continue;
+    double da = solver_act_of_t(dt, pw);
+    if (act[i] > 0) da = fmin(da, solver_act_curv(act[i], pw) * dt);
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] += fabs(ws->bval[k]) * da;
+  }
+  return norm2(ws->rhs, p->m);
+}
+
+/* Primal polish after convergence at the roundoff floor (resid above opt->tol): Newton
+ * corrections applied to the activations directly, a += W~ B^T Z x with x from the kept
+ * factor of the reduced Hessian, rather than through a(t(lambda)), whose rounding set the
+ * floor. lam moves by Z x as well, so stationarity stays to second order. Each correction is
+ * kept only if it lowers the residual. Updates lam, act, ws->grad, ws->zg and *resid. */
+static void polish(const solver_problem *p, solver_workspace *ws, const double *Z, int kd, double dnorm,
+                   double *resid) {
+  int m = p->m, n = p->n, one = 1, info = 0;
+  double pw = p->criterion.power, done = 1, zero = 0, amax = 0;
+  if (kd == 0 || !ws->chol_valid || ws->chol_kd != kd) return;
+  for (int i = 0; i < n; i++)
+    if (p->kind[i] == SOLVER_UNILATERAL) amax = fmax(amax, ws->activation[i]);
+  double afloor = ACT_FLOOR_REL * amax;
+  for (int s = 0; s < POLISH_STEPS; s++) {
+    memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
+    dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
+    if (info) return;
+    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    for (int j = 0; j < m; j++) ws->grad_try[j] = ws->dsc[j];
+    for (int i = 0; i < n; i++) {
+      if (p->kind[i] != SOLVER_UNILATERAL) continue;
+      double a = ws->activation[i];
+      if (a > 0 && a < p->upper[i]) {
+        double dt = 0;
+        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) dt += ws->bval[k] * ws->dlam[p->row[k]];
+        a = fmin(fmax(a + solver_act_curv(a > afloor ? a : afloor, pw) * dt, 0.0), p->upper[i]);
+      }
+      ws->act_try[i] = a;
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->grad_try[p->row[k]] -= ws->bval[k] * a;
+    }
+    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    double r = norm2(ws->rhs, kd) / dnorm;
+    if (!(r < *resid)) return;
+    *resid = r;
+    for (int j = 0; j < m; j++) ws->lam[j] += ws->dlam[j];
+    memcpy(ws->activation, ws->act_try, sizeof(double) * (size_t)n);
+    memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
+  }
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
@@ -473,13 +547,17 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   }
   double nu = NU_INIT;
   int it = 0, converged = resid <= opt->tol;
-  double resid_mark = resid;
+  double resid_mark = resid, g_mark = g;
   int chord_ok = 1;
   while (!converged && it < opt->max_iter) {
     it++;
     if (it % STALL_WINDOW == 0) {
-      if (resid > STALL_FACTOR * resid_mark) break; /* no real progress: stalled */
+      /* Stalled only when neither measure moves: on large activations (weak residuals carrying
+       * what the muscles cannot) the ascent climbs steadily while the residual, which is not
+       * monotone along it, stays within a factor of two over a window. */
+      if (resid > STALL_FACTOR * resid_mark && g - g_mark <= STALL_GAIN * fmax(1.0, fabs(g))) break;
       resid_mark = resid;
+      g_mark = g;
     }
     /* Newton step with a fresh Hessian, or a chord step with the last factorisation
      * (from this solve or the previous frame) while those keep cutting the residual fast. */
@@ -567,11 +645,16 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     g = g_try;
     resid = resid_try;
     chord_ok = chord ? resid <= CHORD_RATE * resid_before : 1;
-    converged = resid <= opt->tol;
+    /* converged at opt->tol, or at the roundoff floor when that lies above it (the attainable
+     * accuracy; the KKT residuals reported say what it was) — looked at only once the residual
+     * stops falling fast, so a quadratically converging solve never pays for the estimate */
+    converged = resid <= opt->tol || (resid <= FLOOR_CAP && resid > FLOOR_SLOW * resid_before &&
+                                      resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
   }
+  if (converged && resid > opt->tol) polish(p, ws, Z, kd, dnorm, &resid);
   res->iterations = it;
   /* Primal: unilateral forces from activations, reactions by least squares, multipliers
    * back in original units. */
