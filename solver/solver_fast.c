@@ -75,6 +75,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define FLOOR_SLOW 0.1        /* the floor is looked at only after a step that cut the residual less than this */
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
+#define GROUP_LEN_COMMON 12   /* rows of a contact element: its group block gets unrolled code */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
  * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. With GCC
@@ -185,11 +186,25 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
                                               const double *lam, double *tval, double *act, double *grad) {
   int k = q1 - q0;
   double *restrict t = ws->gt, *restrict a = ws->ga, gsum = 0;
-  for (int q = 0; q < k; q++) t[q] = 0;
-  for (int e = 0; e < len; e++) {
-    double l = lam[rows[e]];
-    const double *restrict br = bt + (size_t)e * k;
-    for (int q = 0; q < k; q++) t[q] += l * br[q];
+  double lr[SOLVER_GROUP_MAX_LEN];
+  for (int e = 0; e < len; e++) lr[e] = lam[rows[e]];
+  int q = 0;
+#if defined(__GNUC__)
+  /* four columns at a time in a register, summed over e in the same order as the loop below */
+  for (; q + 4 <= k; q += 4) {
+    dot4_vec acc = {0, 0, 0, 0};
+    for (int e = 0; e < len; e++) {
+      dot4_vec bv;
+      memcpy(&bv, bt + (size_t)e * k + q, sizeof bv);
+      acc += lr[e] * bv;
+    }
+    memcpy(t + q, &acc, sizeof acc);
+  }
+#endif
+  for (; q < k; q++) {
+    double tq = 0;
+    for (int e = 0; e < len; e++) tq += lr[e] * bt[(size_t)e * k + q];
+    t[q] = tq;
   }
   for (int q = 0; q < k; q++) {
     int i = ws->group_col[q0 + q];
@@ -349,6 +364,55 @@ static void scatter_block(double *restrict H, int m, const int *rows, int len, c
   }
 }
 
+/* G (len x len, both triangles) = sum over the group's columns q0..q1-1 of w_i b_i b_i^T,
+ * w_i the capped curvatures (newton_weight); columns with w_i = 0 are skipped. Returns how
+ * many columns contributed. Always inlined so that a constant len unrolls. */
+static SOLVER_ALWAYS_INLINE int group_block(const solver_problem *p, const solver_workspace *ws, const double *act,
+                                             int q0, int q1, int len, double afloor, double pw, double *restrict G) {
+  int used = 0;
+  for (int e = 0; e < len * len; e++) G[e] = 0;
+  for (int q = q0; q < q1; q++) {
+    int i = ws->group_col[q];
+    double w = newton_weight(p, act, i, afloor, pw);
+    if (w == 0) continue;
+    used++;
+    const double *restrict b = ws->bval + p->col_start[i];
+    for (int ea = 0; ea < len; ea++) {
+      double wb = w * b[ea];
+      double *restrict g = G + (size_t)ea * len;
+      for (int eb = 0; eb < len; eb++) g[eb] += wb * b[eb];
+    }
+  }
+  return used;
+}
+
+#if defined(__GNUC__)
+/* group_block for len = GROUP_LEN_COMMON with G held in registers: three rows of G (nine
+ * 4-vectors) at a time, each column's contribution broadcast into them, so that G is
+ * written once instead of loaded and stored per column. Same products and the same order of
+ * summation per entry as group_block. w: the weights of the group's columns (k). */
+static SOLVER_ALWAYS_INLINE void group_block12(const solver_problem *p, const solver_workspace *ws, int q0, int k,
+                                               const double *restrict w, double *restrict G) {
+  for (int r0 = 0; r0 < GROUP_LEN_COMMON; r0 += 3) {
+    dot4_vec a00 = {0}, a01 = {0}, a02 = {0}, a10 = {0}, a11 = {0}, a12 = {0}, a20 = {0}, a21 = {0}, a22 = {0};
+    for (int q = 0; q < k; q++) {
+      if (w[q] == 0) continue;
+      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
+      dot4_vec b0, b1, b2;
+      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+      double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
+      a00 += s0 * b0, a01 += s0 * b1, a02 += s0 * b2;
+      a10 += s1 * b0, a11 += s1 * b1, a12 += s1 * b2;
+      a20 += s2 * b0, a21 += s2 * b1, a22 += s2 * b2;
+    }
+    double *g = G + (size_t)r0 * GROUP_LEN_COMMON;
+    memcpy(g, &a00, sizeof a00), memcpy(g + 4, &a01, sizeof a01), memcpy(g + 8, &a02, sizeof a02);
+    memcpy(g + 12, &a10, sizeof a10), memcpy(g + 16, &a11, sizeof a11), memcpy(g + 20, &a12, sizeof a12);
+    memcpy(g + 24, &a20, sizeof a20), memcpy(g + 28, &a21, sizeof a21), memcpy(g + 32, &a22, sizeof a22);
+  }
+}
+#endif
+
 /* Hk (upper triangle, kd x kd) = Zt HZt^T, summed over the m rows in a fixed order. */
 SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, int kd) {
   double *Hk = ws->Hk;
@@ -397,21 +461,23 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
         for (int eb = 0; eb < len; eb++) H[(size_t)rows[ea] * m + rows[eb]] += w * b[ea] * b[eb];
       continue;
     }
-    int any = 0, k = q1 - q0;
-    double *restrict w = ws->gt, *restrict wb = ws->ga;
-    for (int q = 0; q < k; q++) {
-      w[q] = newton_weight(p, act, ws->group_col[q0 + q], afloor, pw);
-      any |= w[q] != 0;
-    }
-    if (!any) continue;
-    /* G = B_g W B_g^T: upper triangle as dot products over the group's columns, mirrored */
-    const double *bt = ws->bt + ws->bt_off[gi];
-    for (int ea = 0; ea < len; ea++) {
-      const double *restrict ba = bt + (size_t)ea * k;
-      for (int q = 0; q < k; q++) wb[q] = w[q] * ba[q];
-      for (int eb = ea; eb < len; eb++) G[(size_t)ea * len + eb] = G[(size_t)eb * len + ea] = dot4(wb, bt + (size_t)eb * k, k);
-    }
-    scatter_block(H, m, rows, len, G);
+    /* G = B_g W B_g^T as a sum of rank-1 updates w_q b_q b_q^T over the group's columns with
+     * w_q > 0 (contiguous rows of length len, no reductions); len = 12, the common pattern
+     * (contact elements, reactions), gets straight-line code. */
+    int used;
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) {
+      double *restrict w = ws->gt;
+      used = 0;
+      for (int q = 0; q < q1 - q0; q++) {
+        w[q] = newton_weight(p, act, ws->group_col[q0 + q], afloor, pw);
+        used += w[q] != 0;
+      }
+      if (used) group_block12(p, ws, q0, q1 - q0, w, G);
+    } else
+#endif
+      used = group_block(p, ws, act, q0, q1, len, afloor, pw, G);
+    if (used) scatter_block(H, m, rows, len, G);
   }
   if (ws->nfree == 0) { /* no reactions, Z = I: the reduced matrix is H itself */
     memcpy(ws->HZ, H, sizeof(double) * (size_t)m * m);
