@@ -215,6 +215,21 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
     gsum += tp * aq - solver_act_pow(aq, pw);
     a[q] = act[i] = aq;
   }
+#if defined(__GNUC__)
+  if (len == GROUP_LEN_COMMON) { /* B_g a as k contiguous updates of three 4-vectors, no reductions */
+    dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0;
+    for (int q = 0; q < k; q++) {
+      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
+      dot4_vec b0, b1, b2;
+      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+      s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
+    }
+    double s[GROUP_LEN_COMMON];
+    memcpy(s, &s0, sizeof s0), memcpy(s + 4, &s1, sizeof s1), memcpy(s + 8, &s2, sizeof s2);
+    for (int e = 0; e < len; e++) grad[rows[e]] -= s[e];
+    return gsum;
+  }
+#endif
   for (int e = 0; e < len; e++) grad[rows[e]] -= dot4(bt + (size_t)e * k, a, k);
   return gsum;
 }
