@@ -177,10 +177,11 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
 }
 
 /* One group of k columns with the same rows, stored transposed (bt: entry e of the group's
- * q-th column at bt[e k + q]): t = B_g^T lam as len contiguous updates of length k, then per
- * column the activation and its share of g, then the group's contribution to the gradient
- * as len dot products of length k. Contiguous in k, so the loops vectorise; always inlined,
- * so that a constant power pw (p = 2, 3) turns into straight-line code. */
+ * q-th column at bt[e k + q]): t = B_g^T lam summed over the len rows, four columns at a
+ * time in a register, then per column the activation and its share of g, then the group's
+ * contribution to the gradient — for 12-row groups as k updates of the 12 sums by the
+ * contiguous columns, otherwise as len dot products of length k. Always inlined, so that a
+ * constant power pw (p = 2, 3) turns into straight-line code. */
 static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const solver_workspace *ws, const int *rows,
                                               int len, int q0, int q1, const double *restrict bt, double pw,
                                               const double *lam, double *tval, double *act, double *grad) {
@@ -381,7 +382,7 @@ static void scatter_block(double *restrict H, int m, const int *rows, int len, c
 
 /* G (len x len, both triangles) = sum over the group's columns q0..q1-1 of w_i b_i b_i^T,
  * w_i the capped curvatures (newton_weight); columns with w_i = 0 are skipped. Returns how
- * many columns contributed. Always inlined so that a constant len unrolls. */
+ * many columns contributed. */
 static SOLVER_ALWAYS_INLINE int group_block(const solver_problem *p, const solver_workspace *ws, const double *act,
                                              int q0, int q1, int len, double afloor, double pw, double *restrict G) {
   int used = 0;
@@ -478,7 +479,7 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
     }
     /* G = B_g W B_g^T as a sum of rank-1 updates w_q b_q b_q^T over the group's columns with
      * w_q > 0 (contiguous rows of length len, no reductions); len = 12, the common pattern
-     * (contact elements, reactions), gets straight-line code. */
+     * (contact elements), with G held in registers (group_block12). */
     int used;
 #if defined(__GNUC__)
     if (len == GROUP_LEN_COMMON) {
