@@ -45,14 +45,19 @@ void hexi_mesh_bounds(const hexi_mesh *m, double lo[3], double hi[3]) {
     }
 }
 
+void hexi_mesh_tri_cross(const hexi_mesh *m, int i, double w[3]) {
+  const double *a = m->vert + 3 * m->tri[3 * i], *b = m->vert + 3 * m->tri[3 * i + 1], *c = m->vert + 3 * m->tri[3 * i + 2];
+  double u[3], v[3];
+  hexi_v3_sub(u, b, a);
+  hexi_v3_sub(v, c, a);
+  hexi_v3_cross(w, u, v);
+}
+
 double hexi_mesh_area(const hexi_mesh *m) {
   double area = 0;
   for (int i = 0; i < m->ntri; i++) {
-    const double *a = m->vert + 3 * m->tri[3 * i], *b = m->vert + 3 * m->tri[3 * i + 1], *c = m->vert + 3 * m->tri[3 * i + 2];
-    double u[3], v[3], w[3];
-    hexi_v3_sub(u, b, a);
-    hexi_v3_sub(v, c, a);
-    hexi_v3_cross(w, u, v);
+    double w[3];
+    hexi_mesh_tri_cross(m, i, w);
     area += 0.5 * hexi_v3_norm(w);
   }
   return area;

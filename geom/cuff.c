@@ -218,12 +218,8 @@ static void frames_block(void *ctx, int begin, int end, int worker) {
 static double axis_obliquity(const hexi_mesh *m, const double d[3]) {
   double sum = 0, area = 0;
   for (int i = 0; i < m->ntri; i++) {
-    const double *a = m->vert + 3 * m->tri[3 * i], *b = m->vert + 3 * m->tri[3 * i + 1],
-                 *c = m->vert + 3 * m->tri[3 * i + 2];
-    double u[3], v[3], w[3];
-    hexi_v3_sub(u, b, a);
-    hexi_v3_sub(v, c, a);
-    hexi_v3_cross(w, u, v);
+    double w[3];
+    hexi_mesh_tri_cross(m, i, w);
     double twice = hexi_v3_norm(w);
     sum += fabs(hexi_v3_dot(w, d)); /* = twice the area x |cos| */
     area += twice;

@@ -112,10 +112,8 @@ static void face_block(void *ctx, int begin, int end, int worker) {
   for (int f = begin; f < end; f++) {
     const int *t = m->tri + 3 * f;
     const double *p0 = m->vert + 3 * t[0], *p1 = m->vert + 3 * t[1], *p2 = m->vert + 3 * t[2];
-    double e1[3], e2[3], n[3];
-    hexi_v3_sub(e1, p1, p0);
-    hexi_v3_sub(e2, p2, p0);
-    hexi_v3_cross(n, e1, e2);
+    double n[3];
+    hexi_mesh_tri_cross(m, f, n);
     hexi_v3_normalize(n);
     for (int k = 0; k < 3; k++) j->s->face_n[3 * f + k] = (float)n[k];
     j->angle[3 * f] = (float)corner_angle(p0, p1, p2);

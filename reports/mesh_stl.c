@@ -26,10 +26,8 @@ hexi_status report_mesh_stl(const hexi_mesh *mesh, const char *path, const char 
   for (int i = 0; i < mesh->ntri; i++) {
     const double *a = mesh->vert + 3 * mesh->tri[3 * i], *b = mesh->vert + 3 * mesh->tri[3 * i + 1],
                  *c = mesh->vert + 3 * mesh->tri[3 * i + 2];
-    double u[3], v[3], nrm[3];
-    hexi_v3_sub(u, b, a);
-    hexi_v3_sub(v, c, a);
-    hexi_v3_cross(nrm, u, v);
+    double nrm[3];
+    hexi_mesh_tri_cross(mesh, i, nrm);
     hexi_v3_normalize(nrm);
     for (int k = 0; k < 3; k++) put_f32(out.fp, nrm[k]);
     for (int k = 0; k < 3; k++) put_f32(out.fp, scale * a[k]);
