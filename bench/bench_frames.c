@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "bench/bench.h"
+#include "bench/bench_internal.h"
 #include "geom/geom.h"
 
 #define BENCH_RADIUS 0.12      /* cuff inner radius, m */
@@ -15,16 +16,6 @@
 #define BENCH_EVERY_DEG 0.09   /* 4000 lines x 150 frames */
 #define BENCH_MAX_GAP 0.02     /* m */
 #define BENCH_MAX_REPEAT 99
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *x, int n) {
-  qsort(x, (size_t)n, sizeof *x, cmp_double);
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 hexi_status bench_frames_run(int nthread, int repeat, bench_frames_result *r, hexi_error *err) {
   memset(r, 0, sizeof *r);
@@ -109,11 +100,11 @@ hexi_status bench_frames_run(int nthread, int repeat, bench_frames_result *r, he
   hexi_mesh_free(cuff);
   hexi_mesh_free(limb);
   if (st) return st;
-  r->build_s = median(build, repeat);
-  r->cuff_build_s = median(cbuild, repeat);
-  r->sample_s = median(sample, repeat);
+  r->build_s = bench_median(build, repeat);
+  r->cuff_build_s = bench_median(cbuild, repeat);
+  r->sample_s = bench_median(sample, repeat);
   r->frames_per_s = r->frames / r->sample_s;
-  r->rays_per_s = median(rays, repeat);
+  r->rays_per_s = bench_median(rays, repeat);
   r->ratio = r->frames_per_s / r->rays_per_s;
   return HEXI_OK;
 }

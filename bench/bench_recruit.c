@@ -1,6 +1,7 @@
 /* The recruitment benchmark: Ipopt against the fast path, cold and warm, on problems shaped
  * like hexi's. */
 #include "bench/bench.h"
+#include "bench/bench_internal.h"
 #include "solver/solver.h"
 
 #include <stdlib.h>
@@ -13,16 +14,6 @@
 bench_recruit_options bench_recruit_defaults(void) {
   bench_recruit_options o = {100, 5, 10000};
   return o;
-}
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *x, int n) {
-  qsort(x, (size_t)n, sizeof *x, cmp_double);
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
 /* Frame k of the sequence: unilateral coefficients and generating forces change smoothly
@@ -107,7 +98,7 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
         r->fast_cold_iter = res.iterations;
         r->cold_fallback = res.method == SOLVER_IPOPT;
       }
-      if (!st) r->fast_cold_ms = median(times, opt.cold_reps);
+      if (!st) r->fast_cold_ms = bench_median(times, opt.cold_reps);
       r->ratio = r->ipopt_ms / r->fast_cold_ms;
       r->obj_rel_diff = fabs(obj_fast - obj_ipopt) / fmax(fabs(obj_ipopt), 1e-300);
       /* fast, warm, along the sequence */
@@ -122,7 +113,7 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
         r->warm_fallback += res.method == SOLVER_IPOPT;
       }
       if (!st) {
-        r->fast_warm_ms = median(times, opt.frames);
+        r->fast_warm_ms = bench_median(times, opt.frames);
         r->fast_warm_iter = (double)iters / opt.frames;
       }
       free(val0);
