@@ -6,6 +6,7 @@
  * controllers, probes, contact geometry, appearance) are skipped. See docs/model.md.
  */
 #include "cad_in/cad_in.h"
+#include "cad_in/xml_private.h"
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -39,12 +40,6 @@ static int is_elem(const xmlNode *n, const char *name) {
   return n->type == XML_ELEMENT_NODE && (!name || !strcmp((const char *)n->name, name));
 }
 
-static xmlNode *child(const xmlNode *parent, const char *name) {
-  for (xmlNode *c = parent->children; c; c = c->next)
-    if (is_elem(c, name)) return c;
-  return NULL;
-}
-
 static const char *elem_name(const xmlNode *n) { return (const char *)n->name; }
 
 /* name="..." attribute into buf (empty when absent). */
@@ -56,7 +51,7 @@ static void attr_name(const xmlNode *n, char *buf) {
 
 /* Text of a child element, trimmed, into buf; 0 when the child is absent. */
 static int child_text(const xmlNode *parent, const char *name, char *buf, size_t size) {
-  xmlNode *c = child(parent, name);
+  xmlNode *c = cadin_xml_child(parent, name);
   buf[0] = 0;
   if (!c) return 0;
   xmlChar *v = xmlNodeGetContent(c);
@@ -122,7 +117,7 @@ static hexi_status node_numbers(reader *r, const xmlNode *node, const char *what
  * absent: an error if required, else out is left as it is. */
 static hexi_status child_numbers(reader *r, const xmlNode *parent, const char *owner, const char *name, int n,
                                  double *out, int required) {
-  xmlNode *c = child(parent, name);
+  xmlNode *c = cadin_xml_child(parent, name);
   if (!c) {
     if (!required) return HEXI_OK;
     return fail_at(r, parent, "%s has no <%s>; add it (%d number%s)", owner, name, n, n > 1 ? "s" : "");
@@ -142,7 +137,7 @@ static hexi_status child_bool(reader *r, const xmlNode *parent, const char *name
   if (!child_text(parent, name, buf, sizeof buf)) return HEXI_OK;
   if (!strcasecmp(buf, "true") || !strcmp(buf, "1")) *out = 1;
   else if (!strcasecmp(buf, "false") || !strcmp(buf, "0")) *out = 0;
-  else return fail_at(r, child(parent, name), "<%s> holds '%s', expected true or false", name, buf);
+  else return fail_at(r, cadin_xml_child(parent, name), "<%s> holds '%s', expected true or false", name, buf);
   return HEXI_OK;
 }
 
@@ -210,7 +205,7 @@ static hexi_status parse_function(reader *r, const xmlNode *node, const char *ow
   }
   if (!strcmp(type, "SimmSpline")) {
     f->type = CADIN_OSIM_SIMMSPLINE;
-    xmlNode *xn = child(node, "x"), *yn = child(node, "y");
+    xmlNode *xn = cadin_xml_child(node, "x"), *yn = cadin_xml_child(node, "y");
     if (!xn || !yn) return fail_at(r, node, "%s: SimmSpline needs <x> and <y>", owner);
     int nx, ny;
     hexi_status st = node_numbers(r, xn, "x", &f->x, &nx);
@@ -249,7 +244,7 @@ static hexi_status parse_function(reader *r, const xmlNode *node, const char *ow
 /* ---------------------------------------------------------------- bodies */
 
 static hexi_status read_bodies(reader *r, const xmlNode *set) {
-  xmlNode *objs = child(set, "objects");
+  xmlNode *objs = cadin_xml_child(set, "objects");
   if (!objs) return HEXI_OK;
   for (xmlNode *n = objs->children; n; n = n->next) {
     if (!is_elem(n, NULL)) continue;
@@ -303,12 +298,12 @@ static const char *const AXIS_NAMES[6] = {"rotation1", "rotation2", "rotation3",
 static hexi_status read_joint_frame(reader *r, const xmlNode *jn, const char *jname, const char *socket,
                                     cadin_osim_frame *fr) {
   char ref[4096], leaf[CADIN_OSIM_NAME];
-  xmlNode *sn = child(jn, socket);
+  xmlNode *sn = cadin_xml_child(jn, socket);
   if (!sn || !child_text(jn, socket, ref, sizeof ref) || !ref[0])
     return fail_at(r, jn, "joint '%s' has no <%s>; name the frame or body it connects", jname, socket);
   fr->line = (int)xmlGetLineNo(sn);
   path_leaf(ref, leaf);
-  xmlNode *frames = child(jn, "frames");
+  xmlNode *frames = cadin_xml_child(jn, "frames");
   if (frames)
     for (xmlNode *f = frames->children; f; f = f->next) {
       if (!is_elem(f, NULL)) continue;
@@ -332,7 +327,7 @@ static hexi_status read_joint_frame(reader *r, const xmlNode *jn, const char *jn
       }
       hexi_status st = child_numbers(r, f, fname, "translation", 3, fr->translation, 0);
       if (!st) st = child_numbers(r, f, fname, "orientation", 3, fr->orientation, 0);
-      fr->line = (int)xmlGetLineNo(child(f, "socket_parent"));
+      fr->line = (int)xmlGetLineNo(cadin_xml_child(f, "socket_parent"));
       return st;
     }
   snprintf(fr->body, sizeof fr->body, "%s", leaf);
@@ -363,7 +358,7 @@ static hexi_status read_transform_axis(reader *r, const xmlNode *tn, const char 
 static hexi_status read_coordinates(reader *r, const xmlNode *jn, const char *jname, int *first, int *count) {
   *first = r->m->ncoordinate;
   *count = 0;
-  xmlNode *cs = child(jn, "coordinates");
+  xmlNode *cs = cadin_xml_child(jn, "coordinates");
   if (!cs) return HEXI_OK;
   for (xmlNode *c = cs->children; c; c = c->next) {
     if (!is_elem(c, NULL)) continue;
@@ -388,7 +383,7 @@ static hexi_status read_coordinates(reader *r, const xmlNode *jn, const char *jn
       if (!strcasecmp(motion, "rotational")) k->motion = CADIN_OSIM_ROTATIONAL;
       else if (!strcasecmp(motion, "translational")) k->motion = CADIN_OSIM_TRANSLATIONAL;
       else if (!strcasecmp(motion, "coupled")) k->motion = CADIN_OSIM_COUPLED;
-      else return fail_at(r, child(c, "motion_type"), "%s: unknown motion_type '%s'", owner, motion);
+      else return fail_at(r, cadin_xml_child(c, "motion_type"), "%s: unknown motion_type '%s'", owner, motion);
     }
     if (k->range[0] > k->range[1])
       return fail_at(r, c, "%s: range %g..%g has its minimum above its maximum", owner, k->range[0], k->range[1]);
@@ -410,7 +405,7 @@ static hexi_status read_joint(reader *r, const xmlNode *jn, const joint_kind *ki
   if (!st) st = read_coordinates(r, jn, j->name, &first, &count);
   if (st) return st;
   if (kind->type == CADIN_OSIM_CUSTOM) {
-    xmlNode *stn = child(jn, "SpatialTransform");
+    xmlNode *stn = cadin_xml_child(jn, "SpatialTransform");
     if (!stn) return fail_at(r, jn, "CustomJoint '%s' has no SpatialTransform", j->name);
     int seen[6] = {0};
     for (xmlNode *t = stn->children; t; t = t->next) {
@@ -452,7 +447,7 @@ static hexi_status read_joint(reader *r, const xmlNode *jn, const joint_kind *ki
 }
 
 static hexi_status read_joints(reader *r, const xmlNode *set) {
-  xmlNode *objs = child(set, "objects");
+  xmlNode *objs = cadin_xml_child(set, "objects");
   if (!objs) return HEXI_OK;
   for (xmlNode *n = objs->children; n; n = n->next) {
     if (!is_elem(n, NULL)) continue;
@@ -487,7 +482,7 @@ static void derive_motion(cadin_osim_model *m) {
 /* ---------------------------------------------------------------- constraints */
 
 static hexi_status read_constraints(reader *r, const xmlNode *set) {
-  xmlNode *objs = child(set, "objects");
+  xmlNode *objs = cadin_xml_child(set, "objects");
   if (!objs) return HEXI_OK;
   for (xmlNode *n = objs->children; n; n = n->next) {
     if (!is_elem(n, NULL)) continue;
@@ -516,7 +511,7 @@ static hexi_status read_constraints(reader *r, const xmlNode *set) {
                      name, nind > 1 ? "several" : "no");
     if (sscanf(dep, "%127s", k->dependent) != 1)
       return fail_at(r, n, "CoordinateCouplerConstraint '%s' has no <dependent_coordinate_name>", name);
-    xmlNode *fw = child(n, "coupled_coordinates_function");
+    xmlNode *fw = cadin_xml_child(n, "coupled_coordinates_function");
     xmlNode *fn = fw ? function_node(fw) : NULL;
     if (fw && !fn)
       for (xmlNode *c = fw->children; c && !fn; c = c->next)
@@ -558,7 +553,7 @@ static hexi_status read_point(reader *r, const xmlNode *pn, const char *mname, c
     static const char *const sock[3] = {"socket_x_coordinate", "socket_y_coordinate", "socket_z_coordinate"};
     static const char *const loc[3] = {"x_location", "y_location", "z_location"};
     for (int k = 0; k < 3; k++) {
-      xmlNode *ln = child(pn, loc[k]);
+      xmlNode *ln = cadin_xml_child(pn, loc[k]);
       xmlNode *fn = ln ? function_node(ln) : NULL;
       if (ln && !fn)
         for (xmlNode *c = ln->children; c && !fn; c = c->next)
@@ -595,17 +590,17 @@ static hexi_status read_muscle(reader *r, const xmlNode *n, cadin_osim_muscle_ty
   if (!(mu->max_isometric_force >= 0) || !(mu->optimal_fiber_length > 0) || !(mu->tendon_slack_length >= 0))
     return fail_at(r, n, "%s: max_isometric_force must be >= 0 N, optimal_fiber_length > 0 m and "
                          "tendon_slack_length >= 0 m", owner);
-  xmlNode *gp = child(n, "GeometryPath");
+  xmlNode *gp = cadin_xml_child(n, "GeometryPath");
   if (!gp) return fail_at(r, n, "%s has no GeometryPath", owner);
-  xmlNode *wraps = child(gp, "PathWrapSet");
-  xmlNode *wobjs = wraps ? child(wraps, "objects") : NULL;
+  xmlNode *wraps = cadin_xml_child(gp, "PathWrapSet");
+  xmlNode *wobjs = wraps ? cadin_xml_child(wraps, "objects") : NULL;
   if (wobjs)
     for (xmlNode *w = wobjs->children; w; w = w->next)
       if (is_elem(w, NULL))
         return fail_at(r, w, "%s wraps over an obstacle (<%s>); wrapping surfaces are not supported", owner,
                        elem_name(w));
-  xmlNode *pps = child(gp, "PathPointSet");
-  xmlNode *pobjs = pps ? child(pps, "objects") : NULL;
+  xmlNode *pps = cadin_xml_child(gp, "PathPointSet");
+  xmlNode *pobjs = pps ? cadin_xml_child(pps, "objects") : NULL;
   int cap = 0;
   if (pobjs)
     for (xmlNode *p = pobjs->children; p; p = p->next) {
@@ -619,7 +614,7 @@ static hexi_status read_muscle(reader *r, const xmlNode *n, cadin_osim_muscle_ty
 }
 
 static hexi_status read_forces(reader *r, const xmlNode *set) {
-  xmlNode *objs = child(set, "objects");
+  xmlNode *objs = cadin_xml_child(set, "objects");
   if (!objs) return HEXI_OK;
   for (xmlNode *n = objs->children; n; n = n->next) {
     if (!is_elem(n, NULL)) continue;
@@ -651,9 +646,9 @@ static int is_skipped_set(const char *name) {
 static hexi_status read_units(reader *r, const xmlNode *model) {
   char u[64];
   if (child_text(model, "length_units", u, sizeof u) && strcasecmp(u, "meters") && strcasecmp(u, "m"))
-    return fail_at(r, child(model, "length_units"), "length_units '%s': only meters are supported", u);
+    return fail_at(r, cadin_xml_child(model, "length_units"), "length_units '%s': only meters are supported", u);
   if (child_text(model, "force_units", u, sizeof u) && strcasecmp(u, "N") && strcasecmp(u, "newtons"))
-    return fail_at(r, child(model, "force_units"), "force_units '%s': only N are supported", u);
+    return fail_at(r, cadin_xml_child(model, "force_units"), "force_units '%s': only N are supported", u);
   return HEXI_OK;
 }
 
@@ -668,7 +663,7 @@ static hexi_status read_model(reader *r, xmlDoc *doc) {
   if (version < OSIM_VERSION_4)
     return fail_at(r, root, "OpenSimDocument Version %ld is the OpenSim 3 format; open the model in OpenSim 4 and "
                             "save it again", version);
-  xmlNode *model = child(root, "Model");
+  xmlNode *model = cadin_xml_child(root, "Model");
   if (!model) return fail_at(r, root, "no <Model> element");
   attr_name(model, r->m->name);
   hexi_v3_set(r->m->gravity, 0, -9.80665, 0);
@@ -682,7 +677,7 @@ static hexi_status read_model(reader *r, xmlDoc *doc) {
     else if (!strcmp(name, "ConstraintSet")) st = read_constraints(r, n);
     else if (!strcmp(name, "ForceSet")) st = read_forces(r, n);
     else if (is_skipped_set(name)) {
-      xmlNode *objs = child(n, "objects");
+      xmlNode *objs = cadin_xml_child(n, "objects");
       if (objs)
         for (xmlNode *o = objs->children; o; o = o->next) r->m->nskipped += is_elem(o, NULL);
     } else if (strlen(name) > 3 && !strcmp(name + strlen(name) - 3, "Set")) {

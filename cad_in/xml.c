@@ -18,7 +18,7 @@ xmlDoc *cadin_xml_read(const char *path, const char *what, hexi_error *err) {
   return doc;
 }
 
-xmlNode *cadin_xml_child(xmlNode *node, const char *name) {
+xmlNode *cadin_xml_child(const xmlNode *node, const char *name) {
   for (xmlNode *c = node ? node->children : NULL; c; c = c->next)
     if (c->type == XML_ELEMENT_NODE && !strcmp((const char *)c->name, name)) return c;
   return NULL;

@@ -13,6 +13,6 @@
  * "<path>:<line>: not well-formed XML (...)", or "<path>: <what> file not found". */
 xmlDoc *cadin_xml_read(const char *path, const char *what, hexi_error *err);
 /* First element child of node (may be NULL) named name, or NULL. */
-xmlNode *cadin_xml_child(xmlNode *node, const char *name);
+xmlNode *cadin_xml_child(const xmlNode *node, const char *name);
 
 #endif
