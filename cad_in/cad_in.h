@@ -521,6 +521,103 @@ hexi_status cadin_tension_csv_read(const char *path, int *nsample, double **time
 /* Rotation matrix (row-major) from URDF roll-pitch-yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll). */
 void cadin_rpy_to_R(const double rpy[3], double R[9]);
 
+/* ================================================================ study
+ * A study file (YAML, libfyaml; docs/study.md): which human model and subject, the
+ * posture or the motion, external and upper-body loads, the exoskeleton and how it is
+ * placed on the human, and the recruitment settings. Read as a specification: names
+ * and numbers, lengths in m. Values whose unit depends on the model (a coordinate is
+ * rotational or translational, which only the model knows) are kept in both readings,
+ * value_rad (the file's number read as degrees) and value_m (read in the study's
+ * length_unit), and the consumer picks one. Paths are resolved against the study
+ * file's folder. */
+
+/* A value for a named coordinate (posture) or exoskeleton joint. */
+typedef struct cadin_study_value {
+  char name[CADIN_LABEL_MAX];
+  double value_rad;  /* the file's number as degrees, converted to rad */
+  double value_m;    /* the file's number in length_unit, converted to m */
+  int line;
+} cadin_study_value;
+
+typedef enum cadin_study_load_type {
+  CADIN_LOAD_POINT_MASS = 0, /* a mass fixed to a body at a point: gravity and its inertia, m (g - a) */
+  CADIN_LOAD_FORCE = 1       /* a force at a point plus a free moment, constant over the frames */
+} cadin_study_load_type;
+
+/* A known load on a human body (upper-body loads on the torso: a tool held, a backpack,
+ * arms the model lacks). */
+typedef struct cadin_study_load {
+  char name[CADIN_LABEL_MAX];
+  char body[CADIN_LABEL_MAX]; /* body of the model it acts on */
+  cadin_study_load_type type;
+  double mass;                /* kg, > 0 (point mass) */
+  double point[3];            /* point of application / of the mass, in the body frame, m */
+  double force[3];            /* N (force) */
+  double torque[3];           /* free moment, N·m (force) */
+  int in_ground;              /* 1: force and torque in ground axes (default); 0: in body axes */
+  int line;
+} cadin_study_load;
+
+/* An attachment: a kinematic constraint between an exoskeleton frame E (cadin_exo_frame)
+ * and a frame H fixed in a human body (or the ground), on chosen directions. With a
+ * misalignment offset O the constraint holds E at T = H O (pose composition: T in the
+ * body frame is H.p + H.R O.p, H.R O.R). Directions are along T's axes: translations of
+ * E's origin x, y, z, then small rotations about x, y, z. */
+typedef struct cadin_exo_attach {
+  char name[CADIN_LABEL_MAX];  /* as given, or "<frame>_to_<body>" */
+  char frame[CADIN_LABEL_MAX]; /* exoskeleton frame name */
+  char body[CADIN_LABEL_MAX];  /* human body name or "ground" */
+  cadin_pose pose;             /* H in the body frame, m */
+  cadin_pose offset;           /* O: misalignment of E from H; identity when aligned */
+  int constrain[6];            /* 1 per constrained direction tx, ty, tz, rx, ry, rz; all 1: weld */
+  int line;
+} cadin_exo_attach;
+
+typedef enum cadin_exo_placement {
+  CADIN_EXO_ATTACHED = 0,   /* exoskeleton coordinates fitted to the attachments every frame */
+  CADIN_EXO_PRESCRIBED = 1  /* exoskeleton coordinates from its own motion file; attachments only carry loads */
+} cadin_exo_placement;
+
+typedef struct cadin_study {
+  char source[4096];          /* the study file */
+  char name[CADIN_LABEL_MAX]; /* study name (default: file name without extension) */
+  char model[4096];           /* .osim path; "" = the bundled default model */
+  int has_subject;            /* 1 when subject: is given (scale the model) */
+  double height_m, mass_kg;   /* subject stature m, mass kg */
+  double fat_fraction;        /* NAN: from BMI */
+  int female;                 /* 0 male (default), 1 female */
+  /* kinematics: a static posture (motion == "") or a motion */
+  int nposture; cadin_study_value *posture; /* coordinate values; over a motion they fix coordinates it lacks */
+  char motion[4096];          /* .mot/.sto of the human coordinates, "" = static posture */
+  char external_loads[4096];  /* ExternalLoads .xml, "" = none */
+  double lowpass_hz;          /* coordinate filter cut-off, Hz (default CADIN_MOTION_LOWPASS_HZ; 0 = none) */
+  double t_from, t_to;        /* analysed time window, s (-INFINITY / INFINITY = whole motion) */
+  int nload; cadin_study_load *load; /* known loads on human bodies */
+  /* exoskeleton */
+  char exo_file[4096];        /* "" = no exoskeleton */
+  cadin_exo *exo;             /* read with the study (rails applied: those joints locked at their values); NULL when none */
+  cadin_exo_placement placement;
+  char exo_motion[4096];      /* PRESCRIBED: .mot/.sto whose columns are exoskeleton coordinate names */
+  int nattach; cadin_exo_attach *attach; /* (nattach) */
+  /* recruitment */
+  char solver[16];            /* "fast" (default) or "ipopt" */
+  char criterion[32];         /* "poly:3" (default), "poly:P", "minmax" */
+  double actuator_strength;   /* N·m, joint-torque actuators (default 100) */
+  double residual_force;      /* N (default 10; 0 with residual_moment 0: none) */
+  double residual_moment;     /* N·m (default 10) */
+  char residual_body[CADIN_LABEL_MAX]; /* "" = automatic (the pelvis) */
+} cadin_study;
+
+/* Read a study file and the exoskeleton description it names. Errors (HEXI_EINPUT,
+ * "FILE:LINE: ..."): malformed YAML, unknown keys, wrong types, missing required
+ * keys, both or neither of posture-only/motion where required, a file it names that
+ * does not exist, a rail or attachment naming an exoskeleton joint or frame that the
+ * exoskeleton lacks, a rail value outside the joint's limits, a non-positive mass.
+ * Names of model bodies and coordinates are checked later, against the model
+ * (solver). On failure *study is NULL. */
+hexi_status cadin_study_read(const char *path, cadin_study **study, hexi_error *err);
+void cadin_study_free(cadin_study *study); /* accepts NULL (frees the exo too) */
+
 #ifdef __cplusplus
 }
 #endif

@@ -598,6 +598,111 @@ void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, d
 /* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
 double solver_eq_residual(const solver_eq *eq, const double *f);
 
+/* ================================================================ exoskeleton in the model
+ *
+ * The exoskeleton specification (cadin_exo) is added to the human specification before it
+ * is compiled (solver_exo_add), so one compiled model holds human and exoskeleton bodies in
+ * one tree, and kinematics, dynamics and C f = d cover both (docs/exoskeleton.md):
+ *   - every root segment of the exoskeleton (a segment that is no joint's child) hangs from
+ *     the ground by a six-mobility joint "<segment>_root" with coordinates <segment>_tx, _ty,
+ *     _tz (m, along ground x, y, z) and <segment>_rx, _ry, _rz (rad, body-fixed X-Y-Z
+ *     rotations), measured from the segment's pose0; those joints have no reactions, no
+ *     actuators: the exoskeleton is held only by its attachments;
+ *   - each exoskeleton joint becomes a model joint of the same name; revolute, continuous and
+ *     prismatic ones get one coordinate named after the joint (rad or m, range = the limits,
+ *     default = the joint's value); fixed joints none; locked joints (adjustment rails) are
+ *     locked coordinates at their value;
+ *   - exoskeleton bodies, joints and coordinates keep their names; a name the human model
+ *     already uses is an error. Exoskeleton coordinates get no joint-torque actuators and no
+ *     net generalized forces: exoskeleton joints are passive (cables are known loads).
+ * Placement, every frame (solver_exo_place): coordinates of the exoskeleton that the caller
+ * does not prescribe (ATTACHED placement: all the unlocked ones) are fitted by damped
+ * Gauss–Newton so that every attachment's exoskeleton frame E meets its target T on the
+ * constrained directions (least squares: translations in m, rotations in rad weighted by
+ * SOLVER_EXO_FIT_LENGTH_M); misfits that remain (misalignment offsets, more constraints than
+ * exoskeleton mobilities) are reported. The first frame starts from a closed-form guess that
+ * puts each root segment's first attachment exactly on its target; later frames start from
+ * the previous frame.
+ * Equilibrium: each constrained direction of an attachment is a free extra column of C f = d
+ * named "<attachment>_<tx|ty|tz|rx|ry|rz>": a unit force along T's axis at E's origin (or a
+ * unit moment about it) on the exoskeleton body, the opposite on the human body. Cables
+ * (solver_exo_cable_loads) are known loads: tension T(t) along each straight piece between
+ * consecutive cable points, pulling both ends. */
+
+#define SOLVER_EXO_FIT_LENGTH_M 0.1   /* m: rotation misfit of 1 rad weighs like 0.1 m of translation */
+#define SOLVER_EXO_FIT_TOL 1e-10      /* stop when the weighted step is below this, m */
+#define SOLVER_EXO_FIT_MAX_ITER 50    /* Gauss–Newton iterations per frame */
+
+/* Add exo's segments, root joints, joints and coordinates to the human specification spec,
+ * in place, before solver_model_compile. HEXI_EINPUT naming exo->source and the part for a
+ * name clash. On error spec is unchanged. */
+hexi_status solver_exo_add(cadin_osim_model *spec, const cadin_exo *exo, hexi_error *err);
+
+/* An exoskeleton compiled against the combined model: ids, attachments and cables. */
+typedef struct solver_exo {
+  const solver_model *model; /* not owned */
+  int nsegment;
+  int *segment_body;         /* body id of each exoskeleton segment (nsegment) */
+  int ncoord;
+  int *coord;                /* coordinate ids of the exoskeleton's coordinates, roots first (ncoord) */
+  int *fitted;               /* per model coordinate: 1 when solver_exo_place sets it (model->ncoord) */
+  int nattach;
+  char **attach_name;        /* (nattach) */
+  int *attach_exo_body;      /* body of E (nattach) */
+  int *attach_human_body;    /* body of H, SOLVER_GROUND for the ground (nattach) */
+  double *attach_E;          /* E in its segment frame: p (3) then R (9) (nattach x 12) */
+  double *attach_T;          /* T = H O in the human body frame: p then R (nattach x 12) */
+  int *attach_constrain;     /* (nattach x 6) */
+  int nextra;                /* free columns of the attachments: sum of constrained directions */
+  solver_extra_column *extra;/* for solver_eq_options.extra (nextra) */
+  int *extra_attach;         /* attachment of each extra column (nextra) */
+  int *extra_dir;            /* its direction 0..5 (nextra) */
+  int ncable;
+  const cadin_exo_cable *cable; /* not owned: the specification's cables (ncable) */
+  int *cable_point_body;     /* body of every cable point, cables one after the other */
+  int *cable_point_start;    /* points of cable c: [start[c], start[c+1]) (ncable + 1) */
+  int nload;                 /* solver_load entries solver_exo_cable_loads writes */
+  double *work;              /* fit workspace */
+  int started;               /* 1 after the first placement (later frames start from the last one) */
+} solver_exo;
+
+/* Statistics of one placement. */
+typedef struct solver_exo_fit {
+  int iterations;            /* Gauss–Newton iterations */
+  double max_translation_m;  /* largest remaining translation misfit of a constrained direction, m */
+  double max_rotation_rad;   /* largest remaining rotation misfit, rad */
+  int worst_attach;          /* attachment with the largest weighted misfit, -1 when none */
+} solver_exo_fit;
+
+/* Resolve exo (the one given to solver_exo_add) and its attachments against the compiled
+ * model. Errors (HEXI_EINPUT, naming source, the line and the attachment): a frame the
+ * exoskeleton lacks, a body the model lacks, an attachment with no constrained direction.
+ * NULL in *out on error. */
+hexi_status solver_exo_create(const solver_model *model, const cadin_exo *exo, int nattach,
+                              const cadin_exo_attach *attach, const char *source, solver_exo **out, hexi_error *err);
+void solver_exo_destroy(solver_exo *x); /* accepts NULL */
+/* Forget the previous placement (the next starts from the closed-form guess). */
+void solver_exo_reset(solver_exo *x);
+/* Place the exoskeleton: with the human coordinates (and any prescribed exoskeleton ones)
+ * set in q, fit the coordinates marked in x->fitted (skipping those with prescribed[c] = 1;
+ * prescribed may be NULL), write them into q and leave kin at solver_kinematics of the final
+ * q. fit may be NULL. Allocates nothing. HEXI_EINPUT when q is not finite; HEXI_ECOMPUTE
+ * when the fit diverges. */
+hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, solver_kin *kin, solver_exo_fit *fit,
+                             hexi_error *err);
+/* Fill the attachment columns (extra columns first_extra .. first_extra + nextra - 1 of eq,
+ * 0-based among eq's extras) for the frame, after solver_eq_fill. */
+void solver_exo_fill(const solver_exo *x, solver_eq *eq, const solver_kin *kin, const solver_dyn *dyn,
+                     int first_extra);
+/* The cable loads at time t (tension from the constant or the series, linear between
+ * samples, held beyond them) into out (x->nload entries) for the frame's kinematics. */
+void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t, solver_load *out);
+/* Reaction of attachment k in a solution f of eq (filled with solver_exo_fill at
+ * first_extra): force (N) and moment (N·m, about E's origin) on the exoskeleton body,
+ * ground axes; the human body gets the opposite. */
+void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double *f, int first_extra, int k,
+                         double force[3], double moment[3]);
+
 #ifdef __cplusplus
 }
 #endif
