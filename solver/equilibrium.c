@@ -7,11 +7,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* LAPACK: minimum-norm least squares by the SVD (divide and conquer). */
+void dgelsd_(const int *m, const int *n, const int *nrhs, double *a, const int *lda, double *b, const int *ldb,
+             double *s, const double *rcond, int *rank, double *work, const int *lwork, int *iwork, int *info);
+
+#define NET_RCOND 1e-12     /* singular values below this times the largest count as zero (dgelsd) */
 #define MOBILITY_RTOL 1e-10 /* a joint's mobility vectors are dependent below this relative pivot */
 #define MAX_COLUMN_BODIES 64 /* bodies one column may touch (a muscle's path) */
 
 solver_eq_options solver_eq_options_default(void) {
-  solver_eq_options o = {SOLVER_ACTUATOR_STRENGTH, SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT, -1, 0, NULL};
+  solver_eq_options o = {SOLVER_ACTUATOR_STRENGTH, SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT, -1, 0, NULL, NULL, 0};
   return o;
 }
 
@@ -106,14 +111,16 @@ static void joint_mobilities(const solver_model *m, solver_eq *eq) {
   }
 }
 
-/* Coordinates that get joint-torque actuators: independent, unlocked, not spanned by any
- * muscle, and not of a joint from the ground with six mobilities (balanced by residuals). */
-static int needs_actuator(const solver_model *m, const solver_eq *eq, int c) {
+/* Coordinates that get joint-torque actuators: independent, unlocked, not passive, not spanned
+ * by any muscle, and not of a joint from the ground with six mobilities (balanced by
+ * residuals). With net_forces: every independent, unlocked, non-passive mobile coordinate. */
+static int needs_actuator(const solver_model *m, const solver_eq *eq, const solver_eq_options *opt, int c) {
   int j = m->coord_joint[c];
-  if (m->coord_locked[c] || m->coord_coupler[c] >= 0) return 0;
+  if (m->coord_locked[c] || m->coord_coupler[c] >= 0 || (opt->passive && opt->passive[c])) return 0;
   int mobile = 0;
   for (int i = 0; i < eq->joint_nmobile[j]; i++) mobile |= eq->joint_mobile[6 * j + i] == c;
   if (!mobile) return 0;
+  if (opt->net_forces) return 1;
   if (m->joint_parent[j] == SOLVER_GROUND && eq->joint_nmobile[j] == 6) return 0;
   for (int i = 0; i < m->nmuscle; i++) {
     int inside = 0, outside = 0;
@@ -152,18 +159,20 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
   eq->joint_reaction = calloc(36 * nj, sizeof *eq->joint_reaction);
   if (!eq->joint_nmobile || !eq->joint_mobile || !eq->joint_dual || !eq->joint_reaction) goto oom;
   joint_mobilities(m, eq);
-  eq->residual_body = opt.residual_force > 0 || opt.residual_moment > 0
+  eq->net_forces = opt.net_forces != 0;
+  eq->residual_body = !eq->net_forces && (opt.residual_force > 0 || opt.residual_moment > 0)
                           ? (opt.residual_body >= 0 ? opt.residual_body : auto_residual_body(m, eq))
                           : -1;
   int nact = 0;
-  for (int c = 0; c < m->ncoord; c++) nact += needs_actuator(m, eq, c);
-  eq->nactuator = 2 * nact;
+  for (int c = 0; c < m->ncoord; c++) nact += needs_actuator(m, eq, &opt, c);
+  eq->nmuscle = eq->net_forces ? 0 : m->nmuscle;
+  eq->nactuator = eq->net_forces ? nact : 2 * nact;
   eq->nresidual = eq->residual_body > 0 ? 12 : 0;
   eq->nreaction = 0;
   for (int j = 0; j < m->njoint; j++) eq->nreaction += 6 - eq->joint_nmobile[j];
   eq->nextra = opt.nextra;
   eq->col_muscle = 0;
-  eq->col_actuator = m->nmuscle;
+  eq->col_actuator = eq->nmuscle;
   eq->col_residual = eq->col_actuator + eq->nactuator;
   eq->col_coupler = eq->col_residual + eq->nresidual;
   eq->col_reaction = eq->col_coupler + m->ncoupler;
@@ -179,13 +188,13 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
     eq->extra_body[2 * x + 1] = opt.extra[x].body_b;
   }
   int i = 0;
-  for (int mu = 0; mu < m->nmuscle; mu++, i++) {
+  for (int mu = 0; mu < eq->nmuscle; mu++, i++) {
     eq->col_type[i] = SOLVER_COL_MUSCLE;
     eq->col_ref[i] = mu;
   }
   for (int c = 0; c < m->ncoord; c++)
-    if (needs_actuator(m, eq, c))
-      for (int s = 1; s >= -1; s -= 2, i++) {
+    if (needs_actuator(m, eq, &opt, c))
+      for (int s = 1; s >= (eq->net_forces ? 1 : -1); s -= 2, i++) {
         eq->col_type[i] = SOLVER_COL_ACTUATOR;
         eq->col_ref[i] = c;
         eq->col_sign[i] = s;
@@ -233,6 +242,12 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
       p->name[i] = name_of("%s%s", m->muscle_name[ref], "");
       break;
     case SOLVER_COL_ACTUATOR:
+      if (eq->net_forces) {
+        p->kind[i] = SOLVER_FREE;
+        p->name[i] = name_of("%s_%s", m->coord_name[ref],
+                             m->coord_motion[ref] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
+        break;
+      }
       p->strength[i] = opt.actuator_strength;
       p->name[i] = name_of("%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
       break;
@@ -548,4 +563,46 @@ double solver_eq_residual(const solver_eq *eq, const double *f) {
     worst = fmax(worst, fabs(s));
   }
   return worst;
+}
+
+hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
+  const solver_problem *p = eq->prob;
+  const solver_model *m = eq->model;
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] != SOLVER_FREE)
+      return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: unknown %d ('%s') is not free; create the equations "
+                       "with net_forces = 1", i, p->name[i] ? p->name[i] : "");
+  int rows = p->m, cols = p->n, ld = rows > cols ? rows : cols, nrhs = 1, rank = 0, info = 0, lwork = -1;
+  int liwork = 0;
+  double q = 0.0, rcond = NET_RCOND;
+  double *A = calloc((size_t)rows * (size_t)cols + 1, sizeof *A), *b = calloc((size_t)ld + 1, sizeof *b),
+         *sv = calloc((size_t)(rows < cols ? rows : cols) + 1, sizeof *sv);
+  int iq = 0;
+  if (A && b && sv) dgelsd_(&rows, &cols, &nrhs, A, &rows, b, &ld, sv, &rcond, &rank, &q, &lwork, &iq, &info);
+  lwork = (int)q + 1;
+  liwork = iq > 1 ? iq : 1;
+  double *work = A ? malloc((size_t)lwork * sizeof *work) : NULL;
+  int *iwork = work ? malloc((size_t)liwork * sizeof *iwork) : NULL;
+  if (!A || !b || !sv || !work || !iwork || info) {
+    free(A), free(b), free(sv), free(work), free(iwork);
+    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory solving the equations of model '%s' for net forces", m->name);
+  }
+  for (int i = 0; i < cols; i++)
+    for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++) A[(size_t)i * rows + p->row[e]] += p->val[e];
+  memcpy(b, p->d, (size_t)rows * sizeof *b);
+  if (rows > 0 && cols > 0) dgelsd_(&rows, &cols, &nrhs, A, &rows, b, &ld, sv, &rcond, &rank, work, &lwork, iwork, &info);
+  free(A), free(sv), free(work), free(iwork);
+  if (info) {
+    free(b);
+    return hexi_fail(err, HEXI_ECOMPUTE, "the SVD of the equations of model '%s' did not converge (dgelsd info %d)",
+                     m->name, info);
+  }
+  memcpy(f, b, (size_t)cols * sizeof *f);
+  free(b);
+  if (tau) {
+    memset(tau, 0, (size_t)m->ncoord * sizeof *tau);
+    for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++) tau[eq->col_ref[i]] = f[i];
+  }
+  if (residual) *residual = solver_eq_residual(eq, f);
+  return HEXI_OK;
 }

@@ -554,6 +554,13 @@ typedef struct solver_eq_options {
   int residual_body;        /* body id; -1 (default): the child of the first joint from the ground with mobilities */
   int nextra;               /* extra columns */
   const solver_extra_column *extra; /* (nextra) */
+  const int *passive;       /* NULL, or per coordinate (ncoord): 1 = no actuator and no net force for it (the
+                               exoskeleton's passive joints, solver_exo) */
+  int net_forces;           /* 0 (default): muscles, actuators, residuals as above. 1: inverse dynamics through
+                               the equations: no muscles and no residuals; one free column of unit generalized
+                               force per independent unlocked non-passive coordinate (the pelvis's six too),
+                               named "<coordinate>_moment" (rotational) or "<coordinate>_force", with the
+                               reactions, couplers and extras as usual; solve it with solver_eq_net_forces */
 } solver_eq_options;
 
 solver_eq_options solver_eq_options_default(void);
@@ -562,7 +569,10 @@ typedef struct solver_eq {
   const solver_model *model; /* not owned; must outlive the equations */
   solver_problem *prob;      /* owned: m = 6 (nbody - 1), pattern fixed, values per frame */
   int col_muscle, col_actuator, col_residual, col_coupler, col_reaction, col_extra; /* first column of each group */
-  int nactuator, nresidual, nreaction, nextra;     /* column counts (muscles: model->nmuscle, couplers: ncoupler) */
+  int nmuscle, nactuator, nresidual, nreaction, nextra; /* column counts (couplers: ncoupler); nmuscle is
+                                                             0 with net_forces */
+  int net_forces;            /* the option it was created with; then the "actuator" columns are the free net
+                                generalized forces, one per coordinate (col_sign +1) */
   int residual_body;         /* body of the residuals, -1 when none */
   int *col_type;             /* solver_column_type (n) */
   int *col_ref;              /* muscle, coordinate, residual direction 0..5, coupler, joint, or extra id (n) */
@@ -595,6 +605,12 @@ void solver_eq_set_extra(solver_eq *eq, const solver_dyn *dyn, int k, const doub
  * couplers are not included: this is the load on the joint's surfaces (with
  * solver_joint_compression's sign convention, -force . tibia axis is the compression). */
 void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, double force[3], double moment[3]);
+/* Solve equations created with net_forces = 1 (every unknown free): f (n) = the minimum-norm
+ * least-squares solution of C f = d (LAPACK dgelsd), *residual = ||C f - d||_inf (N or N·m;
+ * not zero when the loads cannot be balanced: a coordinate-free direction, e.g. an exoskeleton
+ * held by too few attachment directions). tau (ncoord, may be NULL) gets the net generalized
+ * force of every coordinate (0 for those without a column). Allocates (a dense copy of C). */
+hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, double *residual, hexi_error *err);
 /* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
 double solver_eq_residual(const solver_eq *eq, const double *f);
 

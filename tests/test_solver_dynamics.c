@@ -742,6 +742,62 @@ static void id_range_warning(void **state) {
   assert_true(test_file_exists(out));
 }
 
+/* Inverse dynamics through the equations (net_forces): on a moving gait2392 with a known
+ * load on the torso, the least-squares solution of C f = d with one free net force per
+ * coordinate reproduces the tree's inverse dynamics at every coordinate and balances every
+ * equation; passive coordinates get no column. */
+static void gait_net_forces(void **state) {
+  fixture f = load(GAIT2392, NULL);
+  for (int c = 0; c < f.m->ncoord; c++) {
+    double lo = f.m->coord_range[2 * c], hi = f.m->coord_range[2 * c + 1];
+    f.q[c] = lo + (hi - lo) * (0.3 + 0.4 * ((c * 5) % 7) / 7.0);
+    f.qd[c] = 0.5 * sin(2.0 + c);
+    f.qdd[c] = 2.0 * cos(1.0 + c);
+  }
+  run(&f);
+  int torso = solver_model_body(f.m, "torso");
+  solver_load load = {torso, {30, -80, 10}, {0, 0, 0}, {2, 0, -3}};
+  hexi_v3_add(load.point, f.k->body_p + 3 * torso, (double[3]){0.1, 0.4, 0.05});
+  solver_inverse_dynamics(f.m, f.k, f.d, 1, &load);
+  double *tau_id = malloc(f.m->ncoord * sizeof *tau_id), *tau = malloc(f.m->ncoord * sizeof *tau);
+  memcpy(tau_id, f.d->tau, f.m->ncoord * sizeof *tau_id);
+  solver_eq_options opt = solver_eq_options_default();
+  opt.net_forces = 1;
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_eq *eq = solver_eq_create(f.m, &opt, &err);
+  assert_non_null(eq);
+  assert_int_equal(eq->nmuscle, 0);
+  assert_int_equal(eq->nresidual, 0);
+  int nfree = 0;
+  for (int c = 0; c < f.m->ncoord; c++) nfree += !f.m->coord_locked[c] && f.m->coord_coupler[c] < 0;
+  assert_int_equal(eq->nactuator, nfree);
+  solver_eq_fill(eq, f.k, f.d, 1, &load);
+  double *x = malloc(eq->prob->n * sizeof *x), residual = 1.0;
+  assert_int_equal(solver_eq_net_forces(eq, x, tau, &residual, &err), HEXI_OK);
+  assert_true(residual < NE_TOL);
+  for (int c = 0; c < f.m->ncoord; c++)
+    if (!f.m->coord_locked[c] && f.m->coord_coupler[c] < 0)
+      assert_close(tau[c], tau_id[c], 1e-8 * (1.0 + fabs(tau_id[c])));
+  solver_eq_destroy(eq);
+  /* the knee made passive: no column for it, and the rest cannot balance the shank */
+  int *passive = calloc(f.m->ncoord, sizeof *passive);
+  passive[coord(&f, "knee_angle_r")] = 1;
+  opt.passive = passive;
+  eq = solver_eq_create(f.m, &opt, &err);
+  assert_int_equal(eq->nactuator, nfree - 1);
+  solver_eq_fill(eq, f.k, f.d, 1, &load);
+  assert_int_equal(solver_eq_net_forces(eq, x, tau, &residual, &err), HEXI_OK);
+  assert_true(residual > 1.0);
+  assert_true(tau[coord(&f, "knee_angle_r")] == 0.0);
+  solver_eq_destroy(eq);
+  free(passive);
+  free(x);
+  free(tau);
+  free(tau_id);
+  unload(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(gait_accelerations_fd), cmocka_unit_test(coupler_accelerations_fd),
@@ -751,6 +807,7 @@ int main(void) {
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
       cmocka_unit_test(coupler_equilibrium),   cmocka_unit_test(id_muscles),
       cmocka_unit_test(id_range_warning),      cmocka_unit_test(gait_recruited_moments),
+      cmocka_unit_test(gait_net_forces),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
