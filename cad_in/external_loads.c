@@ -11,19 +11,6 @@ static const char *const axis_suffix[3] = {"x", "y", "z"};
 
 /* Trimmed text of the child element name into buf ("" when absent). Returns 0
  * when it does not fit. */
-static int child_text(xmlNode *node, const char *name, char *buf, size_t size) {
-  buf[0] = '\0';
-  xmlNode *c = cadin_xml_child(node, name);
-  if (!c) return 1;
-  xmlChar *t = xmlNodeGetContent(c);
-  if (!t) return 1;
-  char *s = cadin_trim((char *)t);
-  int ok = strlen(s) < size;
-  if (ok) snprintf(buf, size, "%s", s);
-  xmlFree(t);
-  return ok;
-}
-
 /* Depth-first search for the first element named name. */
 static xmlNode *find_element(xmlNode *node, const char *name) {
   for (xmlNode *c = node; c; c = c->next) {
@@ -75,7 +62,7 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
     goto done;
   }
   char buf[4096];
-  if (!child_text(el, "datafile", buf, sizeof buf) || !buf[0]) {
+  if (cadin_xml_child_text(el, "datafile", buf, sizeof buf) < 0 || !buf[0]) {
     st = hexi_fail(err, HEXI_EINPUT, "%s:%d: <datafile> is missing or empty; name the force-plate .mot file (relative to this file)",
                    path, (int)xmlGetLineNo(el));
     goto done;
@@ -86,7 +73,7 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
     goto done;
   }
   char lp[64];
-  if (child_text(el, "lowpass_cutoff_frequency_for_load_kinematics", lp, sizeof lp) && lp[0]) {
+  if (cadin_xml_child_text(el, "lowpass_cutoff_frequency_for_load_kinematics", lp, sizeof lp) > 0 && lp[0]) {
     double x;
     if (cadin_parse_double(lp, &x) && x > 0) l->lowpass_hz = x;
   }
@@ -107,9 +94,9 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
     snprintf(f.name, sizeof f.name, "%s", nm ? (const char *)nm : "");
     xmlFree(nm);
     char flag[16];
-    child_text(c, "isDisabled", flag, sizeof flag);
+    cadin_xml_child_text(c, "isDisabled", flag, sizeof flag);
     int disabled = !strcmp(flag, "true");
-    child_text(c, "appliesForce", flag, sizeof flag);
+    cadin_xml_child_text(c, "appliesForce", flag, sizeof flag);
     if (!strcmp(flag, "false")) disabled = 1;
     if (disabled) {
       hexi_note("%s:%d: ExternalForce '%s' is disabled; skipped", path, f.line, f.name);
@@ -123,7 +110,7 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
                   {"point_identifier", f.point_identifier},   {"torque_identifier", f.torque_identifier},
                   {"data_source_name", f.data_source_name}};
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++)
-      if (!child_text(c, fields[k].tag, fields[k].dst, CADIN_LABEL_MAX)) {
+      if (cadin_xml_child_text(c, fields[k].tag, fields[k].dst, CADIN_LABEL_MAX) < 0) {
         st = hexi_fail(err, HEXI_EINPUT, "%s:%d: ExternalForce '%s': <%s> is longer than %d characters", path, f.line,
                        f.name, fields[k].tag, CADIN_LABEL_MAX - 1);
         goto done;

@@ -49,20 +49,10 @@ static void attr_name(const xmlNode *n, char *buf) {
   xmlFree(v);
 }
 
-/* Text of a child element, trimmed, into buf; 0 when the child is absent. */
+/* Text of a child element, trimmed, into buf; 0 when the child is absent (a text too long
+ * for buf reads as empty, which the callers report as missing). */
 static int child_text(const xmlNode *parent, const char *name, char *buf, size_t size) {
-  xmlNode *c = cadin_xml_child(parent, name);
-  buf[0] = 0;
-  if (!c) return 0;
-  xmlChar *v = xmlNodeGetContent(c);
-  const char *s = v ? (const char *)v : "";
-  while (*s == ' ' || *s == '\t' || *s == '\n' || *s == '\r') s++;
-  snprintf(buf, size, "%s", s);
-  size_t len = strlen(buf);
-  while (len && (buf[len - 1] == ' ' || buf[len - 1] == '\t' || buf[len - 1] == '\n' || buf[len - 1] == '\r'))
-    buf[--len] = 0;
-  xmlFree(v);
-  return 1;
+  return cadin_xml_child_text(parent, name, buf, size) != 0;
 }
 
 /* Last component of an OpenSim socket path ("/bodyset/femur_r" -> "femur_r"). */
@@ -688,42 +678,12 @@ static hexi_status read_model(reader *r, xmlDoc *doc) {
   return st;
 }
 
-/* The first XML error of a parse (libxml2 reports later errors caused by the first). */
-typedef struct xml_first_error {
-  int set, line;
-  char msg[512];
-} xml_first_error;
-
-static void keep_first_error(void *user, xmlErrorPtr e) {
-  xml_first_error *first = user;
-  if (first->set || !e || e->level < XML_ERR_ERROR) return;
-  first->set = 1;
-  first->line = e->line;
-  snprintf(first->msg, sizeof first->msg, "%s", e->message ? e->message : "unreadable");
-  size_t len = strlen(first->msg);
-  while (len && (first->msg[len - 1] == '\n' || first->msg[len - 1] == ' ')) first->msg[--len] = 0;
-}
-
-static const int XML_OPTIONS = XML_PARSE_NONET | XML_PARSE_BIG_LINES;
-
 /* Parse from a file (text NULL) or from memory, then read the model. */
 static hexi_status parse_and_read(const char *path, const char *text, size_t len, cadin_osim_model **model,
                                   hexi_error *err) {
   *model = NULL;
-  xmlParserCtxt *ctx = xmlNewParserCtxt();
-  if (!ctx) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
-  xml_first_error first = {0};
-  xmlSetStructuredErrorFunc(&first, keep_first_error);
-  xmlDoc *doc = text ? xmlCtxtReadMemory(ctx, text, (int)len, path, NULL, XML_OPTIONS)
-                     : xmlCtxtReadFile(ctx, path, NULL, XML_OPTIONS);
-  xmlSetStructuredErrorFunc(NULL, NULL);
-  int wellformed = ctx->wellFormed;
-  xmlFreeParserCtxt(ctx);
-  if (!doc || !wellformed || first.set) {
-    xmlFreeDoc(doc);
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: malformed XML: %s", path, first.line,
-                     first.set ? first.msg : "unreadable");
-  }
+  xmlDoc *doc = cadin_xml_parse(path, text, len, "OpenSim model", err);
+  if (!doc) return err->status ? err->status : HEXI_EINPUT;
   reader r = {path, err, calloc(1, sizeof(cadin_osim_model))};
   hexi_status st;
   if (!r.m) st = hexi_fail(err, HEXI_ECOMPUTE, "out of memory");

@@ -228,7 +228,7 @@ static void bad_input(void **state) {
                "<socket_child_frame>/bodyset/nobody</socket_child_frame></WeldJoint>",
                "", "bad.osim:9:", "'nobody'");
   expect_error("", "<Thelen2003Muscle name=\"m\"><max_isometric_force>1</max_isometric_force></Thelen2003Musclx>",
-               "bad.osim:11:", "malformed XML");
+               "bad.osim:11:", "not well-formed XML");
   expect_error("", "<CoordinateActuator name=\"act\"/>", "bad.osim:11:", "CoordinateActuator");
   expect_error("<EllipsoidJoint name=\"e\"/>", "", "bad.osim:9:", "EllipsoidJoint");
   expect_error("", "<Thelen2003Muscle name=\"m\"><max_isometric_force>1</max_isometric_force>"
