@@ -112,6 +112,31 @@ static void write_loads_row(FILE *fp, const id_run *r, double t) {
   fprintf(fp, "\n");
 }
 
+/* BODIES.csv: every body's origin and mass centre, then the whole body's mass centre (ground
+ * axes, m). */
+static void write_bodies_header(FILE *fp, const solver_model *m) {
+  fprintf(fp, "time_s");
+  for (int b = 1; b < m->nbody; b++) {
+    const char *n = m->body_name[b];
+    fprintf(fp, ",%s_x_m,%s_y_m,%s_z_m,%s_com_x_m,%s_com_y_m,%s_com_z_m", n, n, n, n, n, n);
+  }
+  fprintf(fp, ",body_com_x_m,body_com_y_m,body_com_z_m\n");
+}
+
+static void write_bodies_row(FILE *fp, const id_run *r, double t) {
+  const solver_model *m = r->model;
+  double mass = 0, com[3] = {0, 0, 0};
+  fprintf(fp, "%.8f", t);
+  for (int b = 1; b < m->nbody; b++) {
+    const double *o = r->kin->body_p + 3 * b, *c = r->dyn->com_pos + 3 * b;
+    fprintf(fp, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", o[0], o[1], o[2], c[0], c[1], c[2]);
+    mass += m->body_mass[b];
+    for (int k = 0; k < 3; k++) com[k] += m->body_mass[b] * c[k];
+  }
+  for (int k = 0; k < 3; k++) fprintf(fp, ",%.10g", mass > 0 ? com[k] / mass : 0.0);
+  fprintf(fp, "\n");
+}
+
 static void write_muscles_header(FILE *fp, const solver_eq *eq) {
   const solver_problem *p = eq->prob;
   fprintf(fp, "time_s,status,objective");
@@ -250,7 +275,7 @@ static hexi_status id_frame(id_run *r, int f, hexi_error *err) {
 
 int cmd_id(int argc, char **argv) {
   const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
-             *muscle_path = NULL, *method_text = "fast";
+             *body_path = NULL, *muscle_path = NULL, *method_text = "fast";
   double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
   char default_model[4096];
   const char *data = getenv("HEXI_DATA");
@@ -269,6 +294,8 @@ int cmd_id(int argc, char **argv) {
        NULL, "o"},
       {"joint-loads", CLI_STRING, &joint_path, 0, "LOADS.csv", NULL, "none",
        "also write each joint's force and moment (parent on child, ground axes) and the tibia compression"},
+      {"bodies", CLI_STRING, &body_path, 0, "BODIES.csv", NULL, "none",
+       "also write each body's origin and mass centre and the whole body's mass centre (ground, m)"},
       {"muscles", CLI_STRING, &muscle_path, 0, "MUSCLES.csv|.json", NULL, "none",
        "also recruit the muscles each frame (C f = d, polynomial p = 3) and write forces, activations, reactions"},
       {"solver", CLI_STRING, &method_text, 0, "fast|ipopt", NULL, "fast",
@@ -297,13 +324,14 @@ int cmd_id(int argc, char **argv) {
   }
   id_run r;
   memset(&r, 0, sizeof r);
-  hexi_outfile out, jout, mout;
+  hexi_outfile out, jout, bout, mout;
   solver_eq *eq = NULL;
   solver_workspace *ws = NULL;
   int nbad = 0, nfallback = 0;
   solver_options sopt = solver_options_default();
   hexi_status st = hexi_output_path_check(out_path, &err);
   if (!st && joint_path) st = hexi_output_path_check(joint_path, &err);
+  if (!st && body_path) st = hexi_output_path_check(body_path, &err);
   if (!st && muscle_path) st = hexi_output_path_check(muscle_path, &err);
   if (!st) st = cadin_osim_read(model_path, &r.spec, &err);
   if (!st) st = solver_model_compile(r.spec, &r.model, &err);
@@ -340,13 +368,20 @@ int cmd_id(int argc, char **argv) {
     hexi_outfile_abort(&out);
     goto done;
   }
-  if (muscle_path && (st = hexi_outfile_open(&mout, muscle_path, &err))) {
+  if (body_path && (st = hexi_outfile_open(&bout, body_path, &err))) {
     hexi_outfile_abort(&out);
     if (joint_path) hexi_outfile_abort(&jout);
     goto done;
   }
+  if (muscle_path && (st = hexi_outfile_open(&mout, muscle_path, &err))) {
+    hexi_outfile_abort(&out);
+    if (joint_path) hexi_outfile_abort(&jout);
+    if (body_path) hexi_outfile_abort(&bout);
+    goto done;
+  }
   write_header(out.fp, m, r.frames.nframe);
   if (joint_path) write_loads_header(jout.fp, m);
+  if (body_path) write_bodies_header(bout.fp, m);
   char ext[16];
   int json = muscle_path && strcmp(hexi_path_ext(muscle_path, ext, sizeof ext), "json") == 0;
   if (muscle_path && json) write_muscles_json_header(mout.fp, eq);
@@ -361,6 +396,7 @@ int cmd_id(int argc, char **argv) {
     for (int c = 0; c < m->ncoord; c++) fprintf(out.fp, "\t%.10g", r.dyn->tau[c]);
     fprintf(out.fp, "\n");
     if (joint_path) write_loads_row(jout.fp, &r, r.frames.time[f]);
+    if (body_path) write_bodies_row(bout.fp, &r, r.frames.time[f]);
     if (muscle_path) {
       solver_result res;
       solver_eq_fill(eq, r.kin, r.dyn, r.loads ? r.loads->nforce : 0, r.load);
@@ -382,8 +418,8 @@ int cmd_id(int argc, char **argv) {
   }
   if (muscle_path) hexi_progress_end(&prog);
   if (json && !st) fprintf(mout.fp, "\n]}\n");
-  hexi_outfile *files[3] = {&out, joint_path ? &jout : NULL, muscle_path ? &mout : NULL};
-  for (int i = 0; i < 3; i++) {
+  hexi_outfile *files[4] = {&out, joint_path ? &jout : NULL, body_path ? &bout : NULL, muscle_path ? &mout : NULL};
+  for (int i = 0; i < 4; i++) {
     if (!files[i]) continue;
     if (st) hexi_outfile_abort(files[i]);
     else st = hexi_outfile_commit(files[i], &err);

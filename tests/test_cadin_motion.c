@@ -405,7 +405,7 @@ static void test_external_loads(void **state) {
 
 /* ---------------------------------------------------------------- bundled squat */
 
-#define SQUAT_MASS 75.165 /* kg, gait2392 unscaled, used by scripts/make-example-motion */
+#define SQUAT_MASS 75.1646 /* kg, gait2392 unscaled (sum of its body masses) */
 #define SQUAT_G 9.80665   /* m/s^2, ditto */
 
 static void test_bundled_squat(void **state) {
@@ -432,28 +432,27 @@ static void test_bundled_squat(void **state) {
   assert_int_equal(l->nforce, 2);
   const char *bodies[] = {"pelvis", "calcn_r", "calcn_l"};
   assert_int_equal(cadin_external_loads_check_bodies(l, 3, bodies, &err), HEXI_OK);
-  /* Over the whole (periodic) squat the vertical ground force averages m g. */
+  /* Over the whole (periodic) squat, which starts and ends at rest, the vertical ground
+   * force averages m g (measured 4e-7 relative: the wrench comes from accelerations by
+   * differences at 1 kHz, summed here over the 100 Hz rows). */
   const cadin_motion *d = l->data;
   double sum = 0;
   for (int r = 0; r + 1 < d->nrow; r++)
     for (int k = 0; k < l->nforce; k++) sum += d->value[(size_t)r * d->ncol + l->force[k].col_force[1]];
   assert_true(fabs(sum / (d->nrow - 1) - SQUAT_MASS * SQUAT_G) < 1e-6 * SQUAT_MASS * SQUAT_G);
-  /* The pelvis's vertical acceleration from the filtered motion agrees with the
-   * one the ground force implies, F / m - g, away from the ends. */
-  cadin_motion_frames f;
-  frames_at_samples(m, CADIN_MOTION_LOWPASS_HZ, &f);
-  int ty = cadin_motion_column(m, "pelvis_ty");
-  double peak = 0, worst = 0;
-  for (int r = 50; r < 351; r++) {
-    double fy = 0;
-    for (int k = 0; k < l->nforce; k++) fy += d->value[(size_t)r * d->ncol + l->force[k].col_force[1]];
-    double a = fy / SQUAT_MASS - SQUAT_G;
-    peak = fmax(peak, fabs(a));
-    worst = fmax(worst, fabs(f.qdd[(size_t)r * f.ncol + ty] - a));
+  /* The plates as scripts/make-example-motion builds them: half the load on each foot, the
+   * centres of pressure on the floor (y = 0) mirrored about the mid-sagittal plane, free
+   * moments vertical. (That the loads balance the model's motion needs the model:
+   * tests/test_solver_dynamics.c, id_squat_consistent.) */
+  for (int r = 0; r < d->nrow; r++) {
+    const double *row = d->value + (size_t)r * d->ncol;
+    const cadin_external_force *a = &l->force[0], *b = &l->force[1];
+    for (int c = 0; c < 3; c++) assert_true(fabs(row[a->col_force[c]] - row[b->col_force[c]]) < 1e-12);
+    assert_true(fabs(row[a->col_point[0]] - row[b->col_point[0]]) < 1e-12);
+    assert_true(fabs(row[a->col_point[1]]) < 1e-12 && fabs(row[b->col_point[1]]) < 1e-12);
+    assert_true(fabs(row[a->col_point[2]] + row[b->col_point[2]]) < 1e-12 && row[a->col_point[2]] > 0.05);
+    for (int c = 0; c < 3; c += 2) assert_true(fabs(row[a->col_torque[c]]) < 1e-12 && fabs(row[b->col_torque[c]]) < 1e-12);
   }
-  assert_true(peak > 0.1);
-  assert_true(worst < 1e-3 * peak); /* measured 5e-5: the file prints 8 decimals */
-  cadin_motion_frames_free(&f);
   cadin_external_loads_free(l);
   cadin_motion_free(m);
 }

@@ -3,7 +3,8 @@
  * statics of a two-segment pendulum, a free-falling chain with no internal moments, a
  * standing gait2392 whose vertical load is m g, Newton–Euler equations C f = d solved by the
  * recruitment solver (residual, muscle moment = net moment), moment arms by virtual work
- * against the moments of the muscle columns, and hexi id's .sto output. */
+ * against the moments of the muscle columns, hexi id's .sto output, and the balance of the
+ * bundled squat (its ground reaction against gait2392's motion). */
 #include "support.h"
 
 #include <math.h>
@@ -584,15 +585,33 @@ static double csv_first(const char *path, const char *name) {
   return v;
 }
 
-/* hexi id --muscles on three squat frames: every frame optimal, and the pelvis residuals
- * carry exactly what inverse dynamics leaves at the pelvis (whole-body balance fixes them:
- * muscles and reactions are internal): forces = pelvis_tx/ty_force, moment about the pelvis
- * mass centre plus the lever of the force to the pelvis origin = pelvis_tilt_moment. */
+/* An ExternalLoads file with only the right plate of the bundled squat, at path: the
+ * motion is then out of balance by the left foot's load, which the pelvis residuals carry. */
+static void write_right_plate_only(const char *path) {
+  char buf[8192];
+  snprintf(buf, sizeof buf,
+           "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"40000\"><ExternalLoads name=\"x\"><objects>\n"
+           "<ExternalForce name=\"right\"><applied_to_body>calcn_r</applied_to_body>"
+           "<force_expressed_in_body>ground</force_expressed_in_body><point_expressed_in_body>ground</point_expressed_in_body>"
+           "<force_identifier>ground_force_v</force_identifier><point_identifier>ground_force_p</point_identifier>"
+           "<torque_identifier>ground_torque_</torque_identifier>"
+           "</ExternalForce></objects><datafile>%s/examples/motion/squat_grf.mot</datafile></ExternalLoads></OpenSimDocument>\n",
+           HEXI_DATA_DIR);
+  test_write_text(path, buf);
+}
+
+/* hexi id --muscles on three squat frames with the left plate left out (so that the
+ * residuals have work to do): every frame optimal, and the pelvis residuals carry exactly
+ * what inverse dynamics leaves at the pelvis (whole-body balance fixes them: muscles and
+ * reactions are internal): forces = pelvis_tx/ty_force, moment about the pelvis mass centre
+ * plus the lever of the force to the pelvis origin = pelvis_tilt_moment. */
 static void id_muscles(void **state) {
-  const char *out = test_tmp("squat_rec.sto"), *csv = test_tmp("squat_rec.csv"), *log = test_tmp("squat_rec.log");
+  const char *out = test_tmp("squat_rec.sto"), *csv = test_tmp("squat_rec.csv"), *log = test_tmp("squat_rec.log"),
+             *bod = test_tmp("squat_rec_bodies.csv"), *loads = test_tmp("squat_right_only.xml");
+  write_right_plate_only(loads);
   char args[8192];
-  snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1 --to 1.02 -o %s --muscles %s", SQUAT,
-           SQUAT_LOADS, out, csv);
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1 --to 1.02 -o %s --muscles %s --bodies %s",
+           SQUAT, loads, out, csv, bod);
   assert_int_equal(test_run_hexi(args, log), 0);
   size_t len;
   char *text = test_read_file(csv, &len);
@@ -615,15 +634,19 @@ static void id_muscles(void **state) {
   double fx = csv_first(csv, "residual_pelvis_FX+_N") - csv_first(csv, "residual_pelvis_FX-_N");
   double fy = csv_first(csv, "residual_pelvis_FY+_N") - csv_first(csv, "residual_pelvis_FY-_N");
   double mz = csv_first(csv, "residual_pelvis_MZ+_N") - csv_first(csv, "residual_pelvis_MZ-_N");
-  assert_true(csv_first(csv, "soleus_r_N") > 0.0);
+  assert_true(csv_first(csv, "vas_lat_r_N") > 0.0);
   assert_close(fx, tau[4], 1e-6 * fabs(tau[4]) + 1e-6);
   assert_close(fy, tau[5], 1e-6 * fabs(tau[5]) + 1e-6);
-  const double pelvis_com_x = -0.0707; /* gait2392, m; the pelvis is not turned in the squat */
-  assert_close(mz + pelvis_com_x * fy, tau[1], 1e-6 * fabs(tau[1]));
+  /* lever from the pelvis origin to its mass centre (the pelvis leans forward in the squat) */
+  double cx = csv_first(bod, "pelvis_com_x_m") - csv_first(bod, "pelvis_x_m");
+  double cy = csv_first(bod, "pelvis_com_y_m") - csv_first(bod, "pelvis_y_m");
+  assert_true(fabs(cy) > 1e-3);
+  assert_true(fabs(fy) > 100.0); /* the left foot's share of the weight */
+  assert_close(mz + cx * fy - cy * fx, tau[1], 1e-6 * fabs(tau[1]));
   /* the same frames as JSON: the unknowns once, then forces, activations and reactions per frame */
   const char *js = test_tmp("squat_rec.json");
   snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1 --to 1.02 -o %s --muscles %s --quiet", SQUAT,
-           SQUAT_LOADS, out, js);
+           loads, out, js);
   assert_int_equal(test_run_hexi(args, log), 0);
   text = test_read_file(js, &len);
   cJSON *doc = cJSON_Parse(text);
@@ -638,9 +661,9 @@ static void id_muscles(void **state) {
   assert_non_null(cJSON_GetObjectItem(knee, "tibia_compression_N"));
   int mu = -1;
   for (int i = 0; i < cJSON_GetArraySize(names); i++)
-    if (strcmp(cJSON_GetArrayItem(names, i)->valuestring, "soleus_r") == 0) mu = i;
+    if (strcmp(cJSON_GetArrayItem(names, i)->valuestring, "vas_lat_r") == 0) mu = i;
   assert_true(mu >= 0);
-  assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(first, "force_N"), mu)->valuedouble, csv_first(csv, "soleus_r_N"),
+  assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(first, "force_N"), mu)->valuedouble, csv_first(csv, "vas_lat_r_N"),
                1e-6);
   cJSON_Delete(doc);
 }
@@ -664,8 +687,8 @@ static void id_sto(void **state) {
   int lines = 0;
   for (char *p = text; *p; p++) lines += *p == '\n';
   assert_int_equal(lines, 7 + 101);
-  /* the mean vertical residual force at the pelvis is small: the plates carry m g (the
-   * file's GRF follow the pelvis, not every segment: a few percent of m g) */
+  /* the vertical residual force at the pelvis is small: the plates carry m g and the
+   * accelerations (id_squat_consistent checks every frame and every residual tightly) */
   char *row = strstr(text, "\n1.50000000\t");
   assert_non_null(row);
   double v[24];
@@ -675,7 +698,7 @@ static void id_sto(void **state) {
   assert_true(fabs(v[5]) < 0.05 * mg);
   free(text);
   /* joint loads: standing at t = 0 the right ankle pushes the tibia up with the plate's
-   * 368.558 N less the foot's weight (talus, calcaneus, toes 1.5666 kg), within what the
+   * 368.556 N less the foot's weight (talus, calcaneus, toes 1.5666 kg), within what the
    * filtered foot accelerations add */
   const char *jl = test_tmp("squat_joint_loads.csv");
   snprintf(args, sizeof args, "id --motion %s --external-loads %s --to 0.5 -o %s --joint-loads %s", SQUAT, SQUAT_LOADS,
@@ -696,7 +719,7 @@ static void id_sto(void **state) {
     v[0] = strtod(p, &p);
     if (*p == ',') p++;
   }
-  assert_close(v[0], 368.55842362 - 1.5666 * 9.80665, 1.0);
+  assert_close(v[0], 368.55643865 - 1.5666 * 9.80665, 1.0);
   free(text);
   /* a loads file naming a body the model lacks */
   const char *xml = test_tmp("bad_loads.xml"), *bad_out = test_tmp("bad.sto");
@@ -712,6 +735,140 @@ static void id_sto(void **state) {
   snprintf(args, sizeof args, "id --motion %s --external-loads %s -o %s", SQUAT, xml, bad_out);
   assert_int_equal(test_run_hexi(args, log), 2);
   assert_false(test_file_exists(bad_out));
+}
+
+/* A table of numbers from a CSV file or an OpenSim .sto (tab-separated after "endheader");
+ * a cell that is not a number (the status column) reads as NAN. */
+typedef struct table {
+  int ncol, nrow;
+  char *text;   /* the file, cut into the names */
+  char **name;  /* (ncol) */
+  double *v;    /* row by row (nrow x ncol) */
+} table;
+
+static void table_read(const char *path, table *t) {
+  size_t len;
+  t->text = test_read_file(path, &len);
+  assert_non_null(t->text);
+  char *p = strstr(t->text, "endheader\n");
+  p = p ? p + strlen("endheader\n") : t->text;
+  const char *sep = strchr(p, '\t') && strchr(p, '\t') < strchr(p, '\n') ? "\t" : ",";
+  char *end = strchr(p, '\n');
+  assert_non_null(end);
+  *end = 0;
+  t->ncol = 1;
+  for (char *c = p; *c; c++) t->ncol += *c == *sep;
+  t->name = calloc((size_t)t->ncol, sizeof *t->name);
+  assert_non_null(t->name);
+  int k = 0;
+  for (char *tok = strtok(p, sep); tok && k < t->ncol; tok = strtok(NULL, sep)) t->name[k++] = tok;
+  t->nrow = 0;
+  for (char *c = end + 1; *c; c++) t->nrow += *c == '\n';
+  t->v = calloc((size_t)t->nrow * (size_t)t->ncol + 1, sizeof *t->v);
+  assert_non_null(t->v);
+  char *q = end + 1;
+  for (int r = 0; r < t->nrow; r++)
+    for (int c = 0; c < t->ncol; c++) {
+      char *after;
+      double x = strtod(q, &after);
+      t->v[(size_t)r * t->ncol + c] = after == q ? NAN : x;
+      q = after + strcspn(after, ",\t\n");
+      if (*q) q++;
+    }
+}
+
+static int table_col(const table *t, const char *name) {
+  for (int c = 0; c < t->ncol; c++)
+    if (strcmp(t->name[c], name) == 0) return c;
+  fail_msg("no column %s", name);
+  return -1;
+}
+
+static double table_at(const table *t, int row, const char *name) {
+  return t->v[(size_t)row * t->ncol + table_col(t, name)];
+}
+
+static void table_free(table *t) {
+  free(t->text);
+  free(t->name);
+  free(t->v);
+}
+
+/* The bundled squat's ground reaction balances gait2392's motion: scripts/make-example-motion
+ * builds it from the wrench that hexi id needs at the pelvis with no loads (motion sampled at
+ * 1 kHz, no filter). Run as users run it — 100 Hz rows, the default 6 Hz filter — the six
+ * pelvis residuals stay below SQUAT_RESIDUAL_N and SQUAT_RESIDUAL_NM over the whole record
+ * (measured 0.28 N and 0.017 N m; the squat bundled before had 22 N and 176 N m). Not zero:
+ * the filter takes a little off the motion's harmonics, and differences at 100 Hz are not
+ * those at 1 kHz (0.02 N without the filter). Every centre of pressure lies between the heel
+ * (calcn origin) and the metatarsophalangeal joint (toes origin) of its foot (--bodies), and
+ * at the bottom of the squat the muscles carry the load within their strength: every frame
+ * optimal, residual activations below SQUAT_RESIDUAL_N / SOLVER_RESIDUAL_FORCE (measured 0.0016). */
+#define SQUAT_RESIDUAL_N 1.0   /* N, pelvis_t*_force: 1.4e-3 of body weight */
+#define SQUAT_RESIDUAL_NM 0.1  /* N m, pelvis rotational moments */
+static void id_squat_consistent(void **state) {
+  const char *out = test_tmp("squat_all.sto"), *bod = test_tmp("squat_bodies.csv"), *log = test_tmp("squat_all.log");
+  char args[8192];
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s -o %s --bodies %s", SQUAT, SQUAT_LOADS, out, bod);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  table id, b, grf;
+  table_read(out, &id);
+  table_read(bod, &b);
+  table_read(HEXI_DATA_DIR "/examples/motion/squat_grf.mot", &grf);
+  assert_int_equal(id.nrow, 401);
+  assert_int_equal(b.nrow, 401);
+  assert_int_equal(grf.nrow, 401);
+  static const char *const force[] = {"pelvis_tx_force", "pelvis_ty_force", "pelvis_tz_force"};
+  static const char *const moment[] = {"pelvis_tilt_moment", "pelvis_list_moment", "pelvis_rotation_moment"};
+  double f_worst = 0, m_worst = 0, fy_min = INFINITY;
+  for (int r = 0; r < id.nrow; r++) {
+    for (int k = 0; k < 3; k++) {
+      f_worst = fmax(f_worst, fabs(table_at(&id, r, force[k])));
+      m_worst = fmax(m_worst, fabs(table_at(&id, r, moment[k])));
+    }
+    /* the centres of pressure under the feet */
+    static const char *const side[2][3] = {{"ground_force_px", "calcn_r_x_m", "toes_r_x_m"},
+                                           {"1_ground_force_px", "calcn_l_x_m", "toes_l_x_m"}};
+    for (int s = 0; s < 2; s++) {
+      double x = table_at(&grf, r, side[s][0]);
+      assert_true(x > table_at(&b, r, side[s][1]) && x < table_at(&b, r, side[s][2]));
+    }
+    fy_min = fmin(fy_min, table_at(&grf, r, "ground_force_vy"));
+  }
+  const double weight = 75.1646 * 9.80665; /* N, gait2392 */
+  assert_true(fy_min > 0.3 * weight / 2);   /* each plate carries a share of the body: the test is not empty */
+  assert_true(f_worst < SQUAT_RESIDUAL_N);
+  assert_true(m_worst < SQUAT_RESIDUAL_NM);
+  table_free(&id);
+  table_free(&b);
+  table_free(&grf);
+  /* the bottom of the squat with the muscles */
+  const char *mus = test_tmp("squat_bottom.csv");
+  snprintf(args, sizeof args, "id --motion %s --external-loads %s --from 1.98 --to 2.02 -o %s --muscles %s", SQUAT,
+           SQUAT_LOADS, out, mus);
+  assert_int_equal(test_run_hexi(args, log), 0);
+  table m;
+  table_read(mus, &m);
+  assert_int_equal(m.nrow, 5);
+  size_t len;
+  char *text = test_read_file(mus, &len);
+  int optimal = 0;
+  for (char *p = strstr(text, ",optimal,"); p; p = strstr(p + 1, ",optimal,")) optimal++;
+  free(text);
+  assert_int_equal(optimal, 5);
+  double res_max = 0, mus_max = 0;
+  for (int r = 0; r < m.nrow; r++)
+    for (int c = 0; c < m.ncol; c++) {
+      const char *n = m.name[c];
+      size_t nl = strlen(n);
+      if (nl < 11 || strcmp(n + nl - 11, "_activation")) continue;
+      double a = m.v[(size_t)r * m.ncol + c];
+      if (strncmp(n, "residual_", 9) == 0) res_max = fmax(res_max, a);
+      else mus_max = fmax(mus_max, a);
+    }
+  table_free(&m);
+  assert_true(res_max < SQUAT_RESIDUAL_N / SOLVER_RESIDUAL_FORCE);
+  assert_true(mus_max > 0.1 && mus_max < 1.0); /* the muscles work, within strength: measured 0.81 (quadratus femoris) */
 }
 
 /* A knee angle outside gait2392's range (-120 .. 10 deg) is a warning naming the
@@ -751,6 +908,7 @@ int main(void) {
       cmocka_unit_test(gait_knee_compression), cmocka_unit_test(id_sto),
       cmocka_unit_test(coupler_equilibrium),   cmocka_unit_test(id_muscles),
       cmocka_unit_test(id_range_warning),      cmocka_unit_test(gait_recruited_moments),
+      cmocka_unit_test(id_squat_consistent),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

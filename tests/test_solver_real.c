@@ -1,6 +1,8 @@
-/* The recruitment solver on real frames: gait2392 during the example squat (hexi id on
- * data/examples/motion/squat.mot), 72 equations, 153 unknowns (92 muscles, 12 pelvis residual
- * actuators of strength 10 N, 49 free joint reactions). In these frames the muscles cannot
+/* The recruitment solver on real frames: gait2392 during the example squat as bundled
+ * before its ground reaction was made consistent with the model (hexi id on the old
+ * data/examples/motion/squat.mot, whose centre of pressure stayed at x = 0), 72 equations,
+ * 153 unknowns (92 muscles, 12 pelvis residual actuators of strength 10 N, 49 free joint
+ * reactions). In these frames the muscles cannot
  * carry the load at strength and the weak residuals carry the rest, with activations of 7
  * to 18. The fast path used to stall on them, and GLPK's scaled LPs called them infeasible or
  * failed; they are kept as problem JSON under tests/data/ (dumped with
