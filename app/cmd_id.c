@@ -408,9 +408,9 @@ int cmd_id(int argc, char **argv) {
         hexi_error_clear(&err);
         st = solver_solve(eq->prob, &ref, ws, &res, &err);
         solver_workspace_reset(ws);
-        nfallback++;
       }
       if (st) break;
+      nfallback += sopt.method == SOLVER_FAST && res.method == SOLVER_IPOPT; /* here or inside the solve */
       nbad += res.status != SOLVER_OPTIMAL;
       if (json) write_muscles_json_row(mout.fp, eq, r.kin, &res, r.frames.time[f], f == 0);
       else write_muscles_row(mout.fp, eq, r.kin, &res, r.frames.time[f]);

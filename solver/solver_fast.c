@@ -73,6 +73,8 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
 #define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
 #define FLOOR_SLOW 0.1        /* the floor is looked at only after a step that cut the residual less than this */
+#define FLOOR_PATIENCE 4      /* below FLOOR_CAP, this many steps in a row that do not halve the best residual
+                                 mean the roundoff floor is reached even when its first-order estimate is lower */
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 #define GROUP_LEN_COMMON 12   /* rows of a contact element: its group block gets unrolled code */
@@ -630,7 +632,8 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   double nu = NU_INIT;
   int it = 0, converged = resid <= opt->tol;
   double resid_mark = resid, g_mark = g;
-  int chord_ok = 1;
+  int chord_ok = 1, flat = 0;
+  double resid_best = resid;
   while (!converged && it < opt->max_iter) {
     it++;
     if (it % STALL_WINDOW == 0) {
@@ -732,6 +735,11 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
      * stops falling fast, so a quadratically converging solve never pays for the estimate */
     converged = resid <= opt->tol || (resid <= FLOOR_CAP && resid > FLOOR_SLOW * resid_before &&
                                       resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
+    /* the estimate can be low on ill-conditioned reduced problems (strengths of 10 N beside
+     * 3,000 N): steps that keep wandering at that level without progress also end the solve */
+    flat = resid <= FLOOR_CAP && resid > 0.5 * resid_best ? flat + 1 : 0;
+    resid_best = fmin(resid_best, resid);
+    converged = converged || flat >= FLOOR_PATIENCE;
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
