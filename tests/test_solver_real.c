@@ -8,7 +8,10 @@
  * failed; they are kept as problem JSON under tests/data/ (dumped with
  * solver_problem_write_json). Checks: fast == Ipopt and both optimal, cold and warm; the
  * phase-1 LP finds them feasible; the min/max LP meets the equations and is no larger than
- * the largest activation of any admissible point. */
+ * the largest activation of any admissible point.
+ * A fourth frame comes from the balanced squat bundled now (t = 1.6 s, every activation
+ * below 0.42): the fast path used to reach a scaled residual of 2e-11, just above its
+ * tolerance, and wander there until it fell back to Ipopt after 136 steps. */
 #include "support.h"
 
 #include <stdlib.h>
@@ -20,11 +23,13 @@
 #define OBJ_REL_TOL 1e-6
 #define ACT_TOL 1e-5
 #define KKT_TOL 1e-8
-#define NFRAME 3
+#define NFRAME 4
+#define NOVERLOADED 3 /* the first frames: residuals far beyond strength */
 /* iterations after which the fast path is cut off so that the phase-1 LP must judge */
 #define CUT_OFF_ITER 3
 
-static const char *const FRAME[NFRAME] = {"squat_frame001.json", "squat_frame004.json", "squat_frame172.json"};
+static const char *const FRAME[NFRAME] = {"squat_frame001.json", "squat_frame004.json", "squat_frame172.json",
+                                          "squat_balanced_frame160.json"};
 
 static solver_problem *load(int k) {
   char path[1024];
@@ -80,7 +85,8 @@ static void fast_equals_ipopt(void **state) {
     assert_kkt(&ref);
     double amax = 0;
     for (int i = 0; i < n; i++) amax = fmax(amax, aref[i]);
-    assert_true(amax > 5); /* the regime these frames stand for: residuals far beyond strength */
+    if (k < NOVERLOADED) assert_true(amax > 5); /* the regime these frames stand for */
+    else assert_true(amax < 1);                /* every element within its strength */
     for (int pass = 0; pass < 2; pass++) {
       solver_workspace_reset(ws);
       solver_result r = solve(p[k], pass ? warm : ws, SOLVER_FAST, 0, afast);
