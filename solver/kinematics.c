@@ -45,19 +45,6 @@ void solver_kin_destroy(solver_kin *k) {
   free(k);
 }
 
-/* r = a b (3 x 3, row-major); r may not alias a or b. */
-static void mat_mul(double r[9], const double a[9], const double b[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
-}
-
-/* r = a b^T */
-static void mat_mul_t(double r[9], const double a[9], const double b[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      r[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
-}
-
 /* Rotation by angle about the unit axis u (Rodrigues). */
 static void axis_angle(double R[9], const double u[3], double angle) {
   double c = cos(angle), s = sin(angle), t = 1.0 - c;
@@ -89,7 +76,7 @@ static void joint_transform(const solver_model *m, int j, const double *q, doubl
       if (v == 0.0) continue;
       double Ra[9], Rn[9];
       axis_angle(Ra, u, v);
-      mat_mul(Rn, R, Ra); /* body-fixed: each rotation about the axis of the frame turned so far */
+      solver_mat_mul(Rn, R, Ra); /* body-fixed: each rotation about the axis of the frame turned so far */
       memcpy(R, Rn, sizeof Rn);
     } else {
       hexi_v3_copy(axis_F + 3 * a, u);
@@ -114,8 +101,8 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     const double *Rp = k->body_R + 9 * pb, *pp = k->body_p + 3 * pb;
     double R_FM[9], p_FM[3], R_GF[9], R_GM[9], v[3], axis_F[18];
     joint_transform(m, j, k->q, R_FM, p_FM, axis_F, k->joint_rate + 6 * j);
-    mat_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
-    mat_mul(R_GM, R_GF, R_FM);
+    solver_mat_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
+    solver_mat_mul(R_GM, R_GF, R_FM);
     for (int a = 0; a < 6; a++) solver_mat_vec(k->joint_axis_g + 18 * j + 3 * a, R_GF, axis_F + 3 * a);
     /* origin of M: p_parent + R_parent p_PF + R_GF p_FM */
     double *pc = k->body_p + 3 * cb, *Rc = k->body_R + 9 * cb;
@@ -125,7 +112,7 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     hexi_v3_add(pc, pc, v);
     hexi_v3_copy(k->joint_origin + 3 * j, pc);
     /* child body: R_GC = R_GM R_CM^T, p_C = p_M - R_GC p_CM */
-    mat_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
+    solver_mat_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
     solver_mat_vec(v, Rc, m->joint_child_p + 3 * j);
     hexi_v3_sub(pc, pc, v);
   }

@@ -1,0 +1,854 @@
+/* exo_model.c — the exoskeleton in the musculoskeletal model (solver.h, "exoskeleton in the
+ * model"; docs/exoskeleton.md, "In the model: placement, attachments, cables"):
+ *   solver_exo_add     the exoskeleton specification appended to the OpenSim specification
+ *                      (bodies, a six-mobility root joint per root segment, its joints and
+ *                      coordinates), before the model is compiled;
+ *   solver_exo_create  attachments, cables and the fitted coordinates resolved to ids;
+ *   solver_exo_place   the exoskeleton coordinates fitted to the attachments each frame
+ *                      (Levenberg–Marquardt, Jacobian by central finite differences through
+ *                      solver_kinematics: the residual goes through the rotation logarithm,
+ *                      whose derivative an analytic Jacobian would have to carry, and a
+ *                      kinematics pass costs microseconds);
+ *   solver_exo_fill    the attachment reactions as extra columns of C f = d;
+ *   solver_exo_cable_loads, solver_exo_reaction.
+ * The damped Gauss–Newton loop is a few lines over LAPACK's dposv; no library in Debian fits
+ * poses of hexi's own joint tree. */
+#include "solver/solver_internal.h"
+
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* LAPACK: Cholesky solve of a symmetric positive definite system. */
+void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const int *lda, double *b, const int *ldb,
+            int *info);
+
+#define EXO_ROOT_SUFFIX "_root"
+#define EXO_RANGE_ROT_RAD (2.0 * CADIN_PI) /* range +/- of an exoskeleton rotation without limits, rad */
+#define EXO_RANGE_LIN_M 1.0                /* range +/- of a root translation or a prismatic joint without limits, m */
+#define EXO_FD_STEP 1e-6                   /* central-difference step of the fit Jacobian, rad or m */
+#define EXO_LM_LAMBDA0 1e-3                /* first Marquardt damping (relative to the diagonal of J^T J) */
+#define EXO_LM_DOWN 0.1                    /* damping factor after an accepted step */
+#define EXO_LM_UP 10.0                     /* damping factor after a rejected step */
+#define EXO_LM_LAMBDA_MIN 1e-12            /* smallest damping kept */
+#define EXO_LM_LAMBDA_MAX 1e12             /* damping beyond which no step lowers the misfit: converged */
+#define EXO_LM_FLOOR 1e-12                 /* diagonal floor, relative to the largest diagonal of J^T J */
+#define EXO_LOG_NEAR_PI 1e-6               /* sin of the angle below which a turn near pi takes its axis from the
+                                              symmetric part of R */
+#define EXO_COST_ZERO 1e-40                /* m^2: a weighted misfit this small is an exact fit */
+
+/* The compiled exoskeleton with the private arrays place needs. Callers see the first member. */
+typedef struct exo_full {
+  solver_exo pub;
+  int nroot;
+  int *root_joint;  /* model joint of each root segment (nroot) */
+  int *root_attach; /* first attachment on the root's subtree, -1 none (nroot) */
+  int *attach_root; /* root index of each attachment's exoskeleton body (nattach) */
+  int *coord_rot;   /* 1 when exoskeleton coordinate i is rotational (ncoord) */
+  int *fit;         /* exoskeleton coordinate index of each coordinate fitted in this placement (ncoord) */
+  char **extra_name;/* owned names of the extra columns (nextra) */
+  /* x->work, carved: */
+  double *prev;     /* fitted values of the previous placement per exoskeleton coordinate (ncoord) */
+  double *J;        /* Jacobian of the weighted residual, column-major (nextra x ncoord) */
+  double *res, *res_try, *res_plus; /* weighted residuals, m (nextra each) */
+  double *A;        /* damped normal matrix (ncoord x ncoord) */
+  double *g, *delta, *q_keep;       /* (ncoord each) */
+} exo_full;
+
+/* ---------------------------------------------------------------- small geometry */
+
+/* Body-fixed X-Y-Z Euler angles of R = Rx(a) Ry(b) Rz(c) (the inverse of model.c's euler_xyz). */
+static void euler_of(const double R[9], double a[3]) {
+  double cy = sqrt(R[0] * R[0] + R[1] * R[1]);
+  a[1] = atan2(R[2], cy);
+  if (cy > 1e-12) {
+    a[0] = atan2(-R[5], R[8]);
+    a[2] = atan2(-R[1], R[0]);
+  } else { /* gimbal lock: put the whole turn about z */
+    a[0] = 0.0;
+    a[2] = atan2(R[3], R[4]);
+  }
+}
+
+/* Rotation vector phi = log(R) (axis times angle in [0, pi]), rad. */
+static void rot_log(const double R[9], double phi[3]) {
+  double v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]}; /* 2 sin(theta) u */
+  double s = 0.5 * hexi_v3_norm(v), c = 0.5 * (R[0] + R[4] + R[8] - 1.0);
+  double theta = atan2(s, c);
+  if (c > 0.0 || s > EXO_LOG_NEAR_PI) {
+    hexi_v3_scale(phi, v, s > 0.0 ? 0.5 * theta / s : 0.5);
+    return;
+  }
+  /* near pi: R = c I + (1 - c) u u^T + s [u]x; take u from the largest diagonal entry */
+  int k = 0;
+  for (int i = 1; i < 3; i++)
+    if (R[4 * i] > R[4 * k]) k = i;
+  double u[3], uk = sqrt(fmax(0.0, (R[4 * k] - c) / (1.0 - c)));
+  for (int i = 0; i < 3; i++) u[i] = i == k ? uk : (R[3 * k + i] + R[3 * i + k]) / (2.0 * (1.0 - c) * uk);
+  hexi_v3_normalize(u);
+  if (hexi_v3_dot(u, v) < 0.0) hexi_v3_scale(u, u, -1.0);
+  hexi_v3_scale(phi, u, theta);
+}
+
+/* Pose (p, R) of a frame given in body b (local p, R) in ground, for kinematics kin. */
+static void frame_in_ground(const solver_kin *kin, int b, const double *local, double p[3], double R[9]) {
+  const double *Rb = kin->body_R + 9 * b;
+  solver_mat_vec(p, Rb, local);
+  hexi_v3_add(p, p, kin->body_p + 3 * b);
+  solver_mat_mul(R, Rb, local + 3);
+}
+
+/* Misfit of attachment a: translation of E's origin from T in T's axes (m), then the rotation
+ * log(R_T^T R_E) (rad). */
+static void attach_misfit(const solver_exo *x, const solver_kin *kin, int a, double e[6]) {
+  double pE[3], RE[9], pT[3], RT[9], d[3], Rrel[9];
+  frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
+  frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
+  hexi_v3_sub(d, pE, pT);
+  solver_mat_tvec(e, RT, d);
+  solver_mat_tmul(Rrel, RT, RE);
+  rot_log(Rrel, e + 3);
+}
+
+/* Weighted residual (nextra): the constrained misfits, rotations times SOLVER_EXO_FIT_LENGTH_M. */
+static void residual(const solver_exo *x, const solver_kin *kin, double *r) {
+  for (int a = 0, i = 0; a < x->nattach; a++) {
+    double e[6];
+    attach_misfit(x, kin, a, e);
+    for (int dir = 0; dir < 6; dir++)
+      if (x->attach_constrain[6 * a + dir]) r[i++] = dir < 3 ? e[dir] : SOLVER_EXO_FIT_LENGTH_M * e[dir];
+  }
+}
+
+static double sum_sq(const double *r, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; i++) s += r[i] * r[i];
+  return s;
+}
+
+/* ---------------------------------------------------------------- solver_exo_add */
+
+static int is_root(const cadin_exo *exo, int s) {
+  for (int j = 0; j < exo->njoint; j++)
+    if (exo->joint[j].child_id == s) return 0;
+  return 1;
+}
+
+/* Name lists to check clashes against: the human model's and those added so far. */
+typedef struct name_check {
+  const cadin_exo *exo;
+  hexi_error *err;
+} name_check;
+
+static hexi_status check_len(const name_check *c, const char *what, const char *name, int line) {
+  if (strlen(name) < CADIN_OSIM_NAME) return HEXI_OK;
+  return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: exoskeleton %s name '%s' is longer than %d characters; shorten it",
+                   c->exo->source, line, what, name, CADIN_OSIM_NAME - 1);
+}
+
+static hexi_status clash(const name_check *c, const char *what, const char *name, int line, const char *with) {
+  return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: exoskeleton %s '%s' has the name of %s; rename the exoskeleton's part",
+                   c->exo->source, line, what, name, with);
+}
+
+static void fill_axis(cadin_osim_axis *ax, const double u[3], const char *coord, int line) {
+  memset(ax, 0, sizeof *ax);
+  hexi_v3_copy(ax->axis, u);
+  ax->function.line = line;
+  if (coord) {
+    snprintf(ax->coordinate, sizeof ax->coordinate, "%s", coord);
+    ax->function.type = CADIN_OSIM_LINEAR;
+    ax->function.slope = 1.0;
+  } else {
+    ax->function.type = CADIN_OSIM_CONSTANT;
+  }
+}
+
+/* Two unit vectors completing u (unit) to an orthonormal basis. */
+static void complete_basis(const double u[3], double v[3], double w[3]) {
+  double t[3] = {0, 0, 0};
+  t[fabs(u[0]) < 0.6 ? 0 : (fabs(u[1]) < 0.6 ? 1 : 2)] = 1.0;
+  hexi_v3_cross(v, u, t);
+  hexi_v3_normalize(v);
+  hexi_v3_cross(w, u, v);
+}
+
+static void set_coord(cadin_osim_coordinate *k, const char *name, const char *joint, int line, int rotational,
+                      double value, double lo, double hi, int locked) {
+  memset(k, 0, sizeof *k);
+  snprintf(k->name, sizeof k->name, "%s", name);
+  snprintf(k->joint, sizeof k->joint, "%s", joint);
+  k->line = line;
+  k->motion = rotational ? CADIN_OSIM_ROTATIONAL : CADIN_OSIM_TRANSLATIONAL;
+  k->default_value = value;
+  k->range[0] = lo;
+  k->range[1] = hi;
+  k->locked = locked;
+}
+
+static int spec_body(const cadin_osim_model *s, int nb, const char *name) {
+  for (int i = 0; i < nb; i++)
+    if (!strcmp(s->body[i].name, name)) return i;
+  return -1;
+}
+static int spec_joint(const cadin_osim_joint *j, int nj, const char *name) {
+  for (int i = 0; i < nj; i++)
+    if (!strcmp(j[i].name, name)) return i;
+  return -1;
+}
+static int spec_coord(const cadin_osim_coordinate *k, int nk, const char *name) {
+  for (int i = 0; i < nk; i++)
+    if (!strcmp(k[i].name, name)) return i;
+  return -1;
+}
+
+/* Check a new joint or coordinate name against the human model's (first nhuman) and the new
+ * ones before it (nhuman .. n-1). */
+static hexi_status check_joint_name(const name_check *c, const cadin_osim_joint *j, int nhuman, int n,
+                                    const char *name, int line) {
+  hexi_status st = check_len(c, "joint", name, line);
+  if (st) return st;
+  if (spec_joint(j, nhuman, name) >= 0) return clash(c, "joint", name, line, "a joint of the human model");
+  if (spec_joint(j + nhuman, n - nhuman, name) >= 0)
+    return clash(c, "joint", name, line, "another exoskeleton joint (root joints are '<segment>" EXO_ROOT_SUFFIX "')");
+  return HEXI_OK;
+}
+static hexi_status check_coord_name(const name_check *c, const cadin_osim_coordinate *k, int nhuman, int n,
+                                    const char *name, int line) {
+  hexi_status st = check_len(c, "coordinate", name, line);
+  if (st) return st;
+  if (spec_coord(k, nhuman, name) >= 0) return clash(c, "coordinate", name, line, "a coordinate of the human model");
+  if (spec_coord(k + nhuman, n - nhuman, name) >= 0)
+    return clash(c, "coordinate", name, line,
+                 "another exoskeleton coordinate (root coordinates are '<segment>_tx' .. '<segment>_rz')");
+  return HEXI_OK;
+}
+
+/* The root joint of segment s to the ground: F at pose0's origin with ground axes, M at the
+ * segment origin turned by pose0's rotation, translations along ground x, y, z, then
+ * rotations about body-fixed X, Y, Z. */
+static hexi_status add_root(const name_check *c, cadin_osim_model *spec, cadin_osim_joint *joint, int *nj,
+                            cadin_osim_coordinate *coord, int *nk, const cadin_exo_segment *seg) {
+  static const char *const suffix[6] = {"_rx", "_ry", "_rz", "_tx", "_ty", "_tz"};
+  static const double unit[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  cadin_osim_joint *j = &joint[*nj];
+  char name[2 * CADIN_LABEL_MAX];
+  snprintf(name, sizeof name, "%s%s", seg->name, EXO_ROOT_SUFFIX);
+  hexi_status st = check_joint_name(c, joint, spec->njoint, *nj, name, seg->line);
+  if (st) return st;
+  memset(j, 0, sizeof *j);
+  snprintf(j->name, sizeof j->name, "%s", name);
+  snprintf(j->type_name, sizeof j->type_name, "CustomJoint");
+  j->type = CADIN_OSIM_CUSTOM;
+  j->line = seg->line;
+  snprintf(j->parent.body, sizeof j->parent.body, "ground");
+  hexi_v3_copy(j->parent.translation, seg->pose0.p);
+  j->parent.line = j->child.line = seg->line;
+  snprintf(j->child.body, sizeof j->child.body, "%s", seg->name);
+  double Rt[9];
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) Rt[3 * r + k] = seg->pose0.R[3 * k + r];
+  euler_of(Rt, j->child.orientation);
+  /* coordinates in the order tx, ty, tz, rx, ry, rz */
+  static const int order[6] = {3, 4, 5, 0, 1, 2};
+  for (int i = 0; i < 6; i++) {
+    int a = order[i];
+    char cname[2 * CADIN_LABEL_MAX];
+    snprintf(cname, sizeof cname, "%s%s", seg->name, suffix[a]);
+    st = check_coord_name(c, coord, spec->ncoordinate, *nk, cname, seg->line);
+    if (st) return st;
+    int rot = a < 3;
+    double range = rot ? EXO_RANGE_ROT_RAD : EXO_RANGE_LIN_M;
+    set_coord(&coord[*nk], cname, name, seg->line, rot, 0.0, -range, range, 0);
+    fill_axis(&j->axis[a], unit[a % 3], cname, seg->line);
+    (*nk)++;
+  }
+  (*nj)++;
+  return HEXI_OK;
+}
+
+/* Exoskeleton joint ej: F = its origin in the parent segment, M = the child segment frame;
+ * one coordinate named after the joint (none when fixed). */
+static hexi_status add_joint(const name_check *c, cadin_osim_model *spec, cadin_osim_joint *joint, int *nj,
+                             cadin_osim_coordinate *coord, int *nk, const cadin_exo_joint *ej) {
+  static const double unit[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  hexi_status st = check_joint_name(c, joint, spec->njoint, *nj, ej->name, ej->line);
+  if (st) return st;
+  cadin_osim_joint *j = &joint[*nj];
+  memset(j, 0, sizeof *j);
+  snprintf(j->name, sizeof j->name, "%s", ej->name);
+  snprintf(j->type_name, sizeof j->type_name, "CustomJoint");
+  j->type = CADIN_OSIM_CUSTOM;
+  j->line = ej->line;
+  snprintf(j->parent.body, sizeof j->parent.body, "%s", ej->parent);
+  snprintf(j->child.body, sizeof j->child.body, "%s", ej->child);
+  hexi_v3_copy(j->parent.translation, ej->origin.p);
+  euler_of(ej->origin.R, j->parent.orientation);
+  j->parent.line = j->child.line = ej->line;
+  double u[3], v[3], w[3];
+  hexi_v3_copy(u, ej->axis);
+  if (hexi_v3_normalize(u) == 0.0) hexi_v3_set(u, 1, 0, 0);
+  complete_basis(u, v, w);
+  const char *cname = ej->type == CADIN_JOINT_FIXED ? NULL : ej->name;
+  if (ej->type == CADIN_JOINT_REVOLUTE || ej->type == CADIN_JOINT_CONTINUOUS) {
+    fill_axis(&j->axis[0], u, cname, ej->line);
+    fill_axis(&j->axis[1], v, NULL, ej->line);
+    fill_axis(&j->axis[2], w, NULL, ej->line);
+    for (int a = 3; a < 6; a++) fill_axis(&j->axis[a], unit[a - 3], NULL, ej->line);
+  } else if (ej->type == CADIN_JOINT_PRISMATIC) {
+    for (int a = 0; a < 3; a++) fill_axis(&j->axis[a], unit[a], NULL, ej->line);
+    fill_axis(&j->axis[3], u, cname, ej->line);
+    fill_axis(&j->axis[4], v, NULL, ej->line);
+    fill_axis(&j->axis[5], w, NULL, ej->line);
+  } else {
+    for (int a = 0; a < 6; a++) fill_axis(&j->axis[a], unit[a % 3], NULL, ej->line);
+  }
+  if (cname) {
+    st = check_coord_name(c, coord, spec->ncoordinate, *nk, cname, ej->line);
+    if (st) return st;
+    int rot = ej->type != CADIN_JOINT_PRISMATIC;
+    double range = rot ? EXO_RANGE_ROT_RAD : EXO_RANGE_LIN_M;
+    int limited = ej->has_limits && ej->type != CADIN_JOINT_CONTINUOUS;
+    set_coord(&coord[*nk], cname, ej->name, ej->line, rot, ej->value, limited ? ej->lower : -range,
+              limited ? ej->upper : range, ej->locked);
+    (*nk)++;
+  }
+  (*nj)++;
+  return HEXI_OK;
+}
+
+hexi_status solver_exo_add(cadin_osim_model *spec, const cadin_exo *exo, hexi_error *err) {
+  name_check c = {exo, err};
+  int nroot = 0, njc = 0;
+  for (int s = 0; s < exo->nsegment; s++) nroot += is_root(exo, s);
+  for (int j = 0; j < exo->njoint; j++) njc += exo->joint[j].type != CADIN_JOINT_FIXED;
+  int nb = spec->nbody + exo->nsegment, nj = spec->njoint + nroot + exo->njoint,
+      nk = spec->ncoordinate + 6 * nroot + njc;
+  cadin_osim_body *body = calloc((size_t)nb + 1, sizeof *body);
+  cadin_osim_joint *joint = calloc((size_t)nj + 1, sizeof *joint);
+  cadin_osim_coordinate *coord = calloc((size_t)nk + 1, sizeof *coord);
+  if (!body || !joint || !coord) {
+    free(body), free(joint), free(coord);
+    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory adding exoskeleton '%s' to the model", exo->source);
+  }
+  /* shallow copies: the human joints' functions stay owned by the same pointers */
+  if (spec->nbody) memcpy(body, spec->body, (size_t)spec->nbody * sizeof *body);
+  if (spec->njoint) memcpy(joint, spec->joint, (size_t)spec->njoint * sizeof *joint);
+  if (spec->ncoordinate) memcpy(coord, spec->coordinate, (size_t)spec->ncoordinate * sizeof *coord);
+  hexi_status st = HEXI_OK;
+  int ib = spec->nbody, ij = spec->njoint, ik = spec->ncoordinate;
+  for (int s = 0; s < exo->nsegment && !st; s++) {
+    const cadin_exo_segment *seg = &exo->segment[s];
+    st = check_len(&c, "segment", seg->name, seg->line);
+    if (!st && (!strcmp(seg->name, "ground") || spec_body(spec, spec->nbody, seg->name) >= 0))
+      st = clash(&c, "segment", seg->name, seg->line, "a body of the human model");
+    if (st) break;
+    cadin_osim_body *b = &body[ib++];
+    snprintf(b->name, sizeof b->name, "%s", seg->name);
+    b->line = seg->line;
+    b->mass = seg->mass;
+    hexi_v3_copy(b->mass_center, seg->com);
+    /* OpenSim's Ixx Iyy Izz Ixy Ixz Iyz are tensor entries about the mass centre (model.c) */
+    const double *I = seg->inertia;
+    double in[6] = {I[0], I[4], I[8], I[1], I[2], I[5]};
+    memcpy(b->inertia, in, sizeof in);
+  }
+  for (int s = 0; s < exo->nsegment && !st; s++)
+    if (is_root(exo, s)) st = add_root(&c, spec, joint, &ij, coord, &ik, &exo->segment[s]);
+  for (int j = 0; j < exo->njoint && !st; j++) st = add_joint(&c, spec, joint, &ij, coord, &ik, &exo->joint[j]);
+  if (st) {
+    free(body), free(joint), free(coord);
+    return st;
+  }
+  free(spec->body);
+  free(spec->joint);
+  free(spec->coordinate);
+  spec->body = body;
+  spec->joint = joint;
+  spec->coordinate = coord;
+  spec->nbody = nb;
+  spec->njoint = nj;
+  spec->ncoordinate = nk;
+  return HEXI_OK;
+}
+
+/* ---------------------------------------------------------------- solver_exo_create */
+
+void solver_exo_destroy(solver_exo *x) {
+  if (!x) return;
+  exo_full *e = (exo_full *)x;
+  free(x->segment_body);
+  free(x->coord);
+  free(x->fitted);
+  if (x->attach_name)
+    for (int a = 0; a < x->nattach; a++) free(x->attach_name[a]);
+  free(x->attach_name);
+  free(x->attach_exo_body);
+  free(x->attach_human_body);
+  free(x->attach_E);
+  free(x->attach_T);
+  free(x->attach_constrain);
+  if (e->extra_name)
+    for (int k = 0; k < x->nextra; k++) free(e->extra_name[k]);
+  free(e->extra_name);
+  free(x->extra);
+  free(x->extra_attach);
+  free(x->extra_dir);
+  free(x->cable_point_body);
+  free(x->cable_point_start);
+  free(x->work);
+  free(e->root_joint);
+  free(e->root_attach);
+  free(e->attach_root);
+  free(e->coord_rot);
+  free(e->fit);
+  free(e);
+}
+
+void solver_exo_reset(solver_exo *x) { x->started = 0; }
+
+static char *dup_str(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+static hexi_status oom(hexi_error *err) { return hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the exoskeleton"); }
+
+/* Root index (into e->root_joint) of model body b, an exoskeleton body; -1 when none. */
+static int root_of(const exo_full *e, int b) {
+  const solver_model *m = e->pub.model;
+  int j = m->body_joint[b];
+  while (j >= 0 && m->joint_parent[j] != SOLVER_GROUND) j = m->body_joint[m->joint_parent[j]];
+  for (int r = 0; r < e->nroot; r++)
+    if (e->root_joint[r] == j) return r;
+  return -1;
+}
+
+static hexi_status resolve_attach(exo_full *e, const cadin_exo *exo, const cadin_exo_attach *at, int a,
+                                  const char *source, hexi_error *err) {
+  solver_exo *x = &e->pub;
+  const solver_model *m = x->model;
+  int f = -1;
+  for (int i = 0; i < exo->nframe && f < 0; i++)
+    if (!strcmp(exo->frame[i].name, at->frame)) f = i;
+  if (f < 0)
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' names exoskeleton frame '%s', which %s lacks; use one "
+                     "of its frames", source, at->line, at->name, at->frame, exo->source);
+  int h = !strcmp(at->body, "ground") ? SOLVER_GROUND : solver_model_body(m, at->body);
+  if (h < 0)
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' names body '%s', which the model lacks", source,
+                     at->line, at->name, at->body);
+  for (int s = 0; s < x->nsegment; s++)
+    if (x->segment_body[s] == h)
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' ties the exoskeleton to its own segment '%s'; name a "
+                       "human body or ground", source, at->line, at->name, at->body);
+  int n = 0;
+  for (int d = 0; d < 6; d++) n += at->constrain[d] != 0;
+  if (n == 0)
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' constrains no direction; constrain at least one of tx, "
+                     "ty, tz, rx, ry, rz", source, at->line, at->name);
+  const cadin_exo_frame *fr = &exo->frame[f];
+  if (!(x->attach_name[a] = dup_str(at->name))) return oom(err);
+  x->attach_exo_body[a] = x->segment_body[fr->segment_id];
+  x->attach_human_body[a] = h;
+  double *E = x->attach_E + 12 * a, *T = x->attach_T + 12 * a;
+  hexi_v3_copy(E, fr->pose.p);
+  memcpy(E + 3, fr->pose.R, 9 * sizeof *E);
+  /* T = H O */
+  solver_mat_vec(T, at->pose.R, at->offset.p);
+  hexi_v3_add(T, T, at->pose.p);
+  solver_mat_mul(T + 3, at->pose.R, at->offset.R);
+  for (int d = 0; d < 6; d++) x->attach_constrain[6 * a + d] = at->constrain[d] != 0;
+  return HEXI_OK;
+}
+
+hexi_status solver_exo_create(const solver_model *m, const cadin_exo *exo, int nattach, const cadin_exo_attach *attach,
+                              const char *source, solver_exo **out, hexi_error *err) {
+  *out = NULL;
+  exo_full *e = calloc(1, sizeof *e);
+  if (!e) return oom(err);
+  solver_exo *x = &e->pub;
+  x->model = m;
+  hexi_status st = HEXI_OK;
+  x->nsegment = exo->nsegment;
+  x->segment_body = calloc((size_t)x->nsegment + 1, sizeof *x->segment_body);
+  x->fitted = calloc((size_t)m->ncoord + 1, sizeof *x->fitted);
+  int nroot = 0, ncoord = 0;
+  for (int s = 0; s < exo->nsegment; s++) nroot += is_root(exo, s);
+  for (int j = 0; j < exo->njoint; j++) ncoord += exo->joint[j].type != CADIN_JOINT_FIXED;
+  ncoord += 6 * nroot;
+  e->root_joint = calloc((size_t)nroot + 1, sizeof *e->root_joint);
+  e->root_attach = calloc((size_t)nroot + 1, sizeof *e->root_attach);
+  x->coord = calloc((size_t)ncoord + 1, sizeof *x->coord);
+  e->coord_rot = calloc((size_t)ncoord + 1, sizeof *e->coord_rot);
+  e->fit = calloc((size_t)ncoord + 1, sizeof *e->fit);
+  if (!x->segment_body || !x->fitted || !e->root_joint || !e->root_attach || !x->coord || !e->coord_rot || !e->fit) {
+    st = oom(err);
+    goto fail;
+  }
+  for (int s = 0; s < exo->nsegment; s++) {
+    x->segment_body[s] = solver_model_body(m, exo->segment[s].name);
+    if (x->segment_body[s] < 0) {
+      st = hexi_fail(err, HEXI_EINPUT, "%s: exoskeleton segment '%s' is not in model '%s'; add the exoskeleton with "
+                     "solver_exo_add before compiling", exo->source, exo->segment[s].name, m->name);
+      goto fail;
+    }
+  }
+  /* coordinates: roots first (tx, ty, tz, rx, ry, rz), then the joints' */
+  for (int s = 0; s < exo->nsegment; s++) {
+    if (!is_root(exo, s)) continue;
+    char name[2 * CADIN_LABEL_MAX];
+    snprintf(name, sizeof name, "%s%s", exo->segment[s].name, EXO_ROOT_SUFFIX);
+    int j = solver_model_joint(m, name);
+    if (j < 0) {
+      st = hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no root joint '%s'; add the exoskeleton with "
+                     "solver_exo_add", exo->source, m->name, name);
+      goto fail;
+    }
+    e->root_joint[e->nroot] = j;
+    e->root_attach[e->nroot++] = -1;
+    static const int order[6] = {3, 4, 5, 0, 1, 2};
+    for (int i = 0; i < 6; i++) {
+      e->coord_rot[x->ncoord] = order[i] < 3;
+      x->coord[x->ncoord++] = m->joint_axis_coord[6 * j + order[i]];
+    }
+  }
+  for (int j = 0; j < exo->njoint; j++) {
+    if (exo->joint[j].type == CADIN_JOINT_FIXED) continue;
+    int c = solver_model_coord(m, exo->joint[j].name);
+    if (c < 0) {
+      st = hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no coordinate '%s'; add the exoskeleton with "
+                     "solver_exo_add", exo->source, m->name, exo->joint[j].name);
+      goto fail;
+    }
+    e->coord_rot[x->ncoord] = exo->joint[j].type != CADIN_JOINT_PRISMATIC;
+    x->coord[x->ncoord++] = c;
+  }
+  for (int i = 0; i < x->ncoord; i++) x->fitted[x->coord[i]] = !m->coord_locked[x->coord[i]];
+  /* attachments */
+  x->nattach = nattach;
+  size_t na = (size_t)nattach + 1;
+  x->attach_name = calloc(na, sizeof *x->attach_name);
+  x->attach_exo_body = calloc(na, sizeof *x->attach_exo_body);
+  x->attach_human_body = calloc(na, sizeof *x->attach_human_body);
+  x->attach_E = calloc(12 * na, sizeof *x->attach_E);
+  x->attach_T = calloc(12 * na, sizeof *x->attach_T);
+  x->attach_constrain = calloc(6 * na, sizeof *x->attach_constrain);
+  e->attach_root = calloc(na, sizeof *e->attach_root);
+  if (!x->attach_name || !x->attach_exo_body || !x->attach_human_body || !x->attach_E || !x->attach_T ||
+      !x->attach_constrain || !e->attach_root) {
+    st = oom(err);
+    goto fail;
+  }
+  for (int a = 0; a < nattach && !st; a++) st = resolve_attach(e, exo, &attach[a], a, source, err);
+  if (st) goto fail;
+  for (int a = 0; a < nattach; a++) {
+    int r = e->attach_root[a] = root_of(e, x->attach_exo_body[a]);
+    if (r >= 0 && e->root_attach[r] < 0) e->root_attach[r] = a;
+    for (int d = 0; d < 6; d++) x->nextra += x->attach_constrain[6 * a + d];
+  }
+  /* extra columns: free, one per constrained direction */
+  static const char *const dir_name[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+  size_t nx = (size_t)x->nextra + 1;
+  x->extra = calloc(nx, sizeof *x->extra);
+  x->extra_attach = calloc(nx, sizeof *x->extra_attach);
+  x->extra_dir = calloc(nx, sizeof *x->extra_dir);
+  e->extra_name = calloc(nx, sizeof *e->extra_name);
+  if (!x->extra || !x->extra_attach || !x->extra_dir || !e->extra_name) {
+    st = oom(err);
+    goto fail;
+  }
+  for (int a = 0, k = 0; a < nattach; a++)
+    for (int d = 0; d < 6; d++) {
+      if (!x->attach_constrain[6 * a + d]) continue;
+      size_t len = strlen(x->attach_name[a]) + 4;
+      if (!(e->extra_name[k] = malloc(len))) {
+        st = oom(err);
+        goto fail;
+      }
+      snprintf(e->extra_name[k], len, "%s_%s", x->attach_name[a], dir_name[d]);
+      solver_extra_column col = {e->extra_name[k], x->attach_exo_body[a], x->attach_human_body[a], SOLVER_FREE, 0.0,
+                                 INFINITY};
+      x->extra[k] = col;
+      x->extra_attach[k] = a;
+      x->extra_dir[k++] = d;
+    }
+  /* cables */
+  x->ncable = exo->ncable;
+  x->cable = exo->cable;
+  x->cable_point_start = calloc((size_t)x->ncable + 1, sizeof *x->cable_point_start);
+  if (!x->cable_point_start) {
+    st = oom(err);
+    goto fail;
+  }
+  for (int c = 0; c < x->ncable; c++) x->nload += exo->cable[c].npoint;
+  x->cable_point_body = calloc((size_t)x->nload + 1, sizeof *x->cable_point_body);
+  if (!x->cable_point_body) {
+    st = oom(err);
+    goto fail;
+  }
+  for (int c = 0, p = 0; c < x->ncable; c++) {
+    x->cable_point_start[c] = p;
+    for (int i = 0; i < exo->cable[c].npoint; i++) x->cable_point_body[p++] = x->segment_body[exo->cable[c].point_segment_id[i]];
+  }
+  x->cable_point_start[x->ncable] = x->nload;
+  /* fit workspace: prev, J, three residuals, A, g, delta, q_keep */
+  size_t nc = (size_t)x->ncoord, nr = (size_t)x->nextra;
+  x->work = calloc(nc + nr * nc + 3 * nr + nc * nc + 3 * nc + 1, sizeof *x->work);
+  if (!x->work) {
+    st = oom(err);
+    goto fail;
+  }
+  e->prev = x->work;
+  e->J = e->prev + nc;
+  e->res = e->J + nr * nc;
+  e->res_try = e->res + nr;
+  e->res_plus = e->res_try + nr;
+  e->A = e->res_plus + nr;
+  e->g = e->A + nc * nc;
+  e->delta = e->g + nc;
+  e->q_keep = e->delta + nc;
+  *out = x;
+  return HEXI_OK;
+fail:
+  solver_exo_destroy(x);
+  return st;
+}
+
+/* ---------------------------------------------------------------- solver_exo_place */
+
+/* Closed-form first guess: each root segment turned and moved so that its first attachment's
+ * E coincides with T, with the other coordinates as in q. kin holds kinematics of q. */
+static void first_guess(exo_full *e, const int *prescribed, double *q, const solver_kin *kin) {
+  solver_exo *x = &e->pub;
+  const solver_model *m = x->model;
+  for (int r = 0; r < e->nroot; r++) {
+    int a = e->root_attach[r];
+    if (a < 0) continue;
+    int j = e->root_joint[r], root = m->joint_child[j];
+    double pE[3], RE[9], pT[3], RT[9], d[3], p_rE[3], R_rE[9], R_new[9], p_new[3], R_xyz[9];
+    frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
+    frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
+    const double *R_root = kin->body_R + 9 * root, *p_root = kin->body_p + 3 * root;
+    /* E in the root segment's frame (does not depend on the root coordinates) */
+    solver_mat_tmul(R_rE, R_root, RE);
+    hexi_v3_sub(d, pE, p_root);
+    solver_mat_tvec(p_rE, R_root, d);
+    /* root pose that puts E on T: R_new R_rE = R_T, p_new + R_new p_rE = p_T */
+    solver_mat_mul_t(R_new, RT, R_rE);
+    solver_mat_vec(d, R_new, p_rE);
+    hexi_v3_sub(p_new, pT, d);
+    /* R_new = R_xyz(r) R_CM^T (child frame M turned by pose0), p_new = pose0.p + t */
+    solver_mat_mul(R_xyz, R_new, m->joint_child_R + 9 * j);
+    double ang[3];
+    euler_of(R_xyz, ang);
+    for (int ax = 0; ax < 6; ax++) {
+      int c = m->joint_axis_coord[6 * j + ax];
+      if (c < 0 || !x->fitted[c] || (prescribed && prescribed[c])) continue;
+      q[c] = ax < 3 ? ang[ax] : p_new[ax - 3] - m->joint_parent_p[3 * j + ax - 3];
+    }
+  }
+}
+
+static double step_size(const exo_full *e, int nfit, const double *delta) {
+  double worst = 0.0;
+  for (int i = 0; i < nfit; i++)
+    worst = fmax(worst, fabs(delta[i]) * (e->coord_rot[e->fit[i]] ? SOLVER_EXO_FIT_LENGTH_M : 1.0));
+  return worst;
+}
+
+static void report_fit(const solver_exo *x, const solver_kin *kin, int iterations, solver_exo_fit *fit) {
+  if (!fit) return;
+  fit->iterations = iterations;
+  fit->max_translation_m = fit->max_rotation_rad = 0.0;
+  fit->worst_attach = -1;
+  double worst = -1.0;
+  for (int a = 0; a < x->nattach; a++) {
+    double e[6], w = 0.0;
+    attach_misfit(x, kin, a, e);
+    for (int d = 0; d < 6; d++) {
+      if (!x->attach_constrain[6 * a + d]) continue;
+      if (d < 3) fit->max_translation_m = fmax(fit->max_translation_m, fabs(e[d]));
+      else fit->max_rotation_rad = fmax(fit->max_rotation_rad, fabs(e[d]));
+      double v = d < 3 ? e[d] : SOLVER_EXO_FIT_LENGTH_M * e[d];
+      w += v * v;
+    }
+    if (w > worst) {
+      worst = w;
+      fit->worst_attach = a;
+    }
+  }
+}
+
+hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, solver_kin *kin, solver_exo_fit *fit,
+                             hexi_error *err) {
+  exo_full *e = (exo_full *)x;
+  const solver_model *m = x->model;
+  int nfit = 0, nr = x->nextra;
+  for (int i = 0; i < x->ncoord; i++) {
+    int c = x->coord[i];
+    if (x->fitted[c] && !(prescribed && prescribed[c])) e->fit[nfit++] = i;
+  }
+  hexi_status st;
+  if (x->started)
+    for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->prev[e->fit[i]];
+  if ((st = solver_kinematics(m, q, kin, err))) return st;
+  if (!x->started) {
+    first_guess(e, prescribed, q, kin);
+    if ((st = solver_kinematics(m, q, kin, err))) return st;
+  }
+  int iter = 0;
+  if (nfit > 0 && nr > 0) {
+    residual(x, kin, e->res);
+    double cost = sum_sq(e->res, nr), lambda = EXO_LM_LAMBDA0;
+    while (iter < SOLVER_EXO_FIT_MAX_ITER && cost > EXO_COST_ZERO) {
+      iter++;
+      /* Jacobian by central differences */
+      for (int i = 0; i < nfit; i++) {
+        int c = x->coord[e->fit[i]];
+        double v = q[c], *col = e->J + (size_t)i * nr;
+        q[c] = v + EXO_FD_STEP;
+        if ((st = solver_kinematics(m, q, kin, err))) return st;
+        residual(x, kin, e->res_plus);
+        q[c] = v - EXO_FD_STEP;
+        if ((st = solver_kinematics(m, q, kin, err))) return st;
+        residual(x, kin, e->res_try);
+        q[c] = v;
+        for (int k = 0; k < nr; k++) col[k] = (e->res_plus[k] - e->res_try[k]) / (2.0 * EXO_FD_STEP);
+      }
+      for (int i = 0; i < nfit; i++) {
+        e->q_keep[i] = q[x->coord[e->fit[i]]];
+        double gi = 0.0;
+        for (int k = 0; k < nr; k++) gi += e->J[(size_t)i * nr + k] * e->res[k];
+        e->g[i] = gi;
+      }
+      int accepted = 0, done = 0;
+      while (!accepted && !done) {
+        double dmax = 0.0;
+        for (int i = 0; i < nfit; i++)
+          for (int l = 0; l <= i; l++) {
+            double s = 0.0;
+            for (int k = 0; k < nr; k++) s += e->J[(size_t)i * nr + k] * e->J[(size_t)l * nr + k];
+            e->A[i * nfit + l] = e->A[l * nfit + i] = s;
+          }
+        for (int i = 0; i < nfit; i++) dmax = fmax(dmax, e->A[i * nfit + i]);
+        for (int i = 0; i < nfit; i++) {
+          e->A[i * nfit + i] += lambda * (e->A[i * nfit + i] + EXO_LM_FLOOR * dmax) + DBL_MIN;
+          e->delta[i] = -e->g[i];
+        }
+        int one = 1, info = 0;
+        dposv_("L", &nfit, &one, e->A, &nfit, e->delta, &nfit, &info);
+        if (info == 0) {
+          for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->q_keep[i] + e->delta[i];
+          if ((st = solver_kinematics(m, q, kin, err))) return st;
+          residual(x, kin, e->res_try);
+          double cost_try = sum_sq(e->res_try, nr);
+          if (isfinite(cost_try) && cost_try < cost) {
+            accepted = 1;
+            cost = cost_try;
+            memcpy(e->res, e->res_try, (size_t)nr * sizeof *e->res);
+            lambda = fmax(lambda * EXO_LM_DOWN, EXO_LM_LAMBDA_MIN);
+            if (step_size(e, nfit, e->delta) < SOLVER_EXO_FIT_TOL) done = 1;
+            break;
+          }
+        }
+        for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->q_keep[i];
+        if (step_size(e, nfit, e->delta) < SOLVER_EXO_FIT_TOL && info == 0) done = 1;
+        lambda *= EXO_LM_UP;
+        if (lambda > EXO_LM_LAMBDA_MAX) done = 1;
+      }
+      if (!isfinite(cost))
+        return hexi_fail(err, HEXI_ECOMPUTE, "placing the exoskeleton: the fit of its coordinates diverged "
+                         "(misfit not finite); check the attachments and the human posture");
+      if (done) break;
+    }
+    if ((st = solver_kinematics(m, q, kin, err))) return st;
+  }
+  for (int i = 0; i < nfit; i++) e->prev[e->fit[i]] = q[x->coord[e->fit[i]]];
+  for (int i = 0; i < nfit; i++)
+    if (!isfinite(q[x->coord[e->fit[i]]]))
+      return hexi_fail(err, HEXI_ECOMPUTE, "placing the exoskeleton: coordinate '%s' diverged",
+                       m->coord_name[x->coord[e->fit[i]]]);
+  x->started = 1;
+  report_fit(x, kin, iter, fit);
+  return HEXI_OK;
+}
+
+/* ---------------------------------------------------------------- equilibrium */
+
+void solver_exo_fill(const solver_exo *x, solver_eq *eq, const solver_kin *kin, const solver_dyn *dyn,
+                     int first_extra) {
+  static const double zero[3] = {0, 0, 0};
+  for (int k = 0; k < x->nextra; k++) {
+    int a = x->extra_attach[k], d = x->extra_dir[k];
+    double pE[3], RE[9], pT[3], RT[9], u[3];
+    frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
+    frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
+    int ax = d % 3;
+    hexi_v3_set(u, RT[ax], RT[3 + ax], RT[6 + ax]); /* T's axis in ground */
+    solver_eq_set_extra(eq, dyn, first_extra + k, d < 3 ? u : zero, pE, d < 3 ? zero : u);
+  }
+}
+
+void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double *f, int first_extra, int k,
+                         double force[3], double moment[3]) {
+  /* A force column along u at E's origin puts (u, (E - com) x u) on the exoskeleton body's
+   * block, a moment column (0, u): the forces sum to the reaction force, and the moment
+   * about E's origin is the sum of the moment columns' entries alone. */
+  const solver_problem *p = eq->prob;
+  hexi_v3_set(force, 0, 0, 0);
+  hexi_v3_set(moment, 0, 0, 0);
+  int body = x->attach_exo_body[k];
+  for (int i = 0; i < x->nextra; i++) {
+    if (x->extra_attach[i] != k) continue;
+    int col = eq->col_extra + first_extra + i, d = x->extra_dir[i];
+    for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
+      if (eq->block_body[e / 6] != body) continue;
+      if (d < 3) hexi_v3_axpy(force, force, f[col], p->val + e);
+      else hexi_v3_axpy(moment, moment, f[col], p->val + e + 3);
+    }
+  }
+}
+
+/* Tension of cable c at time t, N: constant, or linear between samples and held beyond. */
+static double cable_tension(const cadin_exo_cable *c, double t) {
+  if (c->nsample == 0) return c->tension;
+  if (t <= c->time[0]) return c->force[0];
+  if (t >= c->time[c->nsample - 1]) return c->force[c->nsample - 1];
+  int lo = 0, hi = c->nsample - 1;
+  while (hi - lo > 1) {
+    int mid = (lo + hi) / 2;
+    if (c->time[mid] <= t) lo = mid;
+    else hi = mid;
+  }
+  double s = (t - c->time[lo]) / (c->time[hi] - c->time[lo]);
+  return c->force[lo] + s * (c->force[hi] - c->force[lo]);
+}
+
+void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t, solver_load *out) {
+  for (int c = 0; c < x->ncable; c++) {
+    const cadin_exo_cable *cb = &x->cable[c];
+    double tension = cable_tension(cb, t);
+    int start = x->cable_point_start[c];
+    for (int i = 0; i < cb->npoint; i++) {
+      solver_load *ld = &out[start + i];
+      ld->body = x->cable_point_body[start + i];
+      const double *Rb = kin->body_R + 9 * ld->body;
+      solver_mat_vec(ld->point, Rb, cb->point + 3 * i);
+      hexi_v3_add(ld->point, ld->point, kin->body_p + 3 * ld->body);
+      hexi_v3_set(ld->force, 0, 0, 0);
+      hexi_v3_set(ld->torque, 0, 0, 0);
+    }
+    /* each straight piece pulls both its ends towards each other */
+    for (int i = 0; i + 1 < cb->npoint; i++) {
+      solver_load *a = &out[start + i], *b = &out[start + i + 1];
+      double u[3];
+      hexi_v3_sub(u, b->point, a->point);
+      if (hexi_v3_normalize(u) == 0.0) continue;
+      hexi_v3_axpy(a->force, a->force, tension, u);
+      hexi_v3_axpy(b->force, b->force, -tension, u);
+    }
+  }
+}
