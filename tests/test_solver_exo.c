@@ -39,7 +39,8 @@ static const char *LINK =
     "</objects></JointSet>\n"
     "</Model></OpenSimDocument>\n";
 
-/* A three-segment exoskeleton: cuff (root, posed) - hinge - brace - locked rail - pad, two frames,
+/* An exoskeleton of two parts: cuff (root, posed) - hinge - brace - locked rail - pad, with a strap
+ * fixed to the brace, and a separate belt (a second root, posed); three frames,
  * a cable with a tension series and one with a constant tension. @CUFF@ and @HINGE@ stand for the
  * cuff's and the hinge's names, @CSV@ for the tension file. */
 static const char *EXO_YAML =
@@ -58,14 +59,24 @@ static const char *EXO_YAML =
     "    mass: 0.3\n"
     "    com: [0.01, 0, -0.02]\n"
     "    inertia: {ixx: 4.0e-4, iyy: 5.0e-4, izz: 3.0e-4}\n"
+    "  - name: strap\n"
+    "    mass: 0.1\n"
+    "    inertia: {ixx: 1.0e-4, iyy: 1.0e-4, izz: 1.0e-4}\n"
+    "  - name: belt\n"
+    "    mass: 0.7\n"
+    "    com: [0, 0.05, 0]\n"
+    "    inertia: {ixx: 5.0e-3, iyy: 6.0e-3, izz: 4.0e-3}\n"
+    "    pose: {xyz: [-0.1, 1.1, 0.2], rpy: [90, 0, -40]}\n"
     "joints:\n"
     "  - {name: @HINGE@, type: revolute, parent: @CUFF@, child: brace, origin: {xyz: [0, 0, -0.3], rpy: [0, 0, 15]},\n"
     "     axis: [0, 1, 0], limits: [-10, 120]}\n"
     "  - {name: rail, type: prismatic, parent: brace, child: pad, origin: {xyz: [0, 0, -0.1]}, axis: [0, 0, -1],\n"
     "     limits: [0, 0.05], locked: true, value: 0.02}\n"
+    "  - {name: strap_fix, type: fixed, parent: brace, child: strap, origin: {xyz: [0.03, 0, -0.2], rpy: [0, 90, 0]}}\n"
     "frames:\n"
     "  - {name: cuff_frame, segment: @CUFF@, origin: {xyz: [0.05, 0.02, -0.1], rpy: [5, 10, -15]}}\n"
     "  - {name: pad_frame, segment: pad, origin: {xyz: [0.04, 0, -0.03]}}\n"
+    "  - {name: belt_frame, segment: belt, origin: {xyz: [0.1, 0, 0.02], rpy: [0, 0, 20]}}\n"
     "cables:\n"
     "  - name: assist\n"
     "    points:\n"
@@ -219,16 +230,19 @@ static void adds_bodies_joints_coordinates(void **state) {
   hexi_error err;
   hexi_error_clear(&err);
   assert_int_equal(solver_exo_add(spec, exo, &err), HEXI_OK);
-  assert_int_equal(spec->nbody, nb0 + 3);
-  assert_int_equal(spec->njoint, nj0 + 3);      /* cuff_root, hinge, rail */
-  assert_int_equal(spec->ncoordinate, nc0 + 8); /* six root coordinates, hinge, rail */
+  assert_int_equal(spec->nbody, nb0 + 5);
+  assert_int_equal(spec->njoint, nj0 + 5);       /* cuff_root, belt_root, hinge, rail, strap_fix */
+  assert_int_equal(spec->ncoordinate, nc0 + 14); /* six per root, hinge, rail; none for the fixed strap */
   solver_model *m = NULL;
   assert_int_equal(solver_model_compile(spec, &m, &err), HEXI_OK);
   cadin_osim_free(spec);
-  static const char *const names[] = {"cuff_tx", "cuff_ty", "cuff_tz", "cuff_rx", "cuff_ry", "cuff_rz", "hinge", "rail"};
-  for (int i = 0; i < 8; i++) assert_true(solver_model_coord(m, names[i]) >= 0);
-  assert_true(solver_model_joint(m, "cuff_root") >= 0);
+  static const char *const names[] = {"cuff_tx", "cuff_ty", "cuff_tz", "cuff_rx", "cuff_ry", "cuff_rz", "belt_tx",
+                                      "belt_ty", "belt_tz", "belt_rx", "belt_ry", "belt_rz", "hinge", "rail"};
+  for (int i = 0; i < 14; i++) assert_true(solver_model_coord(m, names[i]) >= 0);
   assert_int_equal(m->joint_parent[solver_model_joint(m, "cuff_root")], SOLVER_GROUND);
+  assert_int_equal(m->joint_parent[solver_model_joint(m, "belt_root")], SOLVER_GROUND);
+  assert_int_equal(m->joint_child[solver_model_joint(m, "strap_fix")], solver_model_body(m, "strap"));
+  assert_int_equal(solver_model_coord(m, "strap_fix"), -1);
   int rail = coord_id(m, "rail"), hinge = coord_id(m, "hinge");
   assert_int_equal(m->coord_locked[rail], 1);
   assert_close(m->coord_default[rail], 0.02, 1e-15);
@@ -236,7 +250,7 @@ static void adds_bodies_joints_coordinates(void **state) {
   assert_int_equal(m->coord_motion[hinge], CADIN_OSIM_ROTATIONAL);
   assert_close(m->coord_range[2 * hinge], -10 * DEG, 1e-12);
   assert_close(m->coord_range[2 * hinge + 1], 120 * DEG, 1e-12);
-  assert_close(solver_model_total_mass(m), 2.0 + 0.8 + 0.5 + 0.3, 1e-12);
+  assert_close(solver_model_total_mass(m), 2.0 + 0.8 + 0.5 + 0.3 + 0.1 + 0.7, 1e-12);
   /* mass properties: the segment's inertia tensor about its mass centre, as given */
   int cuff = solver_model_body(m, "cuff");
   for (int i = 0; i < 9; i++) assert_close(m->body_inertia[9 * cuff + i], exo->segment[0].inertia[i], 1e-15);
@@ -246,8 +260,11 @@ static void adds_bodies_joints_coordinates(void **state) {
   double *q = calloc((size_t)m->ncoord, sizeof *q);
   solver_model_default_q(m, q);
   assert_int_equal(solver_kinematics(m, q, k, &err), HEXI_OK);
+  int belt = solver_model_body(m, "belt");
   for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * cuff + i], exo->segment[0].pose0.p[i], 1e-12);
   for (int i = 0; i < 9; i++) assert_close(k->body_R[9 * cuff + i], exo->segment[0].pose0.R[i], 1e-12);
+  for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * belt + i], exo->segment[4].pose0.p[i], 1e-12);
+  for (int i = 0; i < 9; i++) assert_close(k->body_R[9 * belt + i], exo->segment[4].pose0.R[i], 1e-12);
   /* pad = cuff * hinge origin * brace-to-pad origin * 0.02 m along -z */
   const cadin_pose *P = &exo->segment[0].pose0, *H = &exo->joint[0].origin;
   double x[3] = {0, 0, -0.1 - 0.02}, y[3], z[3];
@@ -259,9 +276,13 @@ static void adds_bodies_joints_coordinates(void **state) {
   cadin_exo_attach a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0.2, 0.05, 0}, IDENTITY);
   solver_exo *xo = NULL;
   assert_int_equal(solver_exo_create(m, exo, 1, &a, "study.yaml", &xo, &err), HEXI_OK);
-  assert_int_equal(xo->ncoord, 8);
+  assert_int_equal(xo->ncoord, 14);
   assert_int_equal(xo->coord[0], coord_id(m, "cuff_tx"));
   assert_int_equal(xo->coord[5], coord_id(m, "cuff_rz"));
+  assert_int_equal(xo->coord[6], coord_id(m, "belt_tx"));
+  assert_int_equal(xo->coord[12], coord_id(m, "hinge"));
+  assert_int_equal(xo->nsegment, 5);
+  assert_int_equal(xo->segment_body[4], belt);
   assert_int_equal(xo->fitted[rail], 0);
   assert_int_equal(xo->fitted[hinge], 1);
   assert_int_equal(xo->fitted[coord_id(m, "q1")], 0);
@@ -287,32 +308,66 @@ static void axis_rot(const double u[3], double angle, double R[9]) {
   memcpy(R, M, sizeof M);
 }
 
+/* E of attachment a (frame f of the exoskeleton) and its target T in ground. */
+static void attach_poses(const rig *r, const cadin_exo_attach *a, int f, double pE[3], double RE[9], double pT[3],
+                         double RT[9]) {
+  const cadin_exo_frame *fr = &r->exo->frame[f];
+  frame_ground(r->kin, solver_model_body(r->m, fr->segment), fr->pose.p, fr->pose.R, pE, RE);
+  int h = strcmp(a->body, "ground") ? solver_model_body(r->m, a->body) : SOLVER_GROUND;
+  frame_ground(r->kin, h, a->pose.p, a->pose.R, pT, RT);
+}
+
 static void weld_fits_exactly(void **state) {
   (void)state;
-  double u[3] = {0.3, -0.5, 0.8}, R[9];
+  double u[3] = {0.3, -0.5, 0.8}, v[3] = {-0.2, 0.1, 0.9}, R[9], Rb[9];
   hexi_v3_normalize(u);
+  hexi_v3_normalize(v);
   axis_rot(u, 2.2, R);
-  cadin_exo_attach a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0.2, 0.05, -0.03}, R);
+  axis_rot(v, -0.7, Rb);
+  cadin_exo_attach a[2] = {weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0.2, 0.05, -0.03}, R),
+                           weld("belt_on_ground", "belt_frame", "ground", (double[3]){0.3, 1.2, -0.4}, Rb)};
   rig r;
-  rig_open(&r, "link.osim", LINK, test_exo("cuff", "hinge"), 1, &a);
-  r.q[coord_id(r.m, "q1")] = 0.4;
+  rig_open(&r, "link.osim", LINK, test_exo("cuff", "hinge"), 2, a);
   for (int frame = 0; frame < 3; frame++) {
     r.q[coord_id(r.m, "q1")] = 0.4 + 0.3 * frame;
     solver_exo_fit fit;
     place(&r, &fit);
     assert_true(fit.max_translation_m < EXACT_M);
     assert_true(fit.max_rotation_rad < EXACT_RAD);
-    assert_int_equal(fit.worst_attach, 0);
-    /* E and T coincide in ground */
-    const cadin_exo_frame *fr = &r.exo->frame[0];
-    double pE[3], RE[9], pT[3], RT[9];
-    frame_ground(r.kin, solver_model_body(r.m, "cuff"), fr->pose.p, fr->pose.R, pE, RE);
-    frame_ground(r.kin, solver_model_body(r.m, "link1"), a.pose.p, a.pose.R, pT, RT);
-    for (int i = 0; i < 3; i++) assert_close(pE[i], pT[i], EXACT_M);
-    for (int i = 0; i < 9; i++) assert_close(RE[i], RT[i], EXACT_RAD);
-    /* the rail stayed at its value, the hinge was free to stay where it was */
+    /* E and T coincide in ground, for both roots */
+    for (int k = 0; k < 2; k++) {
+      double pE[3], RE[9], pT[3], RT[9];
+      attach_poses(&r, &a[k], k == 0 ? 0 : 2, pE, RE, pT, RT);
+      for (int i = 0; i < 3; i++) assert_close(pE[i], pT[i], EXACT_M);
+      for (int i = 0; i < 9; i++) assert_close(RE[i], RT[i], EXACT_RAD);
+    }
+    /* the rail stayed at its value */
     assert_close(r.q[coord_id(r.m, "rail")], 0.02, 0);
   }
+  /* a later frame starts from the previous one: nothing left to do even when q forgot it */
+  solver_exo_fit fit;
+  int tx = coord_id(r.m, "cuff_tx");
+  double kept = r.q[tx];
+  r.q[tx] = 0.0;
+  place(&r, &fit);
+  assert_true(fit.iterations <= 1);
+  assert_close(r.q[tx], kept, EXACT_M);
+  /* every exoskeleton coordinate prescribed, the cuff moved 1 cm along ground x: the misfit
+   * reported is that displacement in T's axes */
+  int *prescribed = calloc((size_t)r.m->ncoord, sizeof *prescribed);
+  for (int i = 0; i < r.x->ncoord; i++) prescribed[r.x->coord[i]] = 1;
+  r.q[tx] = kept + 0.01;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_exo_place(r.x, prescribed, r.q, r.kin, &fit, &err), HEXI_OK);
+  assert_close(r.q[tx], kept + 0.01, 0);
+  assert_int_equal(fit.worst_attach, 0);
+  assert_true(fit.max_rotation_rad < EXACT_RAD);
+  double pE[3], RE[9], pT[3], RT[9];
+  attach_poses(&r, &a[0], 0, pE, RE, pT, RT);
+  double expect = 0.01 * fmax(fabs(RT[0]), fmax(fabs(RT[1]), fabs(RT[2]))); /* T's axes' x components */
+  assert_close(fit.max_translation_m, expect, EXACT_M);
+  free(prescribed);
   rig_close(&r);
 }
 
@@ -357,6 +412,24 @@ static cadin_exo *knee_exo(void) {
   return exo;
 }
 
+/* Weighted misfit of weld attachments (frame index f[k] of attachment k), computed here from
+ * the poses: sum of |p_E - p_T|^2 + (L theta)^2, theta the angle between E and T. */
+static double weld_cost(rig *r, const double *q, int nattach, const cadin_exo_attach *att, const int *f) {
+  hexi_error err;
+  assert_int_equal(solver_kinematics(r->m, q, r->kin, &err), HEXI_OK);
+  double cost = 0.0;
+  for (int k = 0; k < nattach; k++) {
+    double pE[3], RE[9], pT[3], RT[9], d[3], tr = 0.0;
+    attach_poses(r, &att[k], f[k], pE, RE, pT, RT);
+    hexi_v3_sub(d, pE, pT);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) tr += RT[3 * j + i] * RE[3 * j + i];
+    double theta = acos(fmax(-1.0, fmin(1.0, 0.5 * (tr - 1.0))));
+    cost += hexi_v3_dot(d, d) + pow(SOLVER_EXO_FIT_LENGTH_M * theta, 2);
+  }
+  return cost;
+}
+
 static void knee_exo_follows_flexion(void **state) {
   (void)state;
   double knee[3];
@@ -387,7 +460,34 @@ static void knee_exo_follows_flexion(void **state) {
       assert_true(fit.max_translation_m > 1e-5); /* the knee's translations are not a hinge's */
     }
     assert_close(r.q[coord_id(r.m, "shank_rail")], 0.025, 1e-15);
+    /* a least-squares minimum: moving any fitted coordinate either way raises the misfit */
+    static const int frame_of[2] = {0, 1}; /* thigh_cuff_centre, shank_cuff_centre */
+    double best = weld_cost(&r, r.q, 2, att, frame_of);
+    for (int i = 0; i < r.x->ncoord; i++) {
+      int c = r.x->coord[i];
+      if (!r.x->fitted[c]) continue;
+      double v = r.q[c];
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        r.q[c] = v + sgn * 1e-4;
+        assert_true(weld_cost(&r, r.q, 2, att, frame_of) >= best);
+      }
+      r.q[c] = v;
+    }
   }
+  /* the same posture again, exoskeleton coordinates forgotten in q: the fit starts from the last
+   * frame and has nothing to do; after a reset it starts from the closed-form guess again */
+  double kept[16];
+  assert_true(r.x->ncoord <= 16);
+  for (int i = 0; i < r.x->ncoord; i++) kept[i] = r.q[r.x->coord[i]], r.q[r.x->coord[i]] = 0.0;
+  r.q[coord_id(r.m, "shank_rail")] = 0.025;
+  solver_exo_fit fit;
+  place(&r, &fit);
+  assert_true(fit.iterations <= 1);
+  for (int i = 0; i < r.x->ncoord; i++) assert_close(r.q[r.x->coord[i]], kept[i], EXACT_M);
+  solver_exo_reset(r.x);
+  place(&r, &fit);
+  assert_true(fit.iterations > 1);
+  for (int i = 0; i < r.x->ncoord; i++) assert_close(r.q[r.x->coord[i]], kept[i], 1e-7);
   rig_close(&r);
 }
 
