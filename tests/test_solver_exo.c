@@ -272,6 +272,21 @@ static void adds_bodies_joints_coordinates(void **state) {
   for (int i = 0; i < 3; i++) z[i] = P->p[i] + P->R[3 * i] * y[0] + P->R[3 * i + 1] * y[1] + P->R[3 * i + 2] * y[2];
   int pad = solver_model_body(m, "pad");
   for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * pad + i], z[i], 1e-12);
+  /* the strap's orientation (its fixed joint turned 90 deg about y: Euler angles at gimbal lock) */
+  const double *S = exo->joint[2].origin.R;
+  double PH[9], PHS[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      PH[3 * i + j] = 0;
+      for (int l = 0; l < 3; l++) PH[3 * i + j] += P->R[3 * i + l] * H->R[3 * l + j];
+    }
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      PHS[3 * i + j] = 0;
+      for (int l = 0; l < 3; l++) PHS[3 * i + j] += PH[3 * i + l] * S[3 * l + j];
+    }
+  int strap = solver_model_body(m, "strap");
+  for (int i = 0; i < 9; i++) assert_close(k->body_R[9 * strap + i], PHS[i], 1e-12);
   /* the compiled exoskeleton: roots first, fitted = unlocked */
   cadin_exo_attach a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0.2, 0.05, 0}, IDENTITY);
   solver_exo *xo = NULL;
@@ -375,16 +390,6 @@ static void weld_fits_exactly(void **state) {
  * (left) = -z, its z (proximal) = y. Columns are the exoskeleton's axes. */
 static const double ALIGN[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
 
-/* Attachments of the bundled knee exoskeleton on gait2392's right leg, with the exoskeleton's
- * knee hinge on the knee centre at full extension: thigh cuff on femur_r, shank cuff on tibia_r. */
-static void knee_attachments(cadin_exo_attach att[2], const double knee_in_femur[3]) {
-  /* cuff frames from the hinge: thigh (0.08, 0, 0.34), shank (0.065, 0, -0.185) in exo axes */
-  double thigh[3] = {knee_in_femur[0] + 0.08, knee_in_femur[1] + 0.34, knee_in_femur[2]};
-  double shank[3] = {0.065, -0.185, 0.0};
-  att[0] = weld("thigh_cuff", "thigh_cuff_centre", "femur_r", thigh, ALIGN);
-  att[1] = weld("shank_cuff", "shank_cuff_centre", "tibia_r", shank, ALIGN);
-}
-
 /* The tibia origin (knee centre) in the femur frame at gait2392's default posture. */
 static void knee_centre(double knee[3]) {
   solver_model *m = test_load_model(GAIT2392, NULL);
@@ -412,6 +417,18 @@ static cadin_exo *knee_exo(void) {
   return exo;
 }
 
+/* Attachments of the bundled knee exoskeleton on gait2392's right leg, with the exoskeleton's
+ * knee hinge on the knee centre at full extension: thigh cuff on femur_r, shank cuff on tibia_r. */
+static void knee_attachments(cadin_exo_attach att[2]) {
+  double knee_in_femur[3];
+  knee_centre(knee_in_femur);
+  /* cuff frames from the hinge: thigh (0.08, 0, 0.34), shank (0.065, 0, -0.185) in exo axes */
+  double thigh[3] = {knee_in_femur[0] + 0.08, knee_in_femur[1] + 0.34, knee_in_femur[2]};
+  double shank[3] = {0.065, -0.185, 0.0};
+  att[0] = weld("thigh_cuff", "thigh_cuff_centre", "femur_r", thigh, ALIGN);
+  att[1] = weld("shank_cuff", "shank_cuff_centre", "tibia_r", shank, ALIGN);
+}
+
 /* Weighted misfit of weld attachments (frame index f[k] of attachment k), computed here from
  * the poses: sum of |p_E - p_T|^2 + (L theta)^2, theta the angle between E and T. */
 static double weld_cost(rig *r, const double *q, int nattach, const cadin_exo_attach *att, const int *f) {
@@ -432,10 +449,8 @@ static double weld_cost(rig *r, const double *q, int nattach, const cadin_exo_at
 
 static void knee_exo_follows_flexion(void **state) {
   (void)state;
-  double knee[3];
-  knee_centre(knee);
   cadin_exo_attach att[2];
-  knee_attachments(att, knee);
+  knee_attachments(att);
   rig r;
   rig_open(&r, GAIT2392, NULL, knee_exo(), 2, att);
   int human_knee = coord_id(r.m, "knee_angle_r"), exo_knee = coord_id(r.m, "knee");
@@ -493,10 +508,8 @@ static void knee_exo_follows_flexion(void **state) {
 
 static void misalignment_offset_moves_the_exoskeleton(void **state) {
   (void)state;
-  double knee[3];
-  knee_centre(knee);
   cadin_exo_attach att[2];
-  knee_attachments(att, knee);
+  knee_attachments(att);
   rig aligned, offset;
   rig_open(&aligned, GAIT2392, NULL, knee_exo(), 1, att);
   att[0].offset.p[0] = 0.02; /* e-knee 2 cm anterior */
@@ -525,10 +538,8 @@ static void misalignment_offset_moves_the_exoskeleton(void **state) {
 
 static void standing_with_exoskeleton_net_forces(void **state) {
   (void)state;
-  double knee[3];
-  knee_centre(knee);
   cadin_exo_attach att[2];
-  knee_attachments(att, knee);
+  knee_attachments(att);
   rig r;
   rig_open(&r, GAIT2392, NULL, knee_exo(), 2, att);
   r.q[coord_id(r.m, "knee_angle_r")] = -20 * DEG;
