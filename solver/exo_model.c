@@ -5,10 +5,9 @@
  *                      coordinates), before the model is compiled;
  *   solver_exo_create  attachments, cables and the fitted coordinates resolved to ids;
  *   solver_exo_place   the exoskeleton coordinates fitted to the attachments each frame
- *                      (Levenberg–Marquardt, Jacobian by central finite differences through
- *                      solver_kinematics: the residual goes through the rotation logarithm,
- *                      whose derivative an analytic Jacobian would have to carry, and a
- *                      kinematics pass costs microseconds);
+ *                      (Levenberg–Marquardt with an analytic Jacobian from the joint axes that
+ *                      solver_kinematics leaves, through the derivative of the rotation
+ *                      logarithm: one kinematics pass per trial step);
  *   solver_exo_fill    the attachment reactions as extra columns of C f = d;
  *   solver_exo_cable_loads, solver_exo_reaction.
  * The damped Gauss–Newton loop is a few lines over LAPACK's dposv; no library in Debian fits
@@ -26,7 +25,7 @@ void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const in
 #define EXO_ROOT_SUFFIX "_root"
 #define EXO_RANGE_ROT_RAD (2.0 * CADIN_PI) /* range +/- of an exoskeleton rotation without limits, rad */
 #define EXO_RANGE_LIN_M 1.0                /* range +/- of a root translation or a prismatic joint without limits, m */
-#define EXO_FD_STEP 1e-6                   /* central-difference step of the fit Jacobian, rad or m */
+#define EXO_LOG_SERIES 1e-4                /* rad: below this angle the log Jacobian uses its series */
 #define EXO_LM_LAMBDA0 1e-3                /* first Marquardt damping (relative to the diagonal of J^T J) */
 #define EXO_LM_DOWN 0.1                    /* damping factor after an accepted step */
 #define EXO_LM_UP 10.0                     /* damping factor after a rejected step */
@@ -50,7 +49,7 @@ typedef struct exo_full {
   /* x->work, carved: */
   double *prev;     /* fitted values of the previous placement per exoskeleton coordinate (ncoord) */
   double *J;        /* Jacobian of the weighted residual, column-major (nextra x ncoord) */
-  double *res, *res_try, *res_plus; /* weighted residuals, m (nextra each) */
+  double *res, *res_try;            /* weighted residuals, m (nextra each) */
   double *A;        /* damped normal matrix (ncoord x ncoord) */
   double *g, *delta, *q_keep;       /* (ncoord each) */
 } exo_full;
@@ -594,9 +593,9 @@ hexi_status solver_exo_create(const solver_model *m, const cadin_exo *exo, int n
     for (int i = 0; i < exo->cable[c].npoint; i++) x->cable_point_body[p++] = x->segment_body[exo->cable[c].point_segment_id[i]];
   }
   x->cable_point_start[x->ncable] = x->nload;
-  /* fit workspace: prev, J, three residuals, A, g, delta, q_keep */
+  /* fit workspace: prev, J, two residuals, A, g, delta, q_keep */
   size_t nc = (size_t)x->ncoord, nr = (size_t)x->nextra;
-  x->work = calloc(nc + nr * nc + 3 * nr + nc * nc + 3 * nc + 1, sizeof *x->work);
+  x->work = calloc(nc + nr * nc + 2 * nr + nc * nc + 3 * nc + 1, sizeof *x->work);
   if (!x->work) {
     st = oom(err);
     goto fail;
@@ -605,8 +604,7 @@ hexi_status solver_exo_create(const solver_model *m, const cadin_exo *exo, int n
   e->J = e->prev + nc;
   e->res = e->J + nr * nc;
   e->res_try = e->res + nr;
-  e->res_plus = e->res_try + nr;
-  e->A = e->res_plus + nr;
+  e->A = e->res_try + nr;
   e->g = e->A + nc * nc;
   e->delta = e->g + nc;
   e->q_keep = e->delta + nc;
@@ -618,6 +616,69 @@ fail:
 }
 
 /* ---------------------------------------------------------------- solver_exo_place */
+
+/* 1 when joint j is on the path from body b to the ground. */
+static int on_path(const solver_model *m, int b, int j) {
+  for (int jj = m->body_joint[b]; jj >= 0; jj = m->body_joint[m->joint_parent[jj]])
+    if (jj == j) return 1;
+  return 0;
+}
+
+/* d log(exp(delta) Q) / d delta = J_l^-1(phi) for phi = log Q: I - [phi]/2 + k [phi]^2 with
+ * k = 1/theta^2 - (1 + cos theta) / (2 theta sin theta) (series 1/12 + theta^2/720 near 0). */
+static void log_jacobian(const double phi[3], double Jinv[9]) {
+  double theta = hexi_v3_norm(phi), k;
+  if (theta < EXO_LOG_SERIES) k = 1.0 / 12.0 + theta * theta / 720.0;
+  else k = 1.0 / (theta * theta) - (1.0 + cos(theta)) / (2.0 * theta * sin(theta));
+  double P[9] = {0, -phi[2], phi[1], phi[2], 0, -phi[0], -phi[1], phi[0], 0}, P2[9];
+  solver_mat_mul(P2, P, P);
+  for (int i = 0; i < 9; i++) Jinv[i] = (i % 4 == 0) - 0.5 * P[i] + k * P2[i];
+}
+
+/* Jacobian of the weighted residual with respect to the fitted coordinates (e->J, column-major
+ * nextra x nfit), analytically from the joint axes of kin: a unit speed of a coordinate turns
+ * (about its rotation axes, through the joint's child-frame origin) or slides (along its
+ * translation axes) every body below its joint; E's origin moves with v, E turns with w;
+ * translations give R_T^T v, rotations J_l^-1(phi) R_T^T w. Exoskeleton coordinates drive no
+ * couplers and no human body. */
+static void jacobian(exo_full *e, const solver_kin *kin, int nfit) {
+  solver_exo *x = &e->pub;
+  const solver_model *m = x->model;
+  int nr = x->nextra;
+  memset(e->J, 0, (size_t)nr * (size_t)nfit * sizeof *e->J);
+  for (int a = 0, row = 0; a < x->nattach; a++) {
+    double pE[3], RE[9], pT[3], RT[9], misfit[6], Jinv[9];
+    frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
+    frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
+    attach_misfit(x, kin, a, misfit);
+    log_jacobian(misfit + 3, Jinv);
+    for (int i = 0; i < nfit; i++) {
+      int c = x->coord[e->fit[i]], j = m->coord_joint[c];
+      if (!on_path(m, x->attach_exo_body[a], j)) continue;
+      double v[3] = {0, 0, 0}, w[3] = {0, 0, 0}, r[3], t[3], dT[6];
+      for (int ax = 0; ax < 6; ax++) {
+        if (m->joint_axis_coord[6 * j + ax] != c) continue;
+        double s = kin->joint_rate[6 * j + ax];
+        const double *u = kin->joint_axis_g + 18 * j + 3 * ax;
+        if (ax < 3) {
+          hexi_v3_sub(r, pE, kin->joint_origin + 3 * j);
+          hexi_v3_cross(t, u, r);
+          hexi_v3_axpy(v, v, s, t);
+          hexi_v3_axpy(w, w, s, u);
+        } else {
+          hexi_v3_axpy(v, v, s, u);
+        }
+      }
+      solver_mat_tvec(dT, RT, v);
+      solver_mat_tvec(t, RT, w);
+      solver_mat_vec(dT + 3, Jinv, t);
+      double *col = e->J + (size_t)i * nr;
+      for (int d = 0, k = row; d < 6; d++)
+        if (x->attach_constrain[6 * a + d]) col[k++] = d < 3 ? dT[d] : SOLVER_EXO_FIT_LENGTH_M * dT[d];
+    }
+    for (int d = 0; d < 6; d++) row += x->attach_constrain[6 * a + d];
+  }
+}
 
 /* Closed-form first guess: each root segment turned and moved so that its first attachment's
  * E coincides with T, with the other coordinates as in q. kin holds kinematics of q. */
@@ -705,19 +766,7 @@ hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, so
     double cost = sum_sq(e->res, nr), lambda = EXO_LM_LAMBDA0;
     while (iter < SOLVER_EXO_FIT_MAX_ITER && cost > EXO_COST_ZERO) {
       iter++;
-      /* Jacobian by central differences */
-      for (int i = 0; i < nfit; i++) {
-        int c = x->coord[e->fit[i]];
-        double v = q[c], *col = e->J + (size_t)i * nr;
-        q[c] = v + EXO_FD_STEP;
-        if ((st = solver_kinematics(m, q, kin, err))) return st;
-        residual(x, kin, e->res_plus);
-        q[c] = v - EXO_FD_STEP;
-        if ((st = solver_kinematics(m, q, kin, err))) return st;
-        residual(x, kin, e->res_try);
-        q[c] = v;
-        for (int k = 0; k < nr; k++) col[k] = (e->res_plus[k] - e->res_try[k]) / (2.0 * EXO_FD_STEP);
-      }
+      jacobian(e, kin, nfit);
       for (int i = 0; i < nfit; i++) {
         e->q_keep[i] = q[x->coord[e->fit[i]]];
         double gi = 0.0;

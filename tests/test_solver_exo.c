@@ -23,6 +23,7 @@
 #define NE_TOL 1e-8       /* N or N m: ||C f - d|| of inverse dynamics */
 #define LOAD_TOL 1e-9     /* N or N m: sums of internal cable loads */
 #define KNEE_TOL (3 * DEG) /* rad: exoskeleton knee against the human knee angle up to 90 deg of flexion */
+#define JUMP_ITER_MAX 12  /* Gauss–Newton iterations to recover from a 1.5 rad jump (exact fit) */
 #define KNEE_MISFIT_MAX 0.01 /* m: gait2392's knee translations leave less than this */
 
 /* One link on a pin about z at 1 m above the ground origin, gravity -y. */
@@ -358,6 +359,18 @@ static void weld_fits_exactly(void **state) {
     }
     /* the rail stayed at its value */
     assert_close(r.q[coord_id(r.m, "rail")], 0.02, 0);
+  }
+  /* a jump of the human by 1.5 rad from the last frame: Gauss–Newton from the previous values
+   * through large rotation misfits, converging fast to the exact fit */
+  {
+    solver_exo_fit jump;
+    r.q[coord_id(r.m, "q1")] += 1.5;
+    place(&r, &jump);
+    fprintf(stderr, "jump of 1.5 rad: %d iterations, misfit %.3g m %.3g rad\n", jump.iterations,
+            jump.max_translation_m, jump.max_rotation_rad);
+    assert_true(jump.iterations <= JUMP_ITER_MAX);
+    assert_true(jump.max_translation_m < EXACT_M);
+    assert_true(jump.max_rotation_rad < EXACT_RAD);
   }
   /* a later frame starts from the previous one: nothing left to do even when q forgot it */
   solver_exo_fit fit;
