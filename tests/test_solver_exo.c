@@ -584,12 +584,25 @@ static void standing_with_exoskeleton_net_forces(void **state) {
   double ty = tau[coord_id(r.m, "pelvis_ty")];
   assert_close(ty / (total * g), 1.0, MG_RTOL);
   /* the attachments hold the exoskeleton's weight */
-  double sum[3] = {0, 0, 0};
+  double sum[3] = {0, 0, 0}, moment[3] = {0, 0, 0}, t[3];
   for (int a = 0; a < r.x->nattach; a++) {
-    double F[3], M[3];
+    double F[3], M[3], pE[3], RE[9], pT[3], RT[9];
     solver_exo_reaction(r.x, eq, f, 0, a, F, M);
     hexi_v3_add(sum, sum, F);
+    attach_poses(&r, &att[a], a, pE, RE, pT, RT); /* frames 0, 1: the cuff centres */
+    hexi_v3_cross(t, pE, F);
+    hexi_v3_add(moment, moment, t);
+    hexi_v3_add(moment, moment, M);
   }
+  /* ... and its weight's moment about the ground origin */
+  for (int s = 0; s < r.x->nsegment; s++) {
+    int b = r.x->segment_body[s];
+    double w[3];
+    hexi_v3_scale(w, r.m->gravity, r.m->body_mass[b]);
+    hexi_v3_cross(t, r.dyn->com_pos + 3 * b, w);
+    hexi_v3_add(moment, moment, t);
+  }
+  for (int i = 0; i < 3; i++) assert_close(moment[i], 0.0, MG_RTOL * exo_mass * g);
   assert_close(sum[0], 0.0, MG_RTOL * exo_mass * g);
   assert_close(sum[1] / (exo_mass * g), 1.0, MG_RTOL);
   assert_close(sum[2], 0.0, MG_RTOL * exo_mass * g);
