@@ -9,6 +9,8 @@
 #include <string.h>
 
 #define IPOPT_TOL 1e-16      /* Ipopt's tol, constr_viol_tol, dual_inf_tol and compl_inf_tol */
+#define IPOPT_TOL_MINMAX 1e-12 /* the same for min/max: on these degenerate LPs Ipopt creeps for thousands of
+                                 iterations below this (and stops short of 1e-16); our KKT check judges */
 #define IPOPT_MIN_ITER 3000  /* Ipopt iteration limit at least this */
 #define IPOPT_START_ACT 0.1  /* starting activation (or half the upper bound when smaller) */
 #define IPOPT_MU_MIN 1e-20  /* let the barrier go far below the default for exact complementarity */
@@ -171,12 +173,13 @@ hexi_status solver_ipopt_solve(const solver_problem *p, const solver_options *op
   }
   ip = CreateIpoptProblem(nvar, xl, xu, ncon, gl, gu, nele_jac, nele_hess, 0, ev_f, ev_g, ev_grad_f, ev_jac_g, ev_h);
   if (!ip) goto oom;
+  double tol = D.minmax ? IPOPT_TOL_MINMAX : IPOPT_TOL;
   AddIpoptIntOption(ip, "print_level", 0);
   AddIpoptStrOption(ip, "sb", "yes");
-  AddIpoptNumOption(ip, "tol", IPOPT_TOL);
-  AddIpoptNumOption(ip, "constr_viol_tol", IPOPT_TOL);
-  AddIpoptNumOption(ip, "dual_inf_tol", IPOPT_TOL);
-  AddIpoptNumOption(ip, "compl_inf_tol", IPOPT_TOL);
+  AddIpoptNumOption(ip, "tol", tol);
+  AddIpoptNumOption(ip, "constr_viol_tol", tol);
+  AddIpoptNumOption(ip, "dual_inf_tol", tol);
+  AddIpoptNumOption(ip, "compl_inf_tol", tol);
   AddIpoptNumOption(ip, "acceptable_tol", IPOPT_ACCEPTABLE_TOL);
   AddIpoptNumOption(ip, "bound_relax_factor", 0.0);
   AddIpoptNumOption(ip, "mu_min", IPOPT_MU_MIN);

@@ -8,7 +8,7 @@
  * failed; they are kept as problem JSON under tests/data/ (dumped with
  * solver_problem_write_json). Checks: fast == Ipopt and both optimal, cold and warm; the
  * phase-1 LP finds them feasible; the min/max LP meets the equations and is no larger than
- * the largest activation of any admissible point.
+ * the largest activation of any admissible point, and Ipopt finds the same min/max optimum.
  * A fourth frame comes from the balanced squat bundled now (t = 1.6 s, every activation
  * below 0.42): the fast path used to reach a scaled residual of 2e-11, just above its
  * tolerance, and wander there until it fell back to Ipopt after 136 steps. */
@@ -141,6 +141,10 @@ static void minmax_meets_equations(void **state) {
     for (int i = 0; i < p->n; i++) amm = fmax(amm, act[i]);
     assert_true(r.objective <= apoly * (1 + 1e-9));
     assert_true(fabs(amm - r.objective) <= 1e-9 * (1 + r.objective));
+    /* the reference path solves the same LP (it used to stop at max_iter on these frames) */
+    solver_result ri = solve(p, ws, SOLVER_IPOPT, 0, NULL);
+    assert_kkt(&ri);
+    assert_true(fabs(ri.objective - r.objective) <= OBJ_REL_TOL * r.objective);
     free(act);
     solver_workspace_destroy(ws);
     solver_problem_destroy(p);
