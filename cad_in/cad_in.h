@@ -606,6 +606,12 @@ typedef struct cadin_study {
   double residual_force;      /* N (default 10; 0 with residual_moment 0: none) */
   double residual_moment;     /* N·m (default 10) */
   char residual_body[CADIN_LABEL_MAX]; /* "" = automatic (the pelvis) */
+  /* lines of the file, for messages of later checks against the model (0 when absent) */
+  int model_line;             /* model: */
+  int motion_line;            /* motion: */
+  int exo_line;               /* exoskeleton: */
+  int recruitment_line;       /* recruitment: (criterion, residual body) */
+  double length_scale;        /* metres per length_unit of the file */
 } cadin_study;
 
 /* Read a study file and the exoskeleton description it names. Errors (HEXI_EINPUT,

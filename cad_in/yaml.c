@@ -1,0 +1,143 @@
+/* Helpers of the YAML readers (libfyaml), shared by exo_yaml.c and study.c: see yaml_private.h. */
+#include "cad_in/yaml_private.h"
+#include "cad_in/exo_private.h"
+#include "cad_in/text_private.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (CADIN_PI / 180.0)
+
+/* 1-based line of a node (a mapping or sequence: of its first scalar). */
+int cadin_yaml_line(struct fy_node *n) {
+  while (n) {
+    if (fy_node_is_scalar(n)) {
+      struct fy_token *t = fy_node_get_scalar_token(n);
+      const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
+      return m ? m->line + 1 : 0;
+    }
+    void *it = NULL;
+    if (fy_node_is_mapping(n)) {
+      struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
+      n = p ? fy_node_pair_key(p) : NULL;
+    } else {
+      n = fy_node_sequence_iterate(n, &it);
+    }
+  }
+  return 0;
+}
+
+hexi_status cadin_yaml_bad(cadin_yaml *c, struct fy_node *n, const char *fmt, const char *a, const char *b) {
+  char msg[600];
+  snprintf(msg, sizeof msg, fmt, a, b);
+  return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: %s", c->path, cadin_yaml_line(n), msg);
+}
+
+hexi_status cadin_yaml_number(cadin_yaml *c, struct fy_node *n, const char *key, double *x) {
+  const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;
+  if (!s || !cadin_parse_double(s, x)) return cadin_yaml_bad(c, n, "'%s' needs a finite number, not '%s'", key, s ? s : "a list or map");
+  return HEXI_OK;
+}
+
+hexi_status cadin_yaml_vec3(cadin_yaml *c, struct fy_node *n, const char *key, double scale, double x[3]) {
+  if (!n || !fy_node_is_sequence(n) || fy_node_sequence_item_count(n) != 3)
+    return cadin_yaml_bad(c, n, "'%s' needs three numbers [x, y, z]%s", key, "");
+  for (int k = 0; k < 3; k++) {
+    hexi_status st = cadin_yaml_number(c, fy_node_sequence_get_by_index(n, k), key, &x[k]);
+    if (st) return st;
+    x[k] *= scale;
+  }
+  return HEXI_OK;
+}
+
+hexi_status cadin_yaml_string(cadin_yaml *c, struct fy_node *n, const char *key, char *buf, size_t size) {
+  const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;
+  if (!s || !*s || strlen(s) >= size) return cadin_yaml_bad(c, n, "'%s' needs a name or file name (at most %s characters)", key, size > 200 ? "4095" : "127");
+  snprintf(buf, size, "%s", s);
+  return HEXI_OK;
+}
+
+hexi_status cadin_yaml_boolean(cadin_yaml *c, struct fy_node *n, const char *key, int *b) {
+  const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : "";
+  if (!strcmp(s, "true") || !strcmp(s, "yes")) *b = 1;
+  else if (!strcmp(s, "false") || !strcmp(s, "no")) *b = 0;
+  else return cadin_yaml_bad(c, n, "'%s' needs true or false, not '%s'", key, s);
+  return HEXI_OK;
+}
+
+/* Every key of map must be in allowed (NULL-terminated), and map a mapping. */
+hexi_status cadin_yaml_keys(cadin_yaml *c, struct fy_node *map, const char *what, const char *const *allowed) {
+  if (!map || !fy_node_is_mapping(map)) return cadin_yaml_bad(c, map, "%s must be a map of keys%s", what, "");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(map, &it))) {
+    const char *k = fy_node_get_scalar0(fy_node_pair_key(p));
+    int ok = 0;
+    for (int i = 0; allowed[i] && !ok; i++) ok = k && !strcmp(k, allowed[i]);
+    if (!ok) {
+      char list[400] = "";
+      for (int i = 0; allowed[i]; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", allowed[i]);
+      char what_key[300];
+      snprintf(what_key, sizeof what_key, "%.100s: unknown key '%.100s'", what, k ? k : "?");
+      return cadin_yaml_bad(c, fy_node_pair_key(p), "%s; known keys: %s", what_key, list);
+    }
+  }
+  return HEXI_OK;
+}
+
+struct fy_node *cadin_yaml_get(struct fy_node *map, const char *key) {
+  return map && fy_node_is_mapping(map) ? fy_node_mapping_lookup_by_string(map, key, FY_NT) : NULL;
+}
+
+/* {xyz: [..], rpy: [..]} (both optional) into pose; lengths in length_unit, rpy in degrees. */
+hexi_status cadin_yaml_pose(cadin_yaml *c, struct fy_node *n, const char *key, cadin_pose *out) {
+  static const char *const k[] = {"xyz", "rpy", NULL};
+  cadin_pose_identity(out);
+  if (!n) return HEXI_OK;
+  hexi_status st = cadin_yaml_keys(c, n, key, k);
+  double rpy[3] = {0, 0, 0};
+  if (!st && cadin_yaml_get(n, "xyz")) st = cadin_yaml_vec3(c, cadin_yaml_get(n, "xyz"), "xyz", c->length, out->p);
+  if (!st && cadin_yaml_get(n, "rpy")) st = cadin_yaml_vec3(c, cadin_yaml_get(n, "rpy"), "rpy", DEG, rpy);
+  if (!st) cadin_rpy_to_R(rpy, out->R);
+  return st;
+}
+
+/* Items of a sequence under key (absent: none). */
+hexi_status cadin_yaml_items(cadin_yaml *c, struct fy_node *root, const char *key, struct fy_node **seq, int *n) {
+  *seq = cadin_yaml_get(root, key);
+  *n = 0;
+  if (!*seq) return HEXI_OK;
+  if (!fy_node_is_sequence(*seq)) return cadin_yaml_bad(c, *seq, "'%s' must be a list (items starting with '-')%s", key, "");
+  *n = fy_node_sequence_item_count(*seq);
+  return HEXI_OK;
+}
+
+/* Parse the file; on a syntax error, the first message libfyaml collected. */
+struct fy_document *cadin_yaml_parse(const char *path, hexi_error *err) {
+  struct fy_diag_cfg dcfg;
+  fy_diag_cfg_default(&dcfg);
+  struct fy_diag *diag = fy_diag_create(&dcfg);
+  if (diag) fy_diag_set_collect_errors(diag, true);
+  struct fy_parse_cfg cfg = {NULL, FYPCF_QUIET, NULL, diag};
+  struct fy_document *doc = fy_document_build_from_file(&cfg, path);
+  if (!doc) {
+    void *it = NULL;
+    struct fy_diag_error *e = diag ? fy_diag_errors_iterate(diag, &it) : NULL;
+    if (e) hexi_fail(err, HEXI_EINPUT, "%s:%d: not valid YAML: %s", path, e->line + 1, e->msg);
+    else hexi_fail(err, HEXI_EINPUT, "%s: not valid YAML", path);
+  }
+  if (diag) fy_diag_destroy(diag);
+  return doc;
+}
+
+hexi_status cadin_yaml_length_unit(cadin_yaml *c, struct fy_node *root, const char *key) {
+  struct fy_node *n = cadin_yaml_get(root, key);
+  if (!n) return HEXI_OK;
+  char u[16];
+  hexi_status st = cadin_yaml_string(c, n, key, u, sizeof u);
+  if (st) return st;
+  if (!(c->length = cadin_unit_scale(u))) return cadin_yaml_bad(c, n, "length_unit '%s' is not one of mm, cm, m, in%s", u, "");
+  return HEXI_OK;
+}
+
