@@ -140,3 +140,14 @@ int cli_report(const char *command, const hexi_error *err) {
   fprintf(stderr, "hexi %s: error: %s\n", command, err->msg[0] ? err->msg : "failed");
   return err->status == HEXI_OK ? HEXI_ECOMPUTE : (int)err->status;
 }
+
+#ifndef HEXI_DATA_DIR
+#define HEXI_DATA_DIR "data"
+#endif
+#define CLI_DEFAULT_MODEL "models/gait2392_thelen2003muscle.osim"
+
+const char *cli_default_model(char *buf, size_t size) {
+  const char *data = getenv("HEXI_DATA");
+  snprintf(buf, size, "%s/%s", data && *data ? data : HEXI_DATA_DIR, CLI_DEFAULT_MODEL);
+  return buf;
+}

@@ -43,6 +43,16 @@ int cli_report(const char *command, const hexi_error *err);
  * seconds): commands then show stage progress on stderr (silenced by --quiet). */
 #define CLI_PROGRESS_MIN_TRIANGLES 100000
 
+/* Path of the bundled default human model (gait2392) into buf: under $HEXI_DATA when set and
+ * not empty, else under the data/ folder hexi was built from. Returns buf. */
+const char *cli_default_model(char *buf, size_t size);
+
+/* The study form of a command (hexi id STUDY.yaml -o DIR): 1 when the first positional
+ * argument of argv (skipping options and their values) ends in .yaml or .yml. */
+int cli_study_form(int argc, char **argv);
+/* hexi id STUDY.yaml -o DIR (app/cmd_study.c), which cmd_id dispatches to. */
+int cmd_id_study(int argc, char **argv);
+
 /* Subcommands: each is int cmd_<name>(int argc, char **argv), argv[0] the name. */
 typedef struct cli_command {
   const char *name;

@@ -3,16 +3,13 @@
  * in OpenSim's ID output format (docs/inverse-dynamics.md). */
 #include "app/cli.h"
 #include "cad_in/cad_in.h"
+#include "reports/reports.h"
 #include "solver/solver.h"
 
 #include <cjson/cJSON.h>
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef HEXI_DATA_DIR
-#define HEXI_DATA_DIR "data"
-#endif
-#define DEFAULT_MODEL "models/gait2392_thelen2003muscle.osim"
 #define DEFAULT_LOWPASS_HZ 6.0 /* issue 4: default cut-off of the coordinate filter */
 
 typedef struct id_run {
@@ -52,24 +49,11 @@ static void id_free(id_run *r) {
 static hexi_status prepare_motion(id_run *r, const char *path, double t0, double t1, double lowpass, hexi_error *err) {
   const solver_model *m = r->model;
   cadin_motion *mo = r->motion;
-  int *rot = calloc((size_t)mo->ncol + 1, sizeof *rot);
   r->col = calloc((size_t)m->ncoord + 1, sizeof *r->col);
   r->time = calloc((size_t)mo->nrow, sizeof *r->time);
-  if (!rot || !r->col || !r->time) {
-    free(rot);
-    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory reading %s", path);
-  }
-  for (int c = 0; c < m->ncoord; c++) {
-    r->col[c] = cadin_motion_column(mo, m->coord_name[c]);
-    if (r->col[c] < 0 && !m->coord_locked[c] && m->coord_coupler[c] < 0) {
-      free(rot);
-      return hexi_fail(err, HEXI_EINPUT, "%s: no column for coordinate '%s' of model '%s'; give every unlocked "
-                       "coordinate a column named after it", path, m->coord_name[c], m->name);
-    }
-    if (r->col[c] >= 0) rot[r->col[c]] = m->coord_motion[c] != CADIN_OSIM_TRANSLATIONAL;
-  }
-  cadin_motion_to_radians(mo, rot);
-  free(rot);
+  if (!r->col || !r->time) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory reading %s", path);
+  hexi_status st = solver_motion_columns(m, mo, NULL, r->col, err);
+  if (st) return st;
   int n = 0;
   for (int i = 0; i < mo->nrow; i++)
     if (mo->time[i] >= t0 && mo->time[i] <= t1) r->time[n++] = mo->time[i];
@@ -79,23 +63,14 @@ static hexi_status prepare_motion(id_run *r, const char *path, double t0, double
   return cadin_motion_frames_make(mo, r->time, n, lowpass, &r->frames, err);
 }
 
-static const double TIBIA_AXIS[3] = {0, 1, 0}; /* gait2392's tibia: body y along the shank, up */
-
-/* The tibia next to joint j (its child or its parent), by OpenSim's body names "tibia_*";
- * -1 when neither is a tibia. */
-static int tibia_of(const solver_model *m, int j) {
-  int b[2] = {m->joint_child[j], m->joint_parent[j]};
-  for (int i = 0; i < 2; i++)
-    if (strncmp(m->body_name[b[i]], "tibia", 5) == 0) return b[i];
-  return -1;
-}
+static const double TIBIA_AXIS[3] = SOLVER_TIBIA_AXIS;
 
 static void write_loads_header(FILE *fp, const solver_model *m) {
   static const char *comp[] = {"fx", "fy", "fz", "mx", "my", "mz"};
   fprintf(fp, "time_s");
   for (int j = 0; j < m->njoint; j++) {
     for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s_%s", m->joint_name[j], comp[c], c < 3 ? "N" : "Nm");
-    if (tibia_of(m, j) >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
+    if (solver_joint_tibia(m, j) >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
   }
   fprintf(fp, "\n");
 }
@@ -106,7 +81,7 @@ static void write_loads_row(FILE *fp, const id_run *r, double t) {
   for (int j = 0; j < m->njoint; j++) {
     for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_force[3 * j + c]);
     for (int c = 0; c < 3; c++) fprintf(fp, ",%.10g", r->dyn->joint_moment[3 * j + c]);
-    int tib = tibia_of(m, j);
+    int tib = solver_joint_tibia(m, j);
     if (tib >= 0) fprintf(fp, ",%.10g", solver_joint_compression(r->kin, r->dyn, j, tib, TIBIA_AXIS));
   }
   fprintf(fp, "\n");
@@ -124,7 +99,7 @@ static void write_muscles_header(FILE *fp, const solver_eq *eq) {
     if (eq->joint_nmobile[j] == 6) continue;
     fprintf(fp, ",%s_reaction_fx_N,%s_reaction_fy_N,%s_reaction_fz_N", m->joint_name[j], m->joint_name[j],
             m->joint_name[j]);
-    if (tibia_of(m, j) >= 0) fprintf(fp, ",%s_reaction_tibia_compression_N", m->joint_name[j]);
+    if (solver_joint_tibia(m, j) >= 0) fprintf(fp, ",%s_reaction_tibia_compression_N", m->joint_name[j]);
   }
   fprintf(fp, "\n");
 }
@@ -142,32 +117,10 @@ static void write_muscles_row(FILE *fp, const solver_eq *eq, const solver_kin *k
     double F[3], M[3];
     solver_eq_joint_reaction(eq, res->f, j, F, M);
     fprintf(fp, ",%.10g,%.10g,%.10g", F[0], F[1], F[2]);
-    int tib = tibia_of(m, j);
+    int tib = solver_joint_tibia(m, j);
     if (tib >= 0) fprintf(fp, ",%.10g", solver_axial_compression(kin, F, tib, TIBIA_AXIS));
   }
   fprintf(fp, "\n");
-}
-
-/* Warn once per coordinate whose filtered values leave its range (the model may not be
- * valid there; the numbers are still computed). */
-static void warn_ranges(const id_run *r, const char *path) {
-  const solver_model *m = r->model;
-  const cadin_motion_frames *fr = &r->frames;
-  for (int c = 0; c < m->ncoord; c++) {
-    if (r->col[c] < 0) continue;
-    double lo = INFINITY, hi = -INFINITY;
-    for (int f = 0; f < fr->nframe; f++) {
-      double v = fr->q[(size_t)f * fr->ncol + (size_t)r->col[c]];
-      lo = fmin(lo, v);
-      hi = fmax(hi, v);
-    }
-    const double *range = m->coord_range + 2 * c;
-    if (lo >= range[0] && hi <= range[1]) continue;
-    int rot = m->coord_motion[c] != CADIN_OSIM_TRANSLATIONAL;
-    double s = rot ? 180.0 / 3.14159265358979323846 : 1.0;
-    hexi_warn("%s: coordinate '%s' reaches %.4g .. %.4g %s, outside its range %.4g .. %.4g %s in the model", path,
-              m->coord_name[c], lo * s, hi * s, rot ? "deg" : "m", range[0] * s, range[1] * s, rot ? "deg" : "m");
-  }
 }
 
 /* JSON form of MUSCLES: a header object with the unknowns, then one object per frame. */
@@ -210,7 +163,7 @@ static void write_muscles_json_row(FILE *fp, const solver_eq *eq, const solver_k
     solver_eq_joint_reaction(eq, res->f, j, F, M);
     cJSON *e = cJSON_AddObjectToObject(reac, m->joint_name[j]);
     cJSON_AddItemToObject(e, "force_N", cJSON_CreateDoubleArray(F, 3));
-    int tib = tibia_of(m, j);
+    int tib = solver_joint_tibia(m, j);
     if (tib >= 0) cJSON_AddNumberToObject(e, "tibia_compression_N", solver_axial_compression(kin, F, tib, TIBIA_AXIS));
   }
   cJSON_AddItemToObject(o, "reactions", reac);
@@ -218,14 +171,6 @@ static void write_muscles_json_row(FILE *fp, const solver_eq *eq, const solver_k
   fprintf(fp, "%s\n%s", first ? "" : ",", text ? text : "{}");
   free(text);
   cJSON_Delete(o);
-}
-
-static void write_header(FILE *fp, const solver_model *m, int nrow) {
-  fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
-          m->ncoord + 1);
-  for (int c = 0; c < m->ncoord; c++)
-    fprintf(fp, "\t%s_%s", m->coord_name[c], m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
-  fprintf(fp, "\n");
 }
 
 /* One frame: coordinates, kinematics, loads, inverse dynamics. */
@@ -249,12 +194,12 @@ static hexi_status id_frame(id_run *r, int f, hexi_error *err) {
 }
 
 int cmd_id(int argc, char **argv) {
+  if (cli_study_form(argc, argv)) return cmd_id_study(argc, argv);
   const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
              *muscle_path = NULL, *method_text = "fast";
   double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
   char default_model[4096];
-  const char *data = getenv("HEXI_DATA");
-  snprintf(default_model, sizeof default_model, "%s/%s", data && *data ? data : HEXI_DATA_DIR, DEFAULT_MODEL);
+  cli_default_model(default_model, sizeof default_model);
   const cli_opt opts[] = {
       {"model", CLI_STRING, &model_path, 0, "MODEL.osim", NULL, "the bundled gait2392", "OpenSim model"},
       {"motion", CLI_STRING, &motion_path, 0, "MOTION.mot", NULL, NULL,
@@ -276,7 +221,8 @@ int cmd_id(int argc, char **argv) {
       {0}};
   const char *pos[1];
   int npos;
-  int rc = cli_parse("id", "--motion MOTION.mot [--model MODEL.osim] [--external-loads LOADS.xml] -o OUT.sto",
+  int rc = cli_parse("id", "--motion MOTION.mot [--model MODEL.osim] [--external-loads LOADS.xml] -o OUT.sto\n"
+                     "       hexi id STUDY.yaml -o DIR   (a study file: 'hexi id STUDY.yaml --help', docs/study.md)",
                      "Inverse dynamics of a motion: the net generalized force of every coordinate (N m for\n"
                      "rotational, N for translational) that the motion, gravity and the external loads need,\n"
                      "at every row of the motion in [--from, --to], in OpenSim's ID .sto layout\n"
@@ -325,7 +271,7 @@ int cmd_id(int argc, char **argv) {
     goto done;
   }
   if (r.loads && (st = solver_loads_map(m, r.loads, r.load_map, &err))) goto done;
-  warn_ranges(&r, motion_path);
+  solver_motion_warn_ranges(m, &r.frames, r.col, motion_path);
   if (muscle_path) {
     if ((st = solver_method_parse(method_text, &sopt.method, &err))) goto done;
     eq = solver_eq_create(m, NULL, &err);
@@ -345,7 +291,7 @@ int cmd_id(int argc, char **argv) {
     if (joint_path) hexi_outfile_abort(&jout);
     goto done;
   }
-  write_header(out.fp, m, r.frames.nframe);
+  report_id_sto_header(out.fp, m, r.frames.nframe);
   if (joint_path) write_loads_header(jout.fp, m);
   char ext[16];
   int json = muscle_path && strcmp(hexi_path_ext(muscle_path, ext, sizeof ext), "json") == 0;
@@ -357,9 +303,7 @@ int cmd_id(int argc, char **argv) {
     if (muscle_path) hexi_progress_update(&prog, f);
     st = id_frame(&r, f, &err);
     if (st) break;
-    fprintf(out.fp, "%.8f", r.frames.time[f]);
-    for (int c = 0; c < m->ncoord; c++) fprintf(out.fp, "\t%.10g", r.dyn->tau[c]);
-    fprintf(out.fp, "\n");
+    report_id_sto_row(out.fp, r.frames.time[f], m->ncoord, r.dyn->tau);
     if (joint_path) write_loads_row(jout.fp, &r, r.frames.time[f]);
     if (muscle_path) {
       solver_result res;

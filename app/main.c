@@ -17,6 +17,7 @@ int cmd_demo(int argc, char **argv);
 int cmd_solve(int argc, char **argv);
 int cmd_model_info(int argc, char **argv);
 int cmd_id(int argc, char **argv);
+int cmd_run(int argc, char **argv);
 
 static const cli_command commands[] = {
     {"demo", "run the embedded default study on the bundled example interfaces into out/demo/", cmd_demo},
@@ -26,7 +27,8 @@ static const cli_command commands[] = {
     {"shape", "write a parametric cuff, seat or limb as STL", cmd_shape},
     {"bench", "run a benchmark (frames, recruit) and print its timings", cmd_bench},
     {"model-info", "describe an OpenSim model: bodies, joints, coordinates, muscles, counts, total mass", cmd_model_info},
-    {"id", "inverse dynamics of a motion with external loads into an OpenSim-style .sto", cmd_id},
+    {"id", "inverse dynamics of a motion with external loads (or of a study file) into an OpenSim-style .sto", cmd_id},
+    {"run", "run a study file: inverse dynamics, muscle recruitment, joint reactions per frame into a folder", cmd_run},
     {"solve", "solve one muscle recruitment problem given in JSON (fast dual Newton or Ipopt)", cmd_solve},
 };
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

@@ -7,6 +7,11 @@
 
 #include "core/core.h"
 
+#include <stdio.h>
+
+struct solver_model;
+struct solver_study;
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -81,6 +86,26 @@ hexi_status report_frames_anyscript(const hexi_frameset *set, const report_expor
  * (metres, glTF's unit). Extra files (a .gltf's .bin) land next to path. */
 hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surface, const char *format_id,
                                const report_export_options *opt, const char *path, hexi_error *err);
+
+
+/* ---------------------------------------------------------------- inverse dynamics and studies
+ *
+ * Writers of hexi id and hexi run (docs/inverse-dynamics.md, docs/study.md). They read the
+ * model and the results of a solver_study (solver.h) and never call the solver back. */
+
+/* OpenSim's ID .sto header: "Inverse Dynamics Generalized Forces", nRows = nrow, inDegrees=no,
+ * then the columns time, <coordinate>_moment (rotational, N·m) or <coordinate>_force
+ * (translational, N) in the model's order, tab-separated. */
+void report_id_sto_header(FILE *fp, const struct solver_model *model, int nrow);
+/* One row: time (s) then the ncoord generalized forces. */
+void report_id_sto_row(FILE *fp, double time, int ncoord, const double *tau);
+
+/* Write the outputs of a study that solver_study_run completed into the folder dir (created
+ * with its parents when missing): for both modes inverse_dynamics.sto, joint_moments.csv,
+ * joint_moments.json and summary.json; for SOLVER_STUDY_RUN also muscles.csv/.json and
+ * reactions.csv/.json. Every file goes through hexi_outfile and all are committed only when
+ * all were written: on any error none is left. The folder written is noted with hexi_note. */
+hexi_status report_study_write(const struct solver_study *study, const char *dir, hexi_error *err);
 
 #ifdef __cplusplus
 }

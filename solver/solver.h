@@ -719,6 +719,142 @@ void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t
 void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double *f, int first_extra, int k,
                          double force[3], double moment[3]);
 
+
+/* ================================================================ motions and joints, helpers
+ * for the commands that read recorded motions (hexi id, hexi run). */
+
+/* Map every coordinate c of model to its column of motion, col[c] (-1 when absent), and convert
+ * the rotational columns (rotational and coupled coordinates) to radians when
+ * motion->in_degrees. HEXI_EINPUT naming motion->source and the coordinate when an unlocked,
+ * independent coordinate has no column and fixed[c] == 0 (fixed may be NULL: none is fixed
+ * otherwise). */
+hexi_status solver_motion_columns(const solver_model *model, cadin_motion *motion, const int *fixed, int *col,
+                                  hexi_error *err);
+/* Warn once per coordinate whose filtered values in frames (columns col, as from
+ * solver_motion_columns) leave its range in the model, naming source, the values reached and
+ * the range (deg or m). The numbers are still computed: the model may only be less valid there. */
+void solver_motion_warn_ranges(const solver_model *model, const cadin_motion_frames *frames, const int *col,
+                               const char *source);
+
+/* The tibia's long axis in its body frame (OpenSim's gait models: body y, along the shank,
+ * pointing up), for solver_joint_compression and solver_axial_compression. */
+#define SOLVER_TIBIA_AXIS {0.0, 1.0, 0.0}
+/* The tibia next to joint j (its child, or else its parent), by OpenSim's body names
+ * "tibia*" (gait2392's knees and ankles); -1 when neither body is a tibia. */
+int solver_joint_tibia(const solver_model *model, int joint);
+
+/* ================================================================ studies
+ *
+ * A study file (cadin_study, docs/study.md) compiled against the model and run frame by frame
+ * (solver/study_run.c): read the model (the study's or the default), scale it to the subject
+ * (solver_scale_subject), compile it; build the frames — a static posture is one frame at
+ * t = 0 s with zero speeds and accelerations, a motion gives its rows in [from, to], filtered
+ * and differentiated by cadin_motion_frames_make (coordinates it lacks at the posture's value
+ * or the model default); map the external loads and the study's loads to bodies; create the
+ * equations once. Then every frame: coordinates -> kinematics -> velocities and accelerations
+ * -> known loads (external, study loads: solver_study_loads) -> C f = d -> solve:
+ *   - net generalized forces (always): the equations with net_forces = 1, solved by
+ *     solver_eq_net_forces (minimum-norm least squares) — inverse dynamics through the same
+ *     equations the recruitment solves;
+ *   - SOLVER_STUDY_RUN also: the recruitment equations (muscles, actuators, residuals,
+ *     reactions) solved by solver_solve with the study's solver and criterion; a frame the
+ *     fast path does not finish (error or not optimal) is solved again by Ipopt (counted).
+ * Results of every frame are kept in the study (arrays below) and written afterwards
+ * (reports/report_study_*), so a run that fails at any frame writes nothing. Nothing is
+ * allocated per frame except what solver_eq_net_forces, Ipopt and the min/max LP document.
+ * Exoskeletons (spec->exo) are not supported by the runner yet: solver_study_create refuses
+ * them with HEXI_EINPUT naming the study's exoskeleton: line. */
+
+/* The body of every study load (load_body[i], spec->nload), by name. HEXI_EINPUT naming
+ * spec->source, the load's line and the body when the model lacks it, or names the ground. */
+hexi_status solver_study_loads_map(const solver_model *model, const cadin_study *spec, int *load_body,
+                                   hexi_error *err);
+/* The study's loads for this frame (kin and dyn of the frame) as solver_loads into out
+ * (nload entries): a point mass m at point p of body b is the force m (g - a_p) at p (gravity
+ * and the d'Alembert force of the mass moving with the body; a_p from solver_point_motion),
+ * no moment (a point has no rotational inertia); a force load is its force at its point plus
+ * its torque, turned into ground axes by the body's rotation when given in body axes. */
+void solver_study_loads(const solver_model *model, const solver_kin *kin, const solver_dyn *dyn, int nload,
+                        const cadin_study_load *load, const int *load_body, solver_load *out);
+
+typedef enum solver_study_mode {
+  SOLVER_STUDY_ID = 0, /* inverse dynamics only: net generalized forces (hexi id STUDY) */
+  SOLVER_STUDY_RUN = 1 /* also the muscle recruitment and joint reactions (hexi run STUDY) */
+} solver_study_mode;
+
+/* A compiled study and, after solver_study_run, its results. Per-frame arrays are frame-major:
+ * entry (f, i) of an (nframe x k) array is [f k + i]. */
+typedef struct solver_study {
+  const cadin_study *spec;      /* not owned; must outlive the study */
+  solver_study_mode mode;
+  char model_path[4096];        /* the .osim file read */
+  solver_model *model;          /* owned: the (scaled) model */
+  int scaled;                   /* 1 when scaled to spec's subject */
+  solver_scale_report scale;    /* what scaling did (when scaled) */
+  /* frames */
+  int nframe;
+  int static_posture;           /* 1: one frame from the posture (no motion) */
+  double lowpass_hz;            /* coordinate filter cut-off used, Hz (0: none; static: 0) */
+  double *time;                 /* frame times, s (nframe) */
+  double *q, *qd, *qdd;         /* coordinates, rad or m, and their rates (nframe x ncoord) */
+  /* known loads */
+  cadin_external_loads *external; /* owned, NULL when none */
+  int *external_map;            /* bodies of the external forces (nforce x 3) */
+  int *load_body;               /* body of each study load (spec->nload) */
+  int nload;                    /* external forces + study loads */
+  solver_load *load;            /* this frame's known loads (nload) */
+  /* equations and workers (owned) */
+  solver_eq *eq_net;            /* net_forces = 1 */
+  solver_eq *eq;                /* recruitment (SOLVER_STUDY_RUN), else NULL */
+  solver_workspace *ws;         /* for eq */
+  solver_options options;       /* recruitment solver options */
+  solver_kin *kin;
+  solver_dyn *dyn;
+  double *f_net;                /* net-force solution of the current frame (eq_net->prob->n) */
+  int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
+  /* results: inverse dynamics (both modes) */
+  double *tau;                  /* net generalized force of every coordinate, N·m (rotational) or N (nframe x ncoord);
+                                   coordinates without a net-force column (locked, dependent of a coupler) get
+                                   the load their joint transmits projected on their own axes */
+  double *net_residual;         /* ||C f - d||_inf of the net-force solution, N or N·m (nframe) */
+  double *net_compression;      /* net tibia compression at each joint next to a tibia (the load the joint
+                                   transmits, muscles not included), N; NAN elsewhere (nframe x njoint) */
+  double worst_net_residual;    /* max of net_residual, N or N·m */
+  /* results: recruitment (SOLVER_STUDY_RUN) */
+  int n;                        /* unknowns of eq (0 in ID mode) */
+  double *force;                /* every unknown, N or N·m (nframe x n) */
+  double *activation;           /* force / strength, 0 for free unknowns (nframe x n) */
+  int *status;                  /* solver_status (nframe) */
+  int *method;                  /* solver_method that produced the frame (nframe) */
+  int *fallback;                /* 1 when the fast path did not finish and Ipopt solved the frame (nframe) */
+  int *iterations;              /* (nframe) */
+  double *objective;            /* criterion value (nframe) */
+  double *kkt;                  /* primal, stationarity, complementarity (solver_result) (nframe x 3) */
+  double *eq_residual;          /* ||C f - d||_inf of the recruitment, N or N·m (nframe) */
+  double *reaction;             /* reaction of every joint: force N, moment N·m about its child-frame origin,
+                                   parent on child, ground axes (solver_eq_joint_reaction) (nframe x njoint x 6) */
+  double *compression;          /* tibia compression of those reactions at joints next to a tibia, N; NAN
+                                   elsewhere (nframe x njoint) */
+  int nfallback;                /* frames solved by Ipopt after the fast path */
+  int nnot_optimal;             /* frames whose final status is not optimal */
+  double worst_eq_residual;     /* max of eq_residual, N or N·m */
+  int worst_eq_frame;           /* its frame, -1 before a run */
+} solver_study;
+
+/* Compile spec for mode: model (spec->model, or default_model_path when spec->model is ""),
+ * scaling, frames, loads, equations, workspaces. Errors (HEXI_EINPUT, naming the study file
+ * and the line where it comes from the study): files that do not read, a posture coordinate
+ * or a load or residual body the model lacks, a motion missing a coordinate that the posture
+ * does not fix, a time window with no rows, a criterion outside (1, 5], an exoskeleton (not
+ * yet supported). On error *out is NULL. */
+hexi_status solver_study_create(const cadin_study *spec, solver_study_mode mode, const char *default_model_path,
+                                solver_study **out, hexi_error *err);
+/* Run every frame (progress on stderr for a run). Stops at the first frame that fails hard
+ * (HEXI_ECOMPUTE from a solver, a non-finite coordinate): the results are then incomplete and
+ * must not be written. Frames that are merely not optimal are counted, not errors. */
+hexi_status solver_study_run(solver_study *study, hexi_error *err);
+void solver_study_destroy(solver_study *study); /* accepts NULL */
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,384 @@
+/* Writers of hexi id and hexi run: OpenSim's ID .sto, and the per-frame results of a study
+ * (joint moments, muscles, reactions) in CSV and JSON, plus its summary (docs/study.md).
+ * Every number carries its unit: CSV column names end in _N, _Nm, _s; JSON has units. */
+#include "reports/reports.h"
+#include "solver/solver.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void report_id_sto_header(FILE *fp, const solver_model *m, int nrow) {
+  fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
+          m->ncoord + 1);
+  for (int c = 0; c < m->ncoord; c++)
+    fprintf(fp, "\t%s_%s", m->coord_name[c], m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
+  fprintf(fp, "\n");
+}
+
+void report_id_sto_row(FILE *fp, double time, int ncoord, const double *tau) {
+  fprintf(fp, "%.8f", time);
+  for (int c = 0; c < ncoord; c++) fprintf(fp, "\t%.10g", tau[c]);
+  fprintf(fp, "\n");
+}
+
+#define RESIDUAL_UNIT "N for force rows, N m for moment rows (max |C f - d| over all rows)"
+
+static int translational(const solver_model *m, int c) { return m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL; }
+
+/* Unit of recruitment unknown i as a column suffix: "N" or "Nm". */
+static const char *unknown_unit(const solver_eq *eq, int i) {
+  int ref = eq->col_ref[i];
+  switch (eq->col_type[i]) {
+  case SOLVER_COL_ACTUATOR: return translational(eq->model, ref) ? "N" : "Nm";
+  case SOLVER_COL_RESIDUAL: return ref < 3 ? "N" : "Nm";
+  default: return "N";
+  }
+}
+
+static const char *unknown_type(const solver_eq *eq, int i) {
+  static const char *names[] = {"muscle", "actuator", "residual", "coupler", "reaction", "extra"};
+  return names[eq->col_type[i]];
+}
+
+/* Write a cJSON tree to fp and free it; -1 when out of memory (nothing written). */
+static int put_json(FILE *fp, cJSON *root) {
+  char *text = cJSON_Print(root);
+  if (text) fprintf(fp, "%s\n", text);
+  free(text);
+  cJSON_Delete(root);
+  return text ? 0 : -1;
+}
+
+static cJSON *json_head(const solver_study *s) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "study", s->spec->name);
+  cJSON_AddStringToObject(o, "model", s->model->name);
+  return o;
+}
+
+/* ------------------------------------------------------------ joint moments */
+
+static int joint_moments_csv(FILE *fp, const solver_study *s) {
+  const solver_model *m = s->model;
+  fprintf(fp, "time_s");
+  for (int c = 0; c < m->ncoord; c++)
+    fprintf(fp, ",%s_%s", m->coord_name[c], translational(m, c) ? "force_N" : "moment_Nm");
+  fprintf(fp, ",equation_residual_N_Nm\n");
+  for (int f = 0; f < s->nframe; f++) {
+    fprintf(fp, "%.8f", s->time[f]);
+    for (int c = 0; c < m->ncoord; c++) fprintf(fp, ",%.10g", s->tau[(size_t)f * (size_t)m->ncoord + (size_t)c]);
+    fprintf(fp, ",%.6g\n", s->net_residual[f]);
+  }
+  return 0;
+}
+
+static int joint_moments_json(FILE *fp, const solver_study *s) {
+  const solver_model *m = s->model;
+  cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *coords = cJSON_AddArrayToObject(o, "coordinates"),
+        *frames = cJSON_AddArrayToObject(o, "frames");
+  cJSON_AddStringToObject(units, "time_s", "s");
+  cJSON_AddStringToObject(units, "generalized_force", "per coordinate: N m (rotational) or N (translational)");
+  cJSON_AddStringToObject(units, "equation_residual", RESIDUAL_UNIT);
+  for (int c = 0; c < m->ncoord; c++) {
+    cJSON *e = cJSON_CreateObject();
+    char column[200];
+    snprintf(column, sizeof column, "%s_%s", m->coord_name[c], translational(m, c) ? "force" : "moment");
+    cJSON_AddStringToObject(e, "name", m->coord_name[c]);
+    cJSON_AddStringToObject(e, "column", column);
+    cJSON_AddStringToObject(e, "unit", translational(m, c) ? "N" : "N m");
+    cJSON_AddItemToArray(coords, e);
+  }
+  for (int f = 0; f < s->nframe; f++) {
+    cJSON *e = cJSON_CreateObject();
+    cJSON_AddNumberToObject(e, "time_s", s->time[f]);
+    cJSON_AddItemToObject(e, "generalized_force", cJSON_CreateDoubleArray(s->tau + (size_t)f * (size_t)m->ncoord, m->ncoord));
+    cJSON_AddNumberToObject(e, "equation_residual", s->net_residual[f]);
+    cJSON_AddItemToArray(frames, e);
+  }
+  return put_json(fp, o);
+}
+
+/* ------------------------------------------------------------ muscles */
+
+static int is_recruited(const solver_eq *eq, int i) { return eq->prob->kind[i] == SOLVER_UNILATERAL; }
+
+static int muscles_csv(FILE *fp, const solver_study *s) {
+  const solver_eq *eq = s->eq;
+  const solver_problem *p = eq->prob;
+  fprintf(fp, "time_s,status,method,fallback,iterations,objective,kkt_primal,kkt_stationarity,kkt_complementarity,"
+              "equation_residual_N_Nm");
+  for (int i = 0; i < p->n; i++)
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_%s", p->name[i], unknown_unit(eq, i));
+  for (int i = 0; i < p->n; i++)
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_activation", p->name[i]);
+  fprintf(fp, "\n");
+  for (int f = 0; f < s->nframe; f++) {
+    const double *kkt = s->kkt + 3 * f, *force = s->force + (size_t)f * (size_t)s->n,
+                 *act = s->activation + (size_t)f * (size_t)s->n;
+    fprintf(fp, "%.8f,%s,%s,%d,%d,%.10g,%.3g,%.3g,%.3g,%.6g", s->time[f], solver_status_name(s->status[f]),
+            solver_method_name(s->method[f]), s->fallback[f], s->iterations[f], s->objective[f], kkt[0], kkt[1], kkt[2],
+            s->eq_residual[f]);
+    for (int i = 0; i < p->n; i++)
+      if (is_recruited(eq, i)) fprintf(fp, ",%.10g", force[i]);
+    for (int i = 0; i < p->n; i++)
+      if (is_recruited(eq, i)) fprintf(fp, ",%.10g", act[i]);
+    fprintf(fp, "\n");
+  }
+  return 0;
+}
+
+static int muscles_json(FILE *fp, const solver_study *s) {
+  const solver_eq *eq = s->eq;
+  const solver_problem *p = eq->prob;
+  cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *unknowns = cJSON_AddArrayToObject(o, "unknowns"),
+        *frames = cJSON_AddArrayToObject(o, "frames");
+  cJSON_AddStringToObject(o, "criterion", s->spec->criterion);
+  cJSON_AddStringToObject(o, "solver", s->spec->solver);
+  cJSON_AddStringToObject(units, "time_s", "s");
+  cJSON_AddStringToObject(units, "force", "per unknown: see unknowns[].unit");
+  cJSON_AddStringToObject(units, "activation", "force / strength, dimensionless");
+  cJSON_AddStringToObject(units, "equation_residual", RESIDUAL_UNIT);
+  int nrec = 0;
+  for (int i = 0; i < p->n; i++) {
+    if (!is_recruited(eq, i)) continue;
+    cJSON *e = cJSON_CreateObject();
+    cJSON_AddStringToObject(e, "name", p->name[i]);
+    cJSON_AddStringToObject(e, "type", unknown_type(eq, i));
+    cJSON_AddStringToObject(e, "unit", strcmp(unknown_unit(eq, i), "N") ? "N m" : "N");
+    cJSON_AddNumberToObject(e, "strength", p->strength[i]);
+    cJSON_AddItemToArray(unknowns, e);
+    nrec++;
+  }
+  double *fv = malloc(((size_t)nrec + 1) * sizeof *fv), *av = malloc(((size_t)nrec + 1) * sizeof *av);
+  for (int f = 0; f < s->nframe && fv && av; f++) {
+    const double *force = s->force + (size_t)f * (size_t)s->n, *act = s->activation + (size_t)f * (size_t)s->n;
+    int k = 0;
+    for (int i = 0; i < p->n; i++)
+      if (is_recruited(eq, i)) {
+        fv[k] = force[i];
+        av[k++] = act[i];
+      }
+    cJSON *e = cJSON_CreateObject(), *kkt = cJSON_CreateObject();
+    cJSON_AddNumberToObject(e, "time_s", s->time[f]);
+    cJSON_AddStringToObject(e, "status", solver_status_name(s->status[f]));
+    cJSON_AddStringToObject(e, "method", solver_method_name(s->method[f]));
+    cJSON_AddBoolToObject(e, "fallback", s->fallback[f]);
+    cJSON_AddNumberToObject(e, "iterations", s->iterations[f]);
+    cJSON_AddNumberToObject(e, "objective", s->objective[f]);
+    cJSON_AddNumberToObject(kkt, "primal", s->kkt[3 * f]);
+    cJSON_AddNumberToObject(kkt, "stationarity", s->kkt[3 * f + 1]);
+    cJSON_AddNumberToObject(kkt, "complementarity", s->kkt[3 * f + 2]);
+    cJSON_AddItemToObject(e, "kkt", kkt);
+    cJSON_AddNumberToObject(e, "equation_residual", s->eq_residual[f]);
+    cJSON_AddItemToObject(e, "force", cJSON_CreateDoubleArray(fv, nrec));
+    cJSON_AddItemToObject(e, "activation", cJSON_CreateDoubleArray(av, nrec));
+    cJSON_AddItemToArray(frames, e);
+  }
+  free(fv);
+  free(av);
+  return put_json(fp, o);
+}
+
+/* ------------------------------------------------------------ reactions */
+
+static int has_reaction(const solver_study *s, int j) { return s->eq->joint_nmobile[j] < 6; }
+
+static int reactions_csv(FILE *fp, const solver_study *s) {
+  const solver_model *m = s->model;
+  static const char *comp[] = {"fx_N", "fy_N", "fz_N", "mx_Nm", "my_Nm", "mz_Nm"};
+  fprintf(fp, "time_s");
+  for (int j = 0; j < m->njoint; j++) {
+    if (!has_reaction(s, j)) continue;
+    for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s", m->joint_name[j], comp[c]);
+    if (solver_joint_tibia(m, j) >= 0)
+      fprintf(fp, ",%s_tibia_compression_N,%s_net_tibia_compression_N", m->joint_name[j], m->joint_name[j]);
+  }
+  fprintf(fp, "\n");
+  size_t nj = (size_t)m->njoint;
+  for (int f = 0; f < s->nframe; f++) {
+    fprintf(fp, "%.8f", s->time[f]);
+    for (size_t j = 0; j < nj; j++) {
+      if (!has_reaction(s, (int)j)) continue;
+      const double *r = s->reaction + 6 * ((size_t)f * nj + j);
+      for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", r[c]);
+      if (solver_joint_tibia(m, (int)j) >= 0)
+        fprintf(fp, ",%.10g,%.10g", s->compression[(size_t)f * nj + j], s->net_compression[(size_t)f * nj + j]);
+    }
+    fprintf(fp, "\n");
+  }
+  return 0;
+}
+
+static int reactions_json(FILE *fp, const solver_study *s) {
+  const solver_model *m = s->model;
+  size_t nj = (size_t)m->njoint;
+  cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *frames = cJSON_AddArrayToObject(o, "frames");
+  cJSON_AddStringToObject(units, "time_s", "s");
+  cJSON_AddStringToObject(units, "force_N", "N, the parent on the child through the joint's reactions, ground axes");
+  cJSON_AddStringToObject(units, "moment_Nm", "N m about the joint's child-frame origin, ground axes");
+  cJSON_AddStringToObject(units, "tibia_compression_N", "N along the tibia (body y), positive pressing the bones together");
+  cJSON_AddStringToObject(units, "net_tibia_compression_N", "N, the same for the net joint load (muscles not included)");
+  for (int f = 0; f < s->nframe; f++) {
+    cJSON *e = cJSON_CreateObject(), *joints = cJSON_CreateObject();
+    cJSON_AddNumberToObject(e, "time_s", s->time[f]);
+    for (size_t j = 0; j < nj; j++) {
+      if (!has_reaction(s, (int)j)) continue;
+      const double *r = s->reaction + 6 * ((size_t)f * nj + j);
+      cJSON *x = cJSON_AddObjectToObject(joints, m->joint_name[j]);
+      cJSON_AddItemToObject(x, "force_N", cJSON_CreateDoubleArray(r, 3));
+      cJSON_AddItemToObject(x, "moment_Nm", cJSON_CreateDoubleArray(r + 3, 3));
+      if (solver_joint_tibia(m, (int)j) >= 0) {
+        cJSON_AddNumberToObject(x, "tibia_compression_N", s->compression[(size_t)f * nj + j]);
+        cJSON_AddNumberToObject(x, "net_tibia_compression_N", s->net_compression[(size_t)f * nj + j]);
+      }
+    }
+    cJSON_AddItemToObject(e, "joints", joints);
+    cJSON_AddItemToArray(frames, e);
+  }
+  return put_json(fp, o);
+}
+
+/* ------------------------------------------------------------ summary */
+
+static int summary_json(FILE *fp, const solver_study *s) {
+  const cadin_study *sp = s->spec;
+  const solver_model *m = s->model;
+  cJSON *o = cJSON_CreateObject(), *st = cJSON_AddObjectToObject(o, "study"), *mo = cJSON_AddObjectToObject(o, "model");
+  cJSON_AddStringToObject(st, "name", sp->name);
+  cJSON_AddStringToObject(st, "file", sp->source);
+  cJSON_AddStringToObject(st, "mode", s->mode == SOLVER_STUDY_RUN ? "run" : "id");
+  cJSON_AddStringToObject(mo, "file", s->model_path);
+  cJSON_AddStringToObject(mo, "name", m->name);
+  cJSON_AddNumberToObject(mo, "bodies", m->nbody - 1);
+  cJSON_AddNumberToObject(mo, "coordinates", m->ncoord);
+  cJSON_AddNumberToObject(mo, "muscles", m->nmuscle);
+  cJSON_AddNumberToObject(mo, "mass_kg", solver_model_total_mass(m));
+  if (s->scaled) {
+    const solver_scale_report *r = &s->scale;
+    cJSON *sub = cJSON_AddObjectToObject(o, "subject"), *sc = cJSON_AddObjectToObject(sub, "scaling");
+    cJSON_AddNumberToObject(sub, "height_m", sp->height_m);
+    cJSON_AddNumberToObject(sub, "mass_kg", sp->mass_kg);
+    cJSON_AddNumberToObject(sub, "fat_fraction", r->fat_fraction);
+    cJSON_AddBoolToObject(sub, "fat_from_bmi", r->fat_from_bmi);
+    cJSON_AddNumberToObject(sub, "bmi_kg_m2", r->bmi);
+    cJSON_AddStringToObject(sub, "sex", sp->female ? "female" : "male");
+    cJSON_AddNumberToObject(sc, "length_factor", r->length_factor);
+    cJSON_AddNumberToObject(sc, "mass_factor", r->mass_factor);
+    cJSON_AddNumberToObject(sc, "inertia_factor", r->inertia_factor);
+    cJSON_AddNumberToObject(sc, "strength_factor", r->strength_factor);
+    cJSON_AddNumberToObject(sc, "reference_height_m", r->ref_height_m);
+    cJSON_AddNumberToObject(sc, "reference_mass_kg", r->ref_mass_kg);
+    cJSON_AddNumberToObject(sc, "reference_fat_fraction", r->ref_fat_fraction);
+    cJSON_AddNumberToObject(sc, "scaled_mass_kg", r->scaled_mass_kg);
+  } else {
+    cJSON_AddNullToObject(o, "subject");
+  }
+  cJSON *fr = cJSON_AddObjectToObject(o, "frames");
+  cJSON_AddNumberToObject(fr, "count", s->nframe);
+  cJSON_AddBoolToObject(fr, "static_posture", s->static_posture);
+  cJSON_AddStringToObject(fr, "motion", sp->motion);
+  cJSON_AddNumberToObject(fr, "first_s", s->time[0]);
+  cJSON_AddNumberToObject(fr, "last_s", s->time[s->nframe - 1]);
+  cJSON_AddNumberToObject(fr, "lowpass_hz", s->lowpass_hz);
+  cJSON *ld = cJSON_AddObjectToObject(o, "loads"), *list = cJSON_AddArrayToObject(ld, "study_loads");
+  cJSON_AddStringToObject(ld, "external_loads", sp->external_loads);
+  cJSON_AddNumberToObject(ld, "external_forces", s->external ? s->external->nforce : 0);
+  for (int i = 0; i < sp->nload; i++) {
+    const cadin_study_load *l = &sp->load[i];
+    cJSON *e = cJSON_CreateObject();
+    cJSON_AddStringToObject(e, "name", l->name);
+    cJSON_AddStringToObject(e, "body", l->body);
+    cJSON_AddStringToObject(e, "type", l->type == CADIN_LOAD_POINT_MASS ? "point_mass" : "force");
+    if (l->type == CADIN_LOAD_POINT_MASS) cJSON_AddNumberToObject(e, "mass_kg", l->mass);
+    else {
+      cJSON_AddItemToObject(e, "force_N", cJSON_CreateDoubleArray(l->force, 3));
+      cJSON_AddItemToObject(e, "torque_Nm", cJSON_CreateDoubleArray(l->torque, 3));
+      cJSON_AddStringToObject(e, "frame", l->in_ground ? "ground" : "body");
+    }
+    cJSON_AddItemToObject(e, "point_m", cJSON_CreateDoubleArray(l->point, 3));
+    cJSON_AddItemToArray(list, e);
+  }
+  cJSON *id = cJSON_AddObjectToObject(o, "inverse_dynamics");
+  cJSON_AddNumberToObject(id, "worst_equation_residual", s->worst_net_residual);
+  cJSON_AddStringToObject(id, "equation_residual_unit", RESIDUAL_UNIT);
+  if (s->mode == SOLVER_STUDY_RUN) {
+    cJSON *rc = cJSON_AddObjectToObject(o, "recruitment"), *stat = cJSON_AddObjectToObject(rc, "statuses");
+    cJSON_AddStringToObject(rc, "solver", sp->solver);
+    cJSON_AddStringToObject(rc, "criterion", sp->criterion);
+    cJSON_AddNumberToObject(rc, "actuator_strength_Nm", sp->actuator_strength);
+    cJSON_AddNumberToObject(rc, "residual_force_N", sp->residual_force);
+    cJSON_AddNumberToObject(rc, "residual_moment_Nm", sp->residual_moment);
+    cJSON_AddNumberToObject(rc, "unknowns", s->n);
+    cJSON_AddNumberToObject(rc, "equations", s->eq->prob->m);
+    static const solver_status all[] = {SOLVER_OPTIMAL, SOLVER_INFEASIBLE, SOLVER_MAX_ITER, SOLVER_ERROR};
+    for (int k = 0; k < 4; k++) {
+      int count = 0;
+      for (int f = 0; f < s->nframe; f++) count += s->status[f] == (int)all[k];
+      cJSON_AddNumberToObject(stat, solver_status_name(all[k]), count);
+    }
+    double kkt[3] = {0, 0, 0};
+    for (int f = 0; f < s->nframe; f++)
+      for (int k = 0; k < 3; k++) kkt[k] = fmax(kkt[k], s->kkt[3 * f + k]);
+    cJSON *wk = cJSON_AddObjectToObject(rc, "worst_kkt");
+    cJSON_AddNumberToObject(wk, "primal", kkt[0]);
+    cJSON_AddNumberToObject(wk, "stationarity", kkt[1]);
+    cJSON_AddNumberToObject(wk, "complementarity", kkt[2]);
+    cJSON_AddNumberToObject(rc, "fallbacks", s->nfallback);
+    cJSON_AddNumberToObject(rc, "not_optimal", s->nnot_optimal);
+    cJSON *we = cJSON_AddObjectToObject(rc, "worst_equation_residual");
+    cJSON_AddNumberToObject(we, "value", s->worst_eq_residual);
+    cJSON_AddStringToObject(we, "unit", RESIDUAL_UNIT);
+    cJSON_AddNumberToObject(we, "time_s", s->worst_eq_frame >= 0 ? s->time[s->worst_eq_frame] : 0.0);
+  }
+  cJSON_AddNullToObject(o, "exoskeleton");
+  return put_json(fp, o);
+}
+
+/* ------------------------------------------------------------ all files */
+
+typedef int (*study_writer)(FILE *fp, const solver_study *s);
+
+hexi_status report_study_write(const solver_study *s, const char *dir, hexi_error *err) {
+  static const struct {
+    const char *name;
+    study_writer write;
+    int run_only;
+  } files[] = {
+      {"joint_moments.csv", joint_moments_csv, 0}, {"joint_moments.json", joint_moments_json, 0},
+      {"muscles.csv", muscles_csv, 1},             {"muscles.json", muscles_json, 1},
+      {"reactions.csv", reactions_csv, 1},         {"reactions.json", reactions_json, 1},
+      {"summary.json", summary_json, 0},
+  };
+  enum { NFILE = (int)(sizeof files / sizeof files[0]) };
+  hexi_outfile out[NFILE + 1];
+  int open[NFILE + 1];
+  memset(open, 0, sizeof open);
+  hexi_status st = hexi_mkdir_p(dir, err);
+  char path[4096];
+  /* the .sto first (slot NFILE), then the table */
+  if (!st) {
+    snprintf(path, sizeof path, "%s/inverse_dynamics.sto", dir);
+    if (!(st = hexi_outfile_open(&out[NFILE], path, err))) {
+      open[NFILE] = 1;
+      report_id_sto_header(out[NFILE].fp, s->model, s->nframe);
+      for (int f = 0; f < s->nframe; f++)
+        report_id_sto_row(out[NFILE].fp, s->time[f], s->model->ncoord, s->tau + (size_t)f * (size_t)s->model->ncoord);
+    }
+  }
+  for (int i = 0; i < NFILE && !st; i++) {
+    if (files[i].run_only && s->mode != SOLVER_STUDY_RUN) continue;
+    snprintf(path, sizeof path, "%s/%s", dir, files[i].name);
+    if ((st = hexi_outfile_open(&out[i], path, err))) break;
+    open[i] = 1;
+    if (files[i].write(out[i].fp, s)) st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory writing it", path);
+  }
+  for (int i = 0; i <= NFILE; i++) {
+    if (!open[i]) continue;
+    if (st) hexi_outfile_abort(&out[i]);
+    else st = hexi_outfile_commit(&out[i], err);
+  }
+  if (!st) hexi_note("%s: %s of %d frame%s written", dir, s->mode == SOLVER_STUDY_RUN ? "inverse dynamics, muscles, reactions" : "inverse dynamics", s->nframe, s->nframe == 1 ? "" : "s");
+  return st;
+}
