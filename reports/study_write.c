@@ -195,6 +195,9 @@ static int reactions_csv(FILE *fp, const solver_study *s) {
     if (solver_joint_tibia(m, j) >= 0)
       fprintf(fp, ",%s_tibia_compression_N,%s_net_tibia_compression_N", m->joint_name[j], m->joint_name[j]);
   }
+  int na = s->exo ? s->exo->nattach : 0;
+  for (int k = 0; k < na; k++)
+    for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s", s->exo->attach_name[k], comp[c]);
   fprintf(fp, "\n");
   size_t nj = (size_t)m->njoint;
   for (int f = 0; f < s->nframe; f++) {
@@ -206,6 +209,8 @@ static int reactions_csv(FILE *fp, const solver_study *s) {
       if (solver_joint_tibia(m, (int)j) >= 0)
         fprintf(fp, ",%.10g,%.10g", s->compression[(size_t)f * nj + j], s->net_compression[(size_t)f * nj + j]);
     }
+    for (int k = 0; k < na; k++)
+      for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", s->attach_reaction[6 * ((size_t)f * (size_t)na + (size_t)k) + (size_t)c]);
     fprintf(fp, "\n");
   }
   return 0;
@@ -220,6 +225,8 @@ static int reactions_json(FILE *fp, const solver_study *s) {
   cJSON_AddStringToObject(units, "moment_Nm", "N m about the joint's child-frame origin, ground axes");
   cJSON_AddStringToObject(units, "tibia_compression_N", "N along the tibia (body y), positive pressing the bones together");
   cJSON_AddStringToObject(units, "net_tibia_compression_N", "N, the same for the net joint load (muscles not included)");
+  cJSON_AddStringToObject(units, "attachments", "force_N (N) and moment_Nm (N m about the exoskeleton frame's origin) "
+                                                "that the human exerts on the exoskeleton, ground axes");
   for (int f = 0; f < s->nframe; f++) {
     cJSON *e = cJSON_CreateObject(), *joints = cJSON_CreateObject();
     cJSON_AddNumberToObject(e, "time_s", s->time[f]);
@@ -235,6 +242,15 @@ static int reactions_json(FILE *fp, const solver_study *s) {
       }
     }
     cJSON_AddItemToObject(e, "joints", joints);
+    if (s->exo) {
+      cJSON *att = cJSON_AddObjectToObject(e, "attachments");
+      for (int k = 0; k < s->exo->nattach; k++) {
+        const double *r = s->attach_reaction + 6 * ((size_t)f * (size_t)s->exo->nattach + (size_t)k);
+        cJSON *x = cJSON_AddObjectToObject(att, s->exo->attach_name[k]);
+        cJSON_AddItemToObject(x, "force_N", cJSON_CreateDoubleArray(r, 3));
+        cJSON_AddItemToObject(x, "moment_Nm", cJSON_CreateDoubleArray(r + 3, 3));
+      }
+    }
     cJSON_AddItemToArray(frames, e);
   }
   return put_json(fp, o);
@@ -332,7 +348,26 @@ static int summary_json(FILE *fp, const solver_study *s) {
     cJSON_AddStringToObject(we, "unit", RESIDUAL_UNIT);
     cJSON_AddNumberToObject(we, "time_s", s->worst_eq_frame >= 0 ? s->time[s->worst_eq_frame] : 0.0);
   }
-  cJSON_AddNullToObject(o, "exoskeleton");
+  if (s->exo) {
+    cJSON *x = cJSON_AddObjectToObject(o, "exoskeleton"), *att = cJSON_AddArrayToObject(x, "attachments");
+    cJSON_AddStringToObject(x, "file", sp->exo_file);
+    cJSON_AddStringToObject(x, "name", sp->exo->name);
+    cJSON_AddStringToObject(x, "placement", sp->placement == CADIN_EXO_PRESCRIBED ? "prescribed" : "attached");
+    cJSON_AddStringToObject(x, "motion", sp->exo_motion);
+    cJSON_AddNumberToObject(x, "segments", s->exo->nsegment);
+    cJSON_AddNumberToObject(x, "coordinates", s->exo->ncoord);
+    cJSON_AddNumberToObject(x, "cables", s->exo->ncable);
+    for (int k = 0; k < s->exo->nattach; k++) cJSON_AddItemToArray(att, cJSON_CreateString(s->exo->attach_name[k]));
+    cJSON *fit = cJSON_AddObjectToObject(x, "fit");
+    cJSON_AddNumberToObject(fit, "placements", s->nplaced);
+    cJSON_AddNumberToObject(fit, "max_translation_misfit_m", s->fit.max_translation_m);
+    cJSON_AddNumberToObject(fit, "max_rotation_misfit_rad", s->fit.max_rotation_rad);
+    cJSON_AddNumberToObject(fit, "max_iterations", s->fit.iterations);
+    if (s->fit.worst_attach >= 0) cJSON_AddStringToObject(fit, "worst_attachment", s->exo->attach_name[s->fit.worst_attach]);
+    else cJSON_AddNullToObject(fit, "worst_attachment");
+  } else {
+    cJSON_AddNullToObject(o, "exoskeleton");
+  }
   return put_json(fp, o);
 }
 

@@ -762,8 +762,16 @@ int solver_joint_tibia(const solver_model *model, int joint);
  * Results of every frame are kept in the study (arrays below) and written afterwards
  * (reports/report_study_*), so a run that fails at any frame writes nothing. Nothing is
  * allocated per frame except what solver_eq_net_forces, Ipopt and the min/max LP document.
- * Exoskeletons (spec->exo) are not supported by the runner yet: solver_study_create refuses
- * them with HEXI_EINPUT naming the study's exoskeleton: line. */
+ * With an exoskeleton (spec->exo) the model holds human and exoskeleton (solver_exo_add after
+ * scaling the human, before compiling), the exoskeleton's coordinates are passive in both
+ * equations and its attachments are their extra columns (first_extra 0), its cables known
+ * loads. Placement: the exoskeleton coordinates are fitted (solver_exo_place) at the posture,
+ * or, with a motion, at every raw row of the motion with the raw human coordinates (and the
+ * prescribed ones of spec->exo_motion interpolated linearly to the row's time); the fitted
+ * values become columns of the motion, filtered and differentiated with the human
+ * coordinates (cadin_motion_frames_make), so the exoskeleton's velocities and accelerations
+ * are consistent with the human's. The filtered exoskeleton coordinates meet the attachments
+ * to the accuracy of a linear filter of a nonlinear constraint (docs/study.md). */
 
 /* The body of every study load (load_body[i], spec->nload), by name. HEXI_EINPUT naming
  * spec->source, the load's line and the body when the model lacks it, or names the ground. */
@@ -810,6 +818,15 @@ typedef struct solver_study {
   solver_options options;       /* recruitment solver options */
   solver_kin *kin;
   solver_dyn *dyn;
+  /* exoskeleton (spec->exo; all NULL or 0 without one) */
+  solver_exo *exo;              /* owned: attachments and cables against the model */
+  int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
+  int *exo_prescribed;          /* 1 for the exoskeleton coordinates read from spec->exo_motion (ncoord) */
+  int nplaced;                  /* placements done (raw motion rows, or 1 for a posture) */
+  solver_exo_fit fit;           /* worst over the placements: largest translation (m) and rotation (rad)
+                                   misfit, most iterations, the attachment of the largest weighted misfit */
+  double *attach_reaction;      /* RUN: reaction of every attachment in the recruitment, on the exoskeleton by
+                                   the human: force N, moment N·m about E's origin, ground axes (nframe x nattach x 6) */
   double *f_net;                /* net-force solution of the current frame (eq_net->prob->n) */
   int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
   /* results: inverse dynamics (both modes) */
@@ -845,8 +862,9 @@ typedef struct solver_study {
  * scaling, frames, loads, equations, workspaces. Errors (HEXI_EINPUT, naming the study file
  * and the line where it comes from the study): files that do not read, a posture coordinate
  * or a load or residual body the model lacks, a motion missing a coordinate that the posture
- * does not fix, a time window with no rows, a criterion outside (1, 5], an exoskeleton (not
- * yet supported). On error *out is NULL. */
+ * does not fix, a time window with no rows, a criterion outside (1, 5], the exoskeleton's
+ * errors (solver_exo_add, solver_exo_create), a prescribed exoskeleton motion whose columns are
+ * not exoskeleton coordinates. HEXI_ECOMPUTE when a placement diverges. On error *out is NULL. */
 hexi_status solver_study_create(const cadin_study *spec, solver_study_mode mode, const char *default_model_path,
                                 solver_study **out, hexi_error *err);
 /* Run every frame (progress on stderr for a run). Stops at the first frame that fails hard

@@ -23,6 +23,10 @@ void solver_study_destroy(solver_study *s) {
   solver_eq_destroy(s->eq_net);
   solver_kin_destroy(s->kin);
   solver_dyn_destroy(s->dyn);
+  solver_exo_destroy(s->exo);
+  free(s->passive);
+  free(s->exo_prescribed);
+  free(s->attach_reaction);
   free(s->f_net);
   free(s->coord_net_col);
   free(s->tau);
@@ -62,9 +66,19 @@ static hexi_status read_model(solver_study *s, const char *default_model, hexi_e
       hexi_fail(err, st, "%s: subject: %s", sp->source, e.msg);
     s->scaled = !st;
   }
+  if (!st && sp->exo) st = solver_exo_add(osim, sp->exo, err);
   if (!st) st = solver_model_compile(osim, &s->model, err);
   cadin_osim_free(osim);
-  return st;
+  if (!st && sp->exo) st = solver_exo_create(s->model, sp->exo, sp->nattach, sp->attach, sp->source, &s->exo, err);
+  if (st) return st;
+  size_t nc = (size_t)s->model->ncoord;
+  s->passive = zalloc(nc, sizeof *s->passive);
+  s->exo_prescribed = zalloc(nc, sizeof *s->exo_prescribed);
+  s->kin = solver_kin_create(s->model);
+  s->dyn = solver_dyn_create(s->model);
+  if (!s->passive || !s->exo_prescribed || !s->kin || !s->dyn) return oom(s, err);
+  for (int k = 0; s->exo && k < s->exo->ncoord; k++) s->passive[s->exo->coord[k]] = 1;
+  return HEXI_OK;
 }
 
 /* Default coordinates with the posture on top (q0), and which coordinates it fixes. */
@@ -78,6 +92,9 @@ static hexi_status posture(solver_study *s, double *q0, int *fixed, hexi_error *
     if (c < 0)
       return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: model '%s' has no coordinate '%s' ('hexi model-info' lists them)",
                        sp->source, v->line, m->name, v->name);
+    if (s->exo && s->exo->fitted[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: '%s' is an exoskeleton coordinate, set by the placement; lock "
+                       "it with exoskeleton: rails: instead", sp->source, v->line, v->name);
     if (m->coord_coupler[c] >= 0)
       return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: coordinate '%s' is set by a coupler from another coordinate; "
                        "give that one instead", sp->source, v->line, v->name);
@@ -93,33 +110,147 @@ static hexi_status posture(solver_study *s, double *q0, int *fixed, hexi_error *
   return HEXI_OK;
 }
 
-/* Frames: one static frame, or the motion's rows in [from, to] filtered and differentiated. */
-static hexi_status frames(solver_study *s, const double *q0, const int *fixed, hexi_error *err) {
+/* Value of column c of motion at time t: linear between rows, held beyond them. */
+static double motion_at(const cadin_motion *mo, int c, double t) {
+  size_t nc = (size_t)mo->ncol, n = (size_t)mo->nrow;
+  if (t <= mo->time[0]) return mo->value[(size_t)c];
+  if (t >= mo->time[n - 1]) return mo->value[(n - 1) * nc + (size_t)c];
+  size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (mo->time[mid] <= t) lo = mid;
+    else hi = mid;
+  }
+  double w = (t - mo->time[lo]) / (mo->time[hi] - mo->time[lo]);
+  return (1.0 - w) * mo->value[lo * nc + (size_t)c] + w * mo->value[hi * nc + (size_t)c];
+}
+
+/* The prescribed exoskeleton motion: read, every column an exoskeleton coordinate (xcol[c] its
+ * column, -1 for the others), rotational ones converted to rad; those coordinates prescribed. */
+static hexi_status exo_motion(solver_study *s, cadin_motion **xm, int *xcol, hexi_error *err) {
+  const cadin_study *sp = s->spec;
+  const solver_model *m = s->model;
+  int *all = zalloc((size_t)m->ncoord, sizeof *all);
+  if (!all) return oom(s, err);
+  for (int c = 0; c < m->ncoord; c++) all[c] = 1;
+  hexi_status st = cadin_motion_read(sp->exo_motion, xm, err);
+  if (!st) st = solver_motion_columns(m, *xm, all, xcol, err);
+  free(all);
+  if (st) return st;
+  for (int k = 0; k < (*xm)->ncol; k++) {
+    int c = solver_model_coord(m, (*xm)->col_name[k]);
+    if (c < 0 || !s->passive[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is not a coordinate of the exoskeleton %s (the exoskeleton "
+                       "motion of %s:%d prescribes exoskeleton coordinates only)", sp->exo_motion, (*xm)->col_name[k],
+                       sp->exo->source, sp->source, sp->exo_line);
+    if (m->coord_locked[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is a locked exoskeleton coordinate (a rail); remove the column "
+                       "or the rail", sp->exo_motion, (*xm)->col_name[k]);
+    s->exo_prescribed[c] = 1;
+  }
+  return HEXI_OK;
+}
+
+/* Place the exoskeleton on the human at coordinates q (in/out); keeps the worst misfit. */
+static hexi_status place(solver_study *s, double *q, double t, hexi_error *err) {
+  solver_exo_fit fit;
+  hexi_error e;
+  hexi_error_clear(&e);
+  hexi_status st = solver_exo_place(s->exo, s->exo_prescribed, q, s->kin, &fit, &e);
+  if (st) return hexi_fail(err, st, "%s: placing the exoskeleton at t = %g s: %s", s->spec->source, t, e.msg);
+  double w = fit.max_translation_m + SOLVER_EXO_FIT_LENGTH_M * fit.max_rotation_rad,
+         w_old = s->fit.max_translation_m + SOLVER_EXO_FIT_LENGTH_M * s->fit.max_rotation_rad;
+  if (s->nplaced == 0 || w > w_old) s->fit.worst_attach = fit.worst_attach;
+  s->fit.max_translation_m = fmax(s->fit.max_translation_m, fit.max_translation_m);
+  s->fit.max_rotation_rad = fmax(s->fit.max_rotation_rad, fit.max_rotation_rad);
+  if (fit.iterations > s->fit.iterations) s->fit.iterations = fit.iterations;
+  s->nplaced++;
+  return HEXI_OK;
+}
+
+/* The motion mo with the exoskeleton's coordinates as extra columns, fitted at every raw row
+ * (prescribed ones from xm); col (ncoord) maps the coordinates to the new motion's columns. */
+static hexi_status exo_columns(solver_study *s, const cadin_motion *mo, const double *q0, const cadin_motion *xm,
+                               const int *xcol, int *col, cadin_motion **out, hexi_error *err) {
+  const solver_model *m = s->model;
+  const solver_exo *x = s->exo;
+  size_t nrow = (size_t)mo->nrow, nc_old = (size_t)mo->ncol, nc = nc_old + (size_t)x->ncoord;
+  cadin_motion *e = calloc(1, sizeof *e);
+  double *q = zalloc((size_t)m->ncoord, sizeof *q);
+  if (!e || !q || !(e->col_name = calloc(nc, sizeof *e->col_name)) || !(e->time = zalloc(nrow, sizeof *e->time)) ||
+      !(e->value = zalloc(nrow * nc, sizeof *e->value))) {
+    cadin_motion_free(e);
+    free(q);
+    return oom(s, err);
+  }
+  snprintf(e->source, sizeof e->source, "%s", mo->source);
+  e->version = mo->version;
+  e->nrow = mo->nrow;
+  e->ncol = (int)nc;
+  memcpy(e->time, mo->time, nrow * sizeof *e->time);
+  int ok = 1;
+  for (size_t k = 0; k < nc; k++)
+    ok &= (e->col_name[k] = strdup(k < nc_old ? mo->col_name[k] : m->coord_name[x->coord[k - nc_old]])) != NULL;
+  hexi_status st = ok ? HEXI_OK : oom(s, err);
+  memcpy(q, q0, (size_t)m->ncoord * sizeof *q);
+  for (size_t i = 0; i < nrow && !st; i++) {
+    for (int c = 0; c < m->ncoord; c++) {
+      if (col[c] >= 0 && !s->passive[c]) q[c] = mo->value[i * nc_old + (size_t)col[c]];
+      if (xm && xcol[c] >= 0) q[c] = motion_at(xm, xcol[c], mo->time[i]);
+    }
+    if ((st = place(s, q, mo->time[i], err))) break;
+    memcpy(e->value + i * nc, mo->value + i * nc_old, nc_old * sizeof *e->value);
+    for (int k = 0; k < x->ncoord; k++) e->value[i * nc + nc_old + (size_t)k] = q[x->coord[k]];
+  }
+  for (int k = 0; k < x->ncoord; k++) col[x->coord[k]] = (int)nc_old + k;
+  free(q);
+  if (st) cadin_motion_free(e);
+  else *out = e;
+  return st;
+}
+
+/* Frames: one static frame, or the motion's rows in [from, to] filtered and differentiated;
+ * with an exoskeleton, placed on the human first (see solver.h). q0 (in/out) and fixed come
+ * from the posture. */
+static hexi_status frames(solver_study *s, double *q0, const int *fixed, hexi_error *err) {
   const cadin_study *sp = s->spec;
   const solver_model *m = s->model;
   size_t nc = (size_t)m->ncoord;
-  if (!sp->motion[0]) {
+  cadin_motion *mo = NULL, *xm = NULL;
+  cadin_motion_frames fr;
+  memset(&fr, 0, sizeof fr);
+  int *col = zalloc(nc, sizeof *col), *xcol = zalloc(nc, sizeof *xcol), *need = zalloc(nc, sizeof *need);
+  double *times = NULL;
+  hexi_status st = col && xcol && need ? HEXI_OK : oom(s, err);
+  if (!st && s->exo && sp->exo_motion[0]) st = exo_motion(s, &xm, xcol, err);
+  if (!st && !sp->motion[0]) {
     s->nframe = 1;
     s->static_posture = 1;
+    for (size_t c = 0; xm && c < nc; c++)
+      if (xcol[c] >= 0) q0[c] = motion_at(xm, xcol[c], 0.0);
+    if (s->exo) st = place(s, q0, 0.0, err);
     s->time = zalloc(1, sizeof *s->time);
     s->q = zalloc(nc, sizeof *s->q);
     s->qd = zalloc(nc, sizeof *s->qd);
     s->qdd = zalloc(nc, sizeof *s->qdd);
-    if (!s->time || !s->q || !s->qd || !s->qdd) return oom(s, err);
-    memcpy(s->q, q0, nc * sizeof *s->q);
-    return HEXI_OK;
+    if (!st && (!s->time || !s->q || !s->qd || !s->qdd)) st = oom(s, err);
+    if (!st) memcpy(s->q, q0, nc * sizeof *s->q);
+    goto done;
   }
-  cadin_motion *mo = NULL;
-  cadin_motion_frames fr;
-  memset(&fr, 0, sizeof fr);
-  int *col = zalloc(nc, sizeof *col);
-  double *times = NULL;
-  hexi_status st = col ? cadin_motion_read(sp->motion, &mo, err) : oom(s, err);
-  if (!st) st = solver_motion_columns(m, mo, fixed, col, err);
+  for (size_t c = 0; !st && c < nc; c++) need[c] = fixed[c] || s->passive[c];
+  if (!st) st = cadin_motion_read(sp->motion, &mo, err);
+  if (!st) st = solver_motion_columns(m, mo, need, col, err);
+  if (!st && s->exo) {
+    cadin_motion *with_exo = NULL;
+    if (!(st = exo_columns(s, mo, q0, xm, xcol, col, &with_exo, err))) {
+      cadin_motion_free(mo);
+      mo = with_exo;
+    }
+  }
   if (!st && !(times = zalloc((size_t)mo->nrow, sizeof *times))) st = oom(s, err);
   int n = 0;
   if (!st) {
-    for (int c = 0; c < m->ncoord; c++)
+    for (size_t c = 0; c < nc; c++)
       if (fixed[c] && col[c] >= 0)
         hexi_warn("%s: posture gives '%s' but the motion %s has a column for it; the motion's values are used",
                   sp->source, m->coord_name[c], sp->motion);
@@ -149,10 +280,14 @@ static hexi_status frames(solver_study *s, const double *q0, const int *fixed, h
       s->qdd[k] = col[c] >= 0 ? fr.qdd[at] : 0.0;
     }
   }
+done:
   cadin_motion_frames_free(&fr);
   cadin_motion_free(mo);
+  cadin_motion_free(xm);
   free(times);
   free(col);
+  free(xcol);
+  free(need);
   return st;
 }
 
@@ -166,7 +301,7 @@ static hexi_status loads(solver_study *s, hexi_error *err) {
     if ((st = solver_loads_map(s->model, s->external, s->external_map, err))) return st;
   }
   int next = s->external ? s->external->nforce : 0;
-  s->nload = next + sp->nload;
+  s->nload = next + sp->nload + (s->exo ? s->exo->nload : 0);
   s->load_body = zalloc((size_t)sp->nload, sizeof *s->load_body);
   s->load = zalloc((size_t)s->nload, sizeof *s->load);
   if (!s->load_body || !s->load) return oom(s, err);
@@ -179,6 +314,11 @@ static hexi_status equations(solver_study *s, hexi_error *err) {
   const solver_model *m = s->model;
   solver_eq_options opt = solver_eq_options_default();
   opt.net_forces = 1;
+  opt.passive = s->passive;
+  if (s->exo) {
+    opt.nextra = s->exo->nextra;
+    opt.extra = s->exo->extra;
+  }
   if (!(s->eq_net = solver_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
   s->coord_net_col = zalloc((size_t)m->ncoord, sizeof *s->coord_net_col);
   s->f_net = zalloc((size_t)s->eq_net->prob->n, sizeof *s->f_net);
@@ -187,7 +327,7 @@ static hexi_status equations(solver_study *s, hexi_error *err) {
   for (int i = s->eq_net->col_actuator; i < s->eq_net->col_actuator + s->eq_net->nactuator; i++)
     s->coord_net_col[s->eq_net->col_ref[i]] = i;
   if (s->mode != SOLVER_STUDY_RUN) return HEXI_OK;
-  opt = solver_eq_options_default();
+  opt.net_forces = 0;
   opt.actuator_strength = sp->actuator_strength;
   opt.residual_force = sp->residual_force;
   opt.residual_moment = sp->residual_moment;
@@ -210,12 +350,10 @@ static hexi_status equations(solver_study *s, hexi_error *err) {
 /* Arrays of the results. */
 static hexi_status results(solver_study *s, hexi_error *err) {
   size_t nf = (size_t)s->nframe, nc = (size_t)s->model->ncoord, nj = (size_t)s->model->njoint, n = (size_t)s->n;
-  s->kin = solver_kin_create(s->model);
-  s->dyn = solver_dyn_create(s->model);
   s->tau = zalloc(nf * nc, sizeof *s->tau);
   s->net_residual = zalloc(nf, sizeof *s->net_residual);
   s->net_compression = zalloc(nf * nj, sizeof *s->net_compression);
-  if (!s->kin || !s->dyn || !s->tau || !s->net_residual || !s->net_compression) return oom(s, err);
+  if (!s->tau || !s->net_residual || !s->net_compression) return oom(s, err);
   s->worst_eq_frame = -1;
   if (s->mode != SOLVER_STUDY_RUN) return HEXI_OK;
   s->force = zalloc(nf * n, sizeof *s->force);
@@ -229,7 +367,8 @@ static hexi_status results(solver_study *s, hexi_error *err) {
   s->eq_residual = zalloc(nf, sizeof *s->eq_residual);
   s->reaction = zalloc(6 * nf * nj, sizeof *s->reaction);
   s->compression = zalloc(nf * nj, sizeof *s->compression);
-  if (!s->force || !s->activation || !s->status || !s->method || !s->fallback || !s->iterations || !s->objective ||
+  s->attach_reaction = zalloc(6 * nf * (size_t)(s->exo ? s->exo->nattach : 0), sizeof *s->attach_reaction);
+  if (!s->attach_reaction || !s->force || !s->activation || !s->status || !s->method || !s->fallback || !s->iterations || !s->objective ||
       !s->kkt || !s->eq_residual || !s->reaction || !s->compression)
     return oom(s, err);
   return HEXI_OK;
@@ -238,9 +377,6 @@ static hexi_status results(solver_study *s, hexi_error *err) {
 hexi_status solver_study_create(const cadin_study *spec, solver_study_mode mode, const char *default_model,
                                 solver_study **out, hexi_error *err) {
   *out = NULL;
-  if (spec->exo)
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: exoskeleton: hexi id and hexi run do not support an exoskeleton in the "
-                     "model yet; remove the exoskeleton: section (docs/study.md)", spec->source, spec->exo_line);
   solver_study *s = calloc(1, sizeof *s);
   if (!s) return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory", spec->source);
   s->spec = spec;
@@ -371,6 +507,10 @@ static hexi_status recruit_frame(solver_study *s, int f, hexi_error *err) {
     int tib = solver_joint_tibia(m, (int)j);
     s->compression[(size_t)f * nj + j] = tib >= 0 ? solver_axial_compression(s->kin, r, tib, tibia_axis) : NAN;
   }
+  for (int k = 0; s->exo && k < s->exo->nattach; k++) {
+    double *r = s->attach_reaction + 6 * ((size_t)f * (size_t)s->exo->nattach + (size_t)k);
+    solver_exo_reaction(s->exo, s->eq, res.f, 0, k, r, r + 3);
+  }
   return HEXI_OK;
 }
 
@@ -391,10 +531,13 @@ hexi_status solver_study_run(solver_study *s, hexi_error *err) {
     if ((st = solver_kinematics(m, q, s->kin, err)) || (st = solver_dynamics(m, s->kin, qd, qdd, s->dyn, err))) break;
     if (next) solver_loads_at(m, s->kin, s->external, s->external_map, s->time[f], s->load);
     solver_study_loads(m, s->kin, s->dyn, s->spec->nload, s->spec->load, s->load_body, s->load + next);
+    if (s->exo) solver_exo_cable_loads(s->exo, s->kin, s->time[f], s->load + next + s->spec->nload);
     solver_eq_fill(s->eq_net, s->kin, s->dyn, s->nload, s->load);
+    if (s->exo) solver_exo_fill(s->exo, s->eq_net, s->kin, s->dyn, 0);
     if ((st = net_frame(s, f, err))) break;
     if (s->mode != SOLVER_STUDY_RUN) continue;
     solver_eq_fill(s->eq, s->kin, s->dyn, s->nload, s->load);
+    if (s->exo) solver_exo_fill(s->exo, s->eq, s->kin, s->dyn, 0);
     st = recruit_frame(s, f, err);
   }
   if (show) hexi_progress_end(&prog);
