@@ -270,7 +270,7 @@ static int summary_json(FILE *fp, const solver_study *s) {
   cJSON_AddNumberToObject(mo, "bodies", m->nbody - 1);
   cJSON_AddNumberToObject(mo, "coordinates", m->ncoord);
   cJSON_AddNumberToObject(mo, "muscles", m->nmuscle);
-  cJSON_AddNumberToObject(mo, "mass_kg", solver_model_total_mass(m));
+  cJSON_AddNumberToObject(mo, "mass_kg", solver_model_total_mass(m)); /* with the exoskeleton's segments */
   if (s->scaled) {
     const solver_scale_report *r = &s->scale;
     cJSON *sub = cJSON_AddObjectToObject(o, "subject"), *sc = cJSON_AddObjectToObject(sub, "scaling");
@@ -355,6 +355,9 @@ static int summary_json(FILE *fp, const solver_study *s) {
     cJSON_AddStringToObject(x, "placement", sp->placement == CADIN_EXO_PRESCRIBED ? "prescribed" : "attached");
     cJSON_AddStringToObject(x, "motion", sp->exo_motion);
     cJSON_AddNumberToObject(x, "segments", s->exo->nsegment);
+    double exo_mass = 0.0;
+    for (int k = 0; k < s->exo->nsegment; k++) exo_mass += m->body_mass[s->exo->segment_body[k]];
+    cJSON_AddNumberToObject(x, "mass_kg", exo_mass);
     cJSON_AddNumberToObject(x, "coordinates", s->exo->ncoord);
     cJSON_AddNumberToObject(x, "cables", s->exo->ncable);
     for (int k = 0; k < s->exo->nattach; k++) cJSON_AddItemToArray(att, cJSON_CreateString(s->exo->attach_name[k]));
