@@ -89,3 +89,23 @@ struct solver_model *test_load_model(const char *path, const char *text) {
   if (st) fail_msg("%s", err.msg);
   return model;
 }
+
+double test_csv_first(const char *path, const char *name) {
+  size_t len;
+  char *text = test_read_file(path, &len);
+  assert_non_null(text);
+  char *row = strchr(text, '\n');
+  assert_non_null(row);
+  *row++ = 0;
+  int col = -1, n = 0;
+  for (char *tok = strtok(text, ","); tok; tok = strtok(NULL, ","), n++)
+    if (strcmp(tok, name) == 0) col = n;
+  double v = NAN;
+  for (int i = 0; col >= 0 && i <= col; i++) {
+    v = strtod(row, &row);
+    while (*row && *row != ',' && *row != '\n') row++; /* the status column is text */
+    if (*row == ',') row++;
+  }
+  free(text);
+  return v;
+}

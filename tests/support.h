@@ -28,6 +28,9 @@ int test_file_exists(const char *path);
 struct solver_model *test_load_model(const char *path, const char *text);
 /* Write text to path (replacing it); fails the test when it cannot. */
 void test_write_text(const char *path, const char *text);
+/* Value in the first data row of a CSV file under column name (text columns skipped);
+ * NAN when the column is absent; fails the test when the file cannot be read. */
+double test_csv_first(const char *path, const char *name);
 /* Angle between two vectors, rad. */
 double test_angle(const double a[3], const double b[3]);
 

@@ -563,27 +563,6 @@ static void gait_knee_compression(void **state) {
   unload(&f);
 }
 
-/* Value in the first data row of a CSV file under column name; NAN when absent. */
-static double csv_first(const char *path, const char *name) {
-  size_t len;
-  char *text = test_read_file(path, &len);
-  assert_non_null(text);
-  char *row = strchr(text, '\n');
-  assert_non_null(row);
-  *row++ = 0;
-  int col = -1, n = 0;
-  for (char *tok = strtok(text, ","); tok; tok = strtok(NULL, ","), n++)
-    if (strcmp(tok, name) == 0) col = n;
-  double v = NAN;
-  for (int i = 0; col >= 0 && i <= col; i++) {
-    v = strtod(row, &row);
-    while (*row && *row != ',' && *row != '\n') row++; /* the status column is text */
-    if (*row == ',') row++;
-  }
-  free(text);
-  return v;
-}
-
 /* hexi id --muscles on three squat frames: every frame optimal, and the pelvis residuals
  * carry exactly what inverse dynamics leaves at the pelvis (whole-body balance fixes them:
  * muscles and reactions are internal): forces = pelvis_tx/ty_force, moment about the pelvis
@@ -612,10 +591,10 @@ static void id_muscles(void **state) {
   char *p = row + 1;
   for (int i = 0; i < 7; i++) tau[i] = strtod(p, &p);
   free(text);
-  double fx = csv_first(csv, "residual_pelvis_FX+_N") - csv_first(csv, "residual_pelvis_FX-_N");
-  double fy = csv_first(csv, "residual_pelvis_FY+_N") - csv_first(csv, "residual_pelvis_FY-_N");
-  double mz = csv_first(csv, "residual_pelvis_MZ+_N") - csv_first(csv, "residual_pelvis_MZ-_N");
-  assert_true(csv_first(csv, "soleus_r_N") > 0.0);
+  double fx = test_csv_first(csv, "residual_pelvis_FX+_N") - test_csv_first(csv, "residual_pelvis_FX-_N");
+  double fy = test_csv_first(csv, "residual_pelvis_FY+_N") - test_csv_first(csv, "residual_pelvis_FY-_N");
+  double mz = test_csv_first(csv, "residual_pelvis_MZ+_N") - test_csv_first(csv, "residual_pelvis_MZ-_N");
+  assert_true(test_csv_first(csv, "soleus_r_N") > 0.0);
   assert_close(fx, tau[4], 1e-6 * fabs(tau[4]) + 1e-6);
   assert_close(fy, tau[5], 1e-6 * fabs(tau[5]) + 1e-6);
   const double pelvis_com_x = -0.0707; /* gait2392, m; the pelvis is not turned in the squat */
@@ -640,7 +619,7 @@ static void id_muscles(void **state) {
   for (int i = 0; i < cJSON_GetArraySize(names); i++)
     if (strcmp(cJSON_GetArrayItem(names, i)->valuestring, "soleus_r") == 0) mu = i;
   assert_true(mu >= 0);
-  assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(first, "force_N"), mu)->valuedouble, csv_first(csv, "soleus_r_N"),
+  assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(first, "force_N"), mu)->valuedouble, test_csv_first(csv, "soleus_r_N"),
                1e-6);
   cJSON_Delete(doc);
 }

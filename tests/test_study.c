@@ -368,25 +368,13 @@ static cJSON *read_json(const char *dir, const char *name) {
   return j;
 }
 
-/* Column `name` of the first data row of a CSV file. */
+/* Column `name` of the first data row of DIR/FILE; fails the test when absent. */
 static double csv_value(const char *dir, const char *file, const char *name) {
   char path[4200];
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  size_t len;
-  char *text = test_read_file(path, &len);
-  assert_non_null(text);
-  char *row = strchr(text, '\n');
-  assert_non_null(row);
-  *row++ = '\0';
-  int col = -1, k = 0;
-  for (char *tok = strtok(text, ","); tok; tok = strtok(NULL, ","), k++)
-    if (!strcmp(tok, name)) col = k;
-  if (col < 0) fprintf(stderr, "%s: no column %s\n", path, name);
-  assert_true(col >= 0);
-  char *p = row;
-  for (k = 0; k < col; k++) p = strchr(p, ',') + 1;
-  double v = strtod(p, NULL);
-  free(text);
+  double v = test_csv_first(path, name);
+  if (isnan(v)) fprintf(stderr, "%s: no column %s\n", path, name);
+  assert_false(isnan(v));
   return v;
 }
 
