@@ -26,6 +26,7 @@
 #define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */
 #define BALANCE_TOL 1e-6 /* N or N m: ||C f - d||_inf after a solve */
 #define FIT_TOL 1e-9    /* m or rad: misfit of an exoskeleton that can meet its attachments */
+#define FILTER_FIT_TOL 1e-5 /* rad: filtered exoskeleton coordinates against a placement on the filtered human */
 
 static cadin_study *read_ok(const char *name, const char *text) {
   const char *path = test_tmp(name);
@@ -356,6 +357,58 @@ static void point_mass_mg(void **state) {
   free_study(a);
 }
 
+/* The exoskeleton on a motion: placed at every raw row of the squat, its fitted coordinates
+ * filtered with the human's, so that at every frame they match a placement on the filtered
+ * human coordinates; net forces balance and its passive hinge carries nothing. Prescribed: the knee comes from the exoskeleton motion, and the misfit that
+ * leaves is reported. */
+static void exo_placement_in_study(void **state) {
+  (void)state;
+  static const char *ATTACH =
+      "  attachments:\n"
+      "    - {name: thigh_strap, frame: thigh_cuff_centre, body: femur_r, xyz: [0.08, -0.05, 0], rpy: [-90, 0, 0]}\n"
+      "    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],\n"
+      "       constrain: [tx, ty]}\n";
+  char text[4096];
+  snprintf(text, sizeof text,
+           "motion: {file: %s, external_loads: %s, from: 1.0, to: 1.1}\nexoskeleton:\n  file: %s\n%s", SQUAT,
+           SQUAT_LOADS, KNEE_EXO, ATTACH);
+  solver_study *s = run_id("squat_exo.yaml", text);
+  const solver_model *m = s->model;
+  int exo_knee = solver_model_coord(m, "knee"), nc = m->ncoord;
+  assert_true(exo_knee >= 0);
+  assert_int_equal(s->nframe, 11);
+  assert_int_equal(s->nplaced, 401); /* every raw row, not only those analysed */
+  assert_true(s->fit.max_translation_m < FIT_TOL && s->fit.max_rotation_rad < FIT_TOL);
+  assert_true(s->worst_net_residual < BALANCE_TOL);
+  /* placed again on the filtered human coordinates of each frame, the exoskeleton lands where
+   * its own filtered coordinates put it, to the accuracy of filtering a nonlinear constraint */
+  double *q = malloc(nc * sizeof *q), worst = 0.0;
+  solver_kin *kin = solver_kin_create(m);
+  hexi_error err;
+  hexi_error_clear(&err);
+  for (int f = 0; f < s->nframe; f++) {
+    memcpy(q, s->q + f * nc, nc * sizeof *q);
+    assert_int_equal(solver_exo_place(s->exo, NULL, q, kin, NULL, &err), HEXI_OK);
+    worst = fmax(worst, fabs(q[exo_knee] - s->q[f * nc + exo_knee]));
+    assert_close(s->tau[f * nc + exo_knee], 0.0, 1e-9);
+  }
+  printf("exoskeleton knee, filtered against placed on the filtered human: %.3g rad\n", worst);
+  assert_true(worst < FILTER_FIT_TOL);
+  solver_kin_destroy(kin);
+  free(q);
+  free_study(s);
+  const char *exo_motion = test_tmp("exo_knee.mot");
+  test_write_text(exo_motion, "exo\ninDegrees=yes\nendheader\ntime\tknee\n0\t50\n2\t70\n");
+  snprintf(text, sizeof text,
+           "posture: {knee_angle_r: -60}\nexoskeleton:\n  file: %s\n  placement: prescribed\n  motion: %s\n%s", KNEE_EXO,
+           exo_motion, ATTACH);
+  s = run_id("crouch_prescribed.yaml", text);
+  assert_true(s->exo_prescribed[exo_knee]);
+  assert_close(s->q[exo_knee], 50 * DEG, 1e-12); /* the static frame is t = 0 */
+  assert_true(s->fit.max_rotation_rad > 1e-3);    /* 10 deg off the human knee: the straps cannot both fit */
+  free_study(s);
+}
+
 static cJSON *read_json(const char *dir, const char *name) {
   char path[4200];
   snprintf(path, sizeof path, "%s/%s", dir, name);
@@ -475,7 +528,8 @@ int main(void) {
       cmocka_unit_test(reader_every_key),     cmocka_unit_test(reader_defaults),
       cmocka_unit_test(reader_errors),        cmocka_unit_test(id_study_matches_model_form),
       cmocka_unit_test(point_mass_mg),        cmocka_unit_test(run_static_crouch),
-      cmocka_unit_test(run_crouch_with_exo),  cmocka_unit_test(bad_study_writes_nothing),
+      cmocka_unit_test(run_crouch_with_exo),  cmocka_unit_test(exo_placement_in_study),
+      cmocka_unit_test(bad_study_writes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
