@@ -1,0 +1,16 @@
+# The bundled synthetic squat with the knee exoskeleton of ../exo/knee_exo.yaml on the
+# right leg (schema: docs/study.md). The exoskeleton is placed on the human at every row
+# of the motion; its fitted coordinates are filtered and differentiated with the human's.
+# Unscaled gait2392 (no subject:). Lengths in m, angles in deg.
+name: squat_with_knee_exo
+motion:
+  file: ../motion/squat.mot
+  external_loads: ../motion/squat_external_loads.xml
+  lowpass: 6
+exoskeleton:
+  file: ../exo/knee_exo.yaml
+  placement: attached
+  attachments:
+    - {name: thigh_strap, frame: thigh_cuff_centre, body: femur_r, xyz: [0.08, -0.05, 0], rpy: [-90, 0, 0]}
+    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],
+       constrain: [tx, ty]}
