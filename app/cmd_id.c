@@ -1,6 +1,7 @@
 /* hexi id --model MODEL.osim --motion MOTION.mot [--external-loads LOADS.xml] -o OUT.sto:
  * inverse dynamics (net generalized forces per coordinate, no muscles) of a recorded motion,
- * in OpenSim's ID output format (docs/inverse-dynamics.md). */
+ * in OpenSim's ID output format (docs/inverse-dynamics.md). The study form, hexi id STUDY.yaml
+ * -o DIR, is dispatched to app/cmd_study.c when the first positional argument is a .yaml/.yml. */
 #include "app/cli.h"
 #include "cad_in/cad_in.h"
 #include "reports/reports.h"

@@ -13,6 +13,11 @@
 #include <string.h>
 
 #define DEG (CADIN_PI / 180.0)
+/* Defaults of the recruitment section, the solver's (SOLVER_ACTUATOR_STRENGTH,
+ * SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT in solver.h, which cad_in does not include). */
+#define DEFAULT_ACTUATOR_STRENGTH 100.0 /* N·m */
+#define DEFAULT_RESIDUAL_FORCE 10.0     /* N */
+#define DEFAULT_RESIDUAL_MOMENT 10.0    /* N·m */
 #define DIR_NAMES {"tx", "ty", "tz", "rx", "ry", "rz"}
 
 /* A file named by key (node n): resolved against the study's folder, must exist. */
@@ -303,9 +308,9 @@ static void defaults(cadin_study *s, const char *path) {
   s->placement = CADIN_EXO_ATTACHED;
   snprintf(s->solver, sizeof s->solver, "fast");
   snprintf(s->criterion, sizeof s->criterion, "poly:3");
-  s->actuator_strength = 100.0;
-  s->residual_force = 10.0;
-  s->residual_moment = 10.0;
+  s->actuator_strength = DEFAULT_ACTUATOR_STRENGTH;
+  s->residual_force = DEFAULT_RESIDUAL_FORCE;
+  s->residual_moment = DEFAULT_RESIDUAL_MOMENT;
   s->length_scale = 1.0;
 }
 

@@ -831,8 +831,9 @@ typedef struct solver_study {
   int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
   /* results: inverse dynamics (both modes) */
   double *tau;                  /* net generalized force of every coordinate, N·m (rotational) or N (nframe x ncoord);
-                                   coordinates without a net-force column (locked, dependent of a coupler) get
-                                   the load their joint transmits projected on their own axes */
+                                   coordinates without a net-force column (locked, dependent of a coupler,
+                                   passive exoskeleton ones) get the load their joint transmits projected on
+                                   their own axes (0 for a passive joint, the holding force of a locked rail) */
   double *net_residual;         /* ||C f - d||_inf of the net-force solution, N or N·m (nframe) */
   double *net_compression;      /* net tibia compression at each joint next to a tibia (the load the joint
                                    transmits, muscles not included), N; NAN elsewhere (nframe x njoint) */
