@@ -66,7 +66,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
 #define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
-#define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
+#define CHORD_RATE 0.3        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier, */
 #define STALL_GAIN 1e-6       /* ... or the dual have risen by this fraction of max(1, |g|) */
@@ -76,6 +76,8 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 #define GROUP_LEN_COMMON 12   /* rows of a contact element: its group block gets unrolled code */
+#define CHOL_DOWNDATE_MIN 1e-12 /* a downdated pivot below this fraction of its square: the factor is lost */
+#define BFGS_CURV_MIN 1e-10   /* y^T s below this times |y| |s|: no curvature along the step, no update */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
  * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. With GCC
@@ -83,6 +85,11 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
  * bits), which the compiler does not find by itself. */
 #if defined(__GNUC__)
 typedef double dot4_vec __attribute__((vector_size(4 * sizeof(double))));
+/* 4-vectors are passed only to always-inlined helpers, so the ABI note GCC gives for the
+ * baseline (non-AVX) clone does not apply. */
+#if !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 #endif
 static inline double dot4(const double *x, const double *y, int len) {
   int e = 0;
@@ -176,6 +183,47 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
   ws->pat_valid = 1;
 }
 
+#if defined(__GNUC__)
+/* The four sums of the lanes of x, y, z, w: ((x0 + x1) + (x2 + x3), ...) for each. */
+static SOLVER_ALWAYS_INLINE dot4_vec lane_sums4(dot4_vec x, dot4_vec y, dot4_vec z, dot4_vec w) {
+#if defined(__clang__)
+  dot4_vec r = {(x[0] + x[1]) + (x[2] + x[3]), (y[0] + y[1]) + (y[2] + y[3]), (z[0] + z[1]) + (z[2] + z[3]),
+                (w[0] + w[1]) + (w[2] + w[3])};
+  return r;
+#else
+  typedef long long idx4 __attribute__((vector_size(4 * sizeof(long long))));
+  const idx4 ev = {0, 4, 2, 6}, od = {1, 5, 3, 7}, lo = {0, 1, 4, 5}, hi = {2, 3, 6, 7};
+  dot4_vec xy = __builtin_shuffle(x, y, ev) + __builtin_shuffle(x, y, od); /* x0+x1, y0+y1, x2+x3, y2+y3 */
+  dot4_vec zw = __builtin_shuffle(z, w, ev) + __builtin_shuffle(z, w, od);
+  return __builtin_shuffle(xy, zw, lo) + __builtin_shuffle(xy, zw, hi);
+#endif
+}
+
+/* t_q = b_q . lam over the 12 rows of a group, read from the scaled columns themselves (bval,
+ * contiguous per column; lr: lam on the group's rows): per column three 4-vector products,
+ * reduced four columns at a time. Reading the same layout as the gradient update and the
+ * Newton matrix keeps one copy of the columns in the cache instead of two (a dual evaluation
+ * is bound by memory traffic: the columns of n = 4,500 take 430 kB). */
+static SOLVER_ALWAYS_INLINE void group12_t(const double *restrict bval, const int *col_start, const int *cols, int k,
+                                           const double *lr, double *restrict t) {
+  dot4_vec l0, l1, l2;
+  memcpy(&l0, lr, sizeof l0), memcpy(&l1, lr + 4, sizeof l1), memcpy(&l2, lr + 8, sizeof l2);
+  dot4_vec acc[4];
+  int q = 0;
+  for (; q < k; q++) {
+    const double *b = bval + col_start[cols[q]];
+    dot4_vec b0, b1, b2;
+    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+    acc[q & 3] = (b0 * l0 + b1 * l1) + b2 * l2;
+    if ((q & 3) == 3) {
+      dot4_vec s = lane_sums4(acc[0], acc[1], acc[2], acc[3]);
+      memcpy(t + q - 3, &s, sizeof s);
+    }
+  }
+  for (int r = q & ~3; r < k; r++) t[r] = (acc[r & 3][0] + acc[r & 3][1]) + (acc[r & 3][2] + acc[r & 3][3]);
+}
+#endif
+
 /* One group of k columns with the same rows, stored transposed (bt: entry e of the group's
  * q-th column at bt[e k + q]): t = B_g^T lam summed over the len rows, four columns at a
  * time in a register, then per column the activation and its share of g, then the group's
@@ -191,6 +239,10 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
   for (int e = 0; e < len; e++) lr[e] = lam[rows[e]];
   int q = 0;
 #if defined(__GNUC__)
+  if (len == GROUP_LEN_COMMON) { /* t from the columns themselves (see group12_t), bt not read */
+    group12_t(ws->bval, p->col_start, ws->group_col + q0, k, lr, t);
+    q = k;
+  }
   /* four columns at a time in a register, summed over e in the same order as the loop below */
   for (; q + 4 <= k; q += 4) {
     dot4_vec acc = {0, 0, 0, 0};
@@ -284,19 +336,44 @@ static double norm2(const double *v, int n) {
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
   int m = p->m, n = p->n;
-  solver_row_scales(p, ws->rscale);
-  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
+  /* Row scales (solver_row_scales) and scaled columns in one pass over C: the columns are
+   * scaled with the previous solve's row scales — powers of two, which rarely change from
+   * frame to frame — while the new ones are found; a second pass only if one changed. */
+  double *rmax = ws->rowmax;
+  for (int j = 0; j < SOLVER_ROWMAX_COPIES * m; j++) rmax[j] = 0;
   ws->nfree = 0;
   for (int i = 0; i < n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * s * p->val[k];
+    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0, *rm = rmax + (size_t)(i % SOLVER_ROWMAX_COPIES) * m;
+    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+      int j = p->row[k];
+      double v = s * p->val[k], av = fabs(v);
+      ws->bval[k] = ws->rscale[j] * v;
+      rm[j] = av > rm[j] ? av : rm[j]; /* not fmax: a library call here */
+    }
     if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
   }
+  int rescale = 0;
+  for (int j = 0; j < m; j++) {
+    double mx = rmax[j];
+    for (int c = 1; c < SOLVER_ROWMAX_COPIES; c++) mx = rmax[(size_t)c * m + j] > mx ? rmax[(size_t)c * m + j] : mx;
+    double sc = solver_row_scale_of(mx);
+    rescale |= sc != ws->rscale[j];
+    ws->rscale[j] = sc;
+  }
+  if (rescale)
+    for (int i = 0; i < n; i++) {
+      double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * (s * p->val[k]);
+    }
+  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
   build_groups(p, ws);
   for (int gi = 0; gi < ws->ngroup; gi++) { /* the grouped columns, transposed (see dual_group) */
     int q0 = ws->group_start[gi], k = ws->group_start[gi + 1] - q0, c0 = ws->group_col[q0];
     int len = p->col_start[c0 + 1] - p->col_start[c0];
     if (len > SOLVER_GROUP_MAX_LEN) continue;
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) continue; /* read from bval directly (group12_t) */
+#endif
     double *bt = ws->bt + ws->bt_off[gi];
     for (int q = 0; q < k; q++) {
       const double *b = ws->bval + p->col_start[ws->group_col[q0 + q]];
@@ -580,6 +657,55 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
   }
 }
 
+/* R (upper triangle of a kd x kd column-major array, M = R^T R) becomes the Cholesky factor
+ * of M + sign v v^T (sign +1 or -1), by the classical sequence of plane rotations
+ * (LINPACK dchud/dchdd; LAPACK has no rank-1 update, and refactoring would cost kd^3/3).
+ * v is overwritten. Returns 0, or -1 when a downdate would leave M not positive definite
+ * (R is then partly modified and must be rebuilt). */
+static int chol_rank1(double *R, int kd, double *v, double sign) {
+  for (int k = 0; k < kd; k++) {
+    double rkk = R[(size_t)k * kd + k], r2 = rkk * rkk + sign * v[k] * v[k];
+    if (!(r2 > CHOL_DOWNDATE_MIN * rkk * rkk)) return -1;
+    double r = sqrt(r2), c = r / rkk, sn = v[k] / rkk;
+    R[(size_t)k * kd + k] = r;
+    for (int j = k + 1; j < kd; j++) {
+      double *rkj = R + (size_t)j * kd + k;
+      *rkj = (*rkj + sign * sn * v[j]) / c;
+      v[j] = c * v[j] - sn * *rkj;
+    }
+  }
+  return 0;
+}
+
+/* BFGS correction of the kept factor after a step s (reduced coordinates) that changed the
+ * reduced gradient by -y: M + y y^T / (y^T s) - (M s)(M s)^T / (s^T M s), so that the next
+ * chord step sees the curvature measured along s (the dual's Hessian drifts as elements
+ * switch on and off and their curvatures change; a secant pair is free, a Newton matrix is
+ * not). Skipped when y^T s shows no curvature. u, v: scratch (kd). Returns 0, or -1 when
+ * the factor was lost (roundoff in the downdate) and must be rebuilt. */
+static int bfgs_update(double *R, int kd, const double *s, double *y, double *u, double *v) {
+  double ys = 0, yy = 0, ss = 0;
+  for (int c = 0; c < kd; c++) ys += y[c] * s[c], yy += y[c] * y[c], ss += s[c] * s[c];
+  if (!(ys > BFGS_CURV_MIN * sqrt(yy * ss))) return 0;
+  double sms = 0;
+  for (int k = 0; k < kd; k++) { /* u = R s */
+    double t = 0;
+    for (int j = k; j < kd; j++) t += R[(size_t)j * kd + k] * s[j];
+    u[k] = t;
+    sms += t * t;
+  }
+  if (!(sms > 0)) return 0;
+  for (int j = 0; j < kd; j++) { /* v = R^T u / |u| = M s / sqrt(s^T M s) */
+    double t = 0;
+    for (int k = 0; k <= j; k++) t += R[(size_t)j * kd + k] * u[k];
+    v[j] = t / sqrt(sms);
+  }
+  double ry = 1 / sqrt(ys);
+  for (int c = 0; c < kd; c++) y[c] *= ry;
+  if (chol_rank1(R, kd, y, 1.0)) return -1;
+  return chol_rank1(R, kd, v, -1.0);
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
@@ -723,6 +849,10 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
     memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
     memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    if (ws->chol_valid) { /* the secant pair of this step corrects the kept factor (bfgs_update) */
+      for (int c = 0; c < kd; c++) ws->lam_try[c] = ws->zg[c] - ws->rhs[c], ws->dlam[c] = alpha * ws->x[c];
+      if (bfgs_update(ws->Hk, kd, ws->dlam, ws->lam_try, ws->x, ws->grad_try)) ws->chol_valid = 0;
+    }
     memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
     g = g_try;
     resid = resid_try;

@@ -19,6 +19,7 @@ struct solver_workspace {
   int *infeasible_row; /* (m) */
   /* scaled problem: rows scaled by rscale, unilateral columns by their strength */
   double *rscale;      /* 1 / largest |N_i C_ji| (or |C_jr|) of row j (m) */
+  double *rowmax;      /* scratch: largest |N_i C_ji| of each row, in ROWMAX_COPIES interleaved copies (copies x m) */
   double *dsc;         /* rscale .* d (m) */
   double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free) (nnz) */
   int *free_col;       /* ids of the free unknowns with at least one entry (nfree_max) */
@@ -88,6 +89,10 @@ static inline double solver_act_curv(double a, double p) {
   return pow(a, 2.0 - p) / (p * (p - 1.0));
 }
 
+/* Copies of the row maxima that consecutive columns update in turn (prepare in solver_fast.c):
+ * columns next to each other share rows, and one copy would make each update wait for the last. */
+#define SOLVER_ROWMAX_COPIES 4
+
 /* Longest column handled as a dense block; longer columns are treated entry by entry. */
 #define SOLVER_GROUP_MAX_LEN 48
 
@@ -116,6 +121,8 @@ struct solver_colkey {
  * N = 1 for free unknowns), 1 for an empty row. Powers of two scale exactly and do not move
  * when the coefficients change a little from frame to frame. */
 void solver_row_scales(const solver_problem *p, double *rscale);
+/* The scale of one row from its largest |N_i C_ji| (the rule above). */
+double solver_row_scale_of(double rowmax);
 
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

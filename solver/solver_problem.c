@@ -53,21 +53,35 @@ static const char *unknown_name(const solver_problem *p, int i) {
   return p->name && p->name[i] ? p->name[i] : "(unnamed)";
 }
 
-hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
-  if (!p) return hexi_fail(err, HEXI_EINPUT, "no problem given");
-  if (p->m < 1 || p->n < 1)
-    return hexi_fail(err, HEXI_EINPUT, "problem has m = %d equations and n = %d unknowns; both must be >= 1", p->m,
-                     p->n);
-  if (p->col_start[0] != 0 || p->col_start[p->n] > p->nnz)
-    return hexi_fail(err, HEXI_EINPUT, "column pointers must start at 0 and end at most at nnz = %d (end %d)", p->nnz,
-                     p->col_start[p->n]);
+/* 1 when x is Inf or NaN (all exponent bits set), as integer operations that vectorise. */
+static inline unsigned long long not_finite_bits(double x) {
+  unsigned long long b;
+  memcpy(&b, &x, sizeof b);
+  return (~b & 0x7ff0000000000000ULL) == 0;
+}
+
+/* Whether the entries of C are free of the errors check_arrays reports, in one pass of
+ * integer operations without branches (runs on every solve, so it must cost little next to
+ * a dual evaluation); the message, when there is an error, comes from check_arrays. */
+SOLVER_VECTOR_CLONES static int entries_look_valid(const solver_problem *p) {
+  unsigned long long bad = 0;
+  unsigned badrow = 0;
+  int end = p->col_start[p->n];
+  for (int k = 0; k < end; k++) bad |= not_finite_bits(p->val[k]);
+  for (int k = 0; k < end; k++) badrow |= (unsigned)p->row[k] >= (unsigned)p->m;
+  return !bad && !badrow;
+}
+
+/* The checks of solver_problem_check on d and the columns, first error first. fast: the
+ * entries of C are known to be valid (entries_look_valid), only the columns are checked. */
+static hexi_status check_arrays(const solver_problem *p, int fast, hexi_error *err) {
   for (int j = 0; j < p->m; j++)
     if (!isfinite(p->d[j]))
       return hexi_fail(err, HEXI_EINPUT, "d[%d] is %g; every load must be a finite number (N or N·m)", j, p->d[j]);
   for (int i = 0; i < p->n; i++) {
     if (p->col_start[i + 1] < p->col_start[i])
       return hexi_fail(err, HEXI_EINPUT, "column pointers of unknown %d '%s' decrease", i, unknown_name(p, i));
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+    for (int k = p->col_start[i]; !fast && k < p->col_start[i + 1]; k++) {
       if (p->row[k] < 0 || p->row[k] >= p->m)
         return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has row %d out of range [0, %d)", i, unknown_name(p, i),
                          p->row[k], p->m);
@@ -88,6 +102,19 @@ hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
                          unknown_name(p, i), p->upper[i]);
     }
   }
+  return HEXI_OK;
+}
+
+hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
+  if (!p) return hexi_fail(err, HEXI_EINPUT, "no problem given");
+  if (p->m < 1 || p->n < 1)
+    return hexi_fail(err, HEXI_EINPUT, "problem has m = %d equations and n = %d unknowns; both must be >= 1", p->m,
+                     p->n);
+  if (p->col_start[0] != 0 || p->col_start[p->n] > p->nnz)
+    return hexi_fail(err, HEXI_EINPUT, "column pointers must start at 0 and end at most at nnz = %d (end %d)", p->nnz,
+                     p->col_start[p->n]);
+  hexi_status st = check_arrays(p, entries_look_valid(p), err);
+  if (st) return st;
   if (p->criterion.type == SOLVER_POLYNOMIAL &&
       !(p->criterion.power > SOLVER_POWER_MIN && p->criterion.power <= SOLVER_POWER_MAX))
     return hexi_fail(err, HEXI_EINPUT, "criterion power p = %g is outside (1, 5]; use e.g. 2 or 3", p->criterion.power);
@@ -165,15 +192,14 @@ void solver_row_scales(const solver_problem *p, double *rscale) {
       if (v > rscale[p->row[k]]) rscale[p->row[k]] = v;
     }
   }
-  for (int j = 0; j < p->m; j++) {
-    if (!(rscale[j] > 0)) {
-      rscale[j] = 1.0;
-      continue;
-    }
-    int e;
-    double mant = frexp(rscale[j], &e); /* rscale = mant 2^e, mant in [0.5, 1) */
-    rscale[j] = ldexp(1.0, mant < SQRT_HALF ? 1 - e : -e);
-  }
+  for (int j = 0; j < p->m; j++) rscale[j] = solver_row_scale_of(rscale[j]);
+}
+
+double solver_row_scale_of(double rowmax) {
+  if (!(rowmax > 0)) return 1.0;
+  int e;
+  double mant = frexp(rowmax, &e); /* rowmax = mant 2^e, mant in [0.5, 1) */
+  return ldexp(1.0, mant < SQRT_HALF ? 1 - e : -e);
 }
 
 /* ---------------------------------------------------------------- KKT */
@@ -207,10 +233,13 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
   for (int j = 0; j < p->m; j++) d2 += p->d[j] * p->d[j];
   /* residual C f - d without allocation: rows in chunks of a stack buffer; the first chunk
    * is accumulated in the main pass over the columns below, further ones (m > CHUNK) here */
-  enum { CHUNK = 256 };
-  double buf[CHUNK];
+  enum { CHUNK = 256, NBUF = 2 };
+  /* neighbouring columns share rows (contact elements between the same segments): their
+   * products go to NBUF interleaved copies of the first chunk, summed at the end, so that an
+   * update need not wait for the one before to the same row */
+  double buf[NBUF][CHUNK];
   int r1 = p->m < CHUNK ? p->m : CHUNK;
-  for (int j = 0; j < r1; j++) buf[j] = -p->d[j];
+  for (int j = 0; j < r1; j++) buf[0][j] = -p->d[j], buf[1][j] = 0;
   for (int r0 = CHUNK; r0 < p->m; r0 += CHUNK) {
     double more[CHUNK];
     int re = r0 + CHUNK < p->m ? r0 + CHUNK : p->m;
@@ -221,12 +250,25 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
     for (int j = r0; j < re; j++) r2 += more[j - r0] * more[j - r0];
   }
   for (int i = 0; i < p->n; i++) {
-    double ctl = 0, actl = 0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      if (p->row[k] < r1) buf[p->row[k]] += p->val[k] * f[i];
-      ctl += p->val[k] * lambda[p->row[k]];
-      actl += fabs(p->val[k] * lambda[p->row[k]]);
+    /* c^T lambda and |c|^T |lambda| in two partial sums each (even and odd entries): the
+     * sums' latency, not their arithmetic, limits this pass */
+    double ctl0 = 0, ctl1 = 0, actl0 = 0, actl1 = 0, fi = f[i], *bi = buf[i % NBUF];
+    int k = p->col_start[i], kend = p->col_start[i + 1];
+    for (; k + 1 < kend; k += 2) {
+      int j0 = p->row[k], j1 = p->row[k + 1];
+      double v0 = p->val[k] * lambda[j0], v1 = p->val[k + 1] * lambda[j1];
+      if (j0 < r1) bi[j0] += p->val[k] * fi;
+      if (j1 < r1) bi[j1] += p->val[k + 1] * fi;
+      ctl0 += v0, ctl1 += v1;
+      actl0 += fabs(v0), actl1 += fabs(v1);
     }
+    if (k < kend) {
+      int j0 = p->row[k];
+      double v0 = p->val[k] * lambda[j0];
+      if (j0 < r1) bi[j0] += p->val[k] * fi;
+      ctl0 += v0, actl0 += fabs(v0);
+    }
+    double ctl = ctl0 + ctl1, actl = actl0 + actl1;
     if (p->kind[i] == SOLVER_FREE) {
       double v = fabs(ctl) / (1 + actl);
       if (v > stat) stat = v;
@@ -257,7 +299,10 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
     if (c > comp) comp = c;
     if (s > stat) stat = s;
   }
-  for (int j = 0; j < r1; j++) r2 += buf[j] * buf[j];
+  for (int j = 0; j < r1; j++) {
+    double v = buf[0][j] + buf[1][j];
+    r2 += v * v;
+  }
   if (minmax) {
     double v = fabs(tsum - 1) / (1 + tscale);
     if (v > stat) stat = v;

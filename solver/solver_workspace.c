@@ -12,7 +12,7 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
-  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale,  ws->dsc,     ws->bval,  ws->lam,
+  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale, ws->rowmax,  ws->dsc,     ws->bval,  ws->lam,
                    ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
                    ws->tval,  ws->act_try,    ws->H, ws->Zt, ws->bt, ws->gt, ws->ga,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
                    ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
@@ -59,6 +59,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->activation = dalloc(n, &ok);
   ws->lambda = dalloc(m, &ok);
   ws->rscale = dalloc(m, &ok);
+  ws->rowmax = dalloc((size_t)SOLVER_ROWMAX_COPIES * m, &ok);
   ws->dsc = dalloc(m, &ok);
   ws->bval = dalloc(nnz, &ok);
   ws->lam = dalloc(m, &ok);
