@@ -480,29 +480,37 @@ static SOLVER_ALWAYS_INLINE int group_block(const solver_problem *p, const solve
 }
 
 #if defined(__GNUC__)
-/* group_block for len = GROUP_LEN_COMMON with G held in registers: three rows of G (nine
- * 4-vectors) at a time, each column's contribution broadcast into them, so that G is
- * written once instead of loaded and stored per column. Same products and the same order of
- * summation per entry as group_block. w: the weights of the group's columns (k). */
-static SOLVER_ALWAYS_INLINE void group_block12(const solver_problem *p, const solver_workspace *ws, int q0, int k,
-                                               const double *restrict w, double *restrict G) {
-  for (int r0 = 0; r0 < GROUP_LEN_COMMON; r0 += 3) {
-    dot4_vec a00 = {0}, a01 = {0}, a02 = {0}, a10 = {0}, a11 = {0}, a12 = {0}, a20 = {0}, a21 = {0}, a22 = {0};
-    for (int q = 0; q < k; q++) {
-      if (w[q] == 0) continue;
-      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
-      dot4_vec b0, b1, b2;
-      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
-      double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
-      a00 += s0 * b0, a01 += s0 * b1, a02 += s0 * b2;
-      a10 += s1 * b0, a11 += s1 * b1, a12 += s1 * b2;
-      a20 += s2 * b0, a21 += s2 * b1, a22 += s2 * b2;
-    }
-    double *g = G + (size_t)r0 * GROUP_LEN_COMMON;
-    memcpy(g, &a00, sizeof a00), memcpy(g + 4, &a01, sizeof a01), memcpy(g + 8, &a02, sizeof a02);
-    memcpy(g + 12, &a10, sizeof a10), memcpy(g + 16, &a11, sizeof a11), memcpy(g + 20, &a12, sizeof a12);
-    memcpy(g + 24, &a20, sizeof a20), memcpy(g + 28, &a21, sizeof a21), memcpy(g + 32, &a22, sizeof a22);
+/* group_block for len = GROUP_LEN_COMMON with G held in registers: three rows of G (up to
+ * nine 4-vectors) at a time, each column's contribution broadcast into them, so that G is
+ * written once instead of loaded and stored per column; only the 4-vectors that reach the
+ * upper triangle (9 of 12 per column), then G is mirrored. Same products and the same order
+ * of summation per entry as group_block. off, w: the nz columns with w > 0 (their offsets in
+ * bval and their weights), compacted beforehand so that no branch depends on whether an
+ * element is on (a coin toss across a group). */
+static SOLVER_ALWAYS_INLINE void block12_band(const double *restrict bval, const int *restrict off, int nz,
+                                              const double *restrict w, double *restrict G, int r0, int v0) {
+  enum { L = GROUP_LEN_COMMON };
+  dot4_vec a[3][3] = {{{0}}};
+  for (int q = 0; q < nz; q++) {
+    const double *restrict b = bval + off[q];
+    dot4_vec bv[3];
+    memcpy(&bv[0], b, sizeof bv[0]), memcpy(&bv[1], b + 4, sizeof bv[1]), memcpy(&bv[2], b + 8, sizeof bv[2]);
+    double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
+    for (int v = v0; v < 3; v++) a[0][v] += s0 * bv[v], a[1][v] += s1 * bv[v], a[2][v] += s2 * bv[v];
   }
+  for (int r = 0; r < 3; r++)
+    for (int v = v0; v < 3; v++) memcpy(G + (size_t)(r0 + r) * L + 4 * v, &a[r][v], sizeof a[r][v]);
+}
+static SOLVER_ALWAYS_INLINE void group_block12(const double *restrict bval, const int *restrict off, int nz,
+                                               const double *restrict w, double *restrict G) {
+  enum { L = GROUP_LEN_COMMON };
+  /* rows r0 .. r0 + 2 from the first 4-vector of columns that reaches the diagonal */
+  block12_band(bval, off, nz, w, G, 0, 0);
+  block12_band(bval, off, nz, w, G, 3, 0);
+  block12_band(bval, off, nz, w, G, 6, 1);
+  block12_band(bval, off, nz, w, G, 9, 2);
+  for (int r = 0; r < L; r++) /* lower triangle from the upper */
+    for (int c = 0; c < r; c++) G[(size_t)r * L + c] = G[(size_t)c * L + r];
 }
 #endif
 
@@ -561,12 +569,17 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
 #if defined(__GNUC__)
     if (len == GROUP_LEN_COMMON) {
       double *restrict w = ws->gt;
+      int *restrict off = ws->gidx;
       used = 0;
-      for (int q = 0; q < q1 - q0; q++) {
-        w[q] = newton_weight(p, act, ws->group_col[q0 + q], afloor, pw);
-        used += w[q] != 0;
+      for (int q = 0; q < q1 - q0; q++) { /* compact the columns with w > 0, without branches */
+        int i = ws->group_col[q0 + q];
+        double a = act[i], wq = solver_act_curv(a > afloor ? a : afloor, pw);
+        int on = (a > 0) & (a < p->upper[i]);
+        w[used] = wq;
+        off[used] = p->col_start[i];
+        used += on;
       }
-      if (used) group_block12(p, ws, q0, q1 - q0, w, G);
+      if (used) group_block12(ws->bval, off, used, w, G);
     } else
 #endif
       used = group_block(p, ws, act, q0, q1, len, afloor, pw, G);

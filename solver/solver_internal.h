@@ -52,6 +52,7 @@ struct solver_workspace {
                         * [e k + q] (nnz) */
   int *bt_off;         /* (n+1) */
   double *gt, *ga;     /* per-column scratch of one group (n each) */
+  int *gidx;           /* per-column scratch of one group (n) */
   double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
   unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
   int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..
@@ -80,6 +81,14 @@ static inline double solver_act_pow(double a, double p) {
   if (p == 4.0) return (a * a) * (a * a);
   if (p == 5.0) return (a * a) * (a * a) * a;
   return pow(a, p);
+}
+/* p a^(p-1), the derivative of a^p (a >= 0). */
+static inline double solver_act_dpow(double a, double p) {
+  if (p == 2.0) return 2.0 * a;
+  if (p == 3.0) return 3.0 * (a * a);
+  if (p == 4.0) return 4.0 * (a * a * a);
+  if (p == 5.0) return 5.0 * ((a * a) * (a * a));
+  return p * pow(a, p - 1.0);
 }
 static inline double solver_act_curv(double a, double p) {
   if (p == 2.0) return 0.5;

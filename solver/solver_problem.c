@@ -288,16 +288,17 @@ void solver_kkt(const solver_problem *p, const double *f, const double *lambda, 
       if (c > comp) comp = c;
       continue;
     }
-    double dphi = a != 0 ? pw * solver_act_pow(fabs(a), pw) / fabs(a) : 0.0;
+    double dphi = solver_act_dpow(fabs(a), pw); /* 0 at a = 0, since p > 1 */
     double g = dphi - N * ctl, scale = 1 + dphi + N * actl;
-    double c, s = 0;
-    if (g >= 0) c = g * fabs(a);
-    else if (isfinite(up)) c = -g * fabs(up - a);
-    else { c = 0; s = -g; }
-    c /= scale;
-    s /= scale;
-    if (c > comp) comp = c;
-    if (s > stat) stat = s;
+    /* without branches on the sign of g (a coin toss across the unknowns): g >= 0 goes to
+     * the lower bound, g < 0 to the upper one, or is a stationarity violation without one */
+    double gpos = g > 0 ? g : 0, gneg = g < 0 ? -g : 0, c = gpos * fabs(a), s = 0;
+    if (isfinite(up)) c += gneg * fabs(up - a);
+    else s = gneg;
+    /* the largest c / scale and s / scale (scale >= 1), dividing only for a candidate: a
+     * division per unknown would be most of this pass */
+    if (c > comp * scale && c / scale > comp) comp = c / scale;
+    if (s > stat * scale && s / scale > stat) stat = s / scale;
   }
   for (int j = 0; j < r1; j++) {
     double v = buf[0][j] + buf[1][j];
