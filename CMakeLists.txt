@@ -52,6 +52,9 @@ hexi_module(core m)
 hexi_module(cad_in hexi_core assimp::assimp LibXml2::LibXml2 PkgConfig::LIBZIP PkgConfig::FYAML PkgConfig::CJSON)
 hexi_module(geom hexi_cad_in embree CGAL::CGAL Threads::Threads ${LAPACK_LIBRARIES})
 hexi_module(solver hexi_geom PkgConfig::IPOPT PkgConfig::CJSON glpk ${LAPACK_LIBRARIES})
+# The fast recruitment path never reads errno: without it sqrt is one instruction that
+# vectorises, instead of a call on an error path. The results are the same bits.
+set_source_files_properties("${CMAKE_SOURCE_DIR}/solver/solver_fast.c" PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 hexi_module(optimise hexi_solver PkgConfig::NLOPT)
 hexi_module(reports hexi_core hexi_cad_in assimp::assimp PkgConfig::CJSON)
 hexi_module(bench hexi_core)

@@ -199,28 +199,98 @@ static SOLVER_ALWAYS_INLINE dot4_vec lane_sums4(dot4_vec x, dot4_vec y, dot4_vec
 #endif
 }
 
-/* t_q = b_q . lam over the 12 rows of a group, read from the scaled columns themselves (bval,
- * contiguous per column; lr: lam on the group's rows): per column three 4-vector products,
- * reduced four columns at a time. Reading the same layout as the gradient update and the
- * Newton matrix keeps one copy of the columns in the cache instead of two (a dual evaluation
- * is bound by memory traffic: the columns of n = 4,500 take 430 kB). */
-static SOLVER_ALWAYS_INLINE void group12_t(const double *restrict bval, const int *col_start, const int *cols, int k,
-                                           const double *lr, double *restrict t) {
-  dot4_vec l0, l1, l2;
-  memcpy(&l0, lr, sizeof l0), memcpy(&l1, lr + 4, sizeof l1), memcpy(&l2, lr + 8, sizeof l2);
-  dot4_vec acc[4];
-  int q = 0;
-  for (; q < k; q++) {
-    const double *b = bval + col_start[cols[q]];
-    dot4_vec b0, b1, b2;
-    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
-    acc[q & 3] = (b0 * l0 + b1 * l1) + b2 * l2;
-    if ((q & 3) == 3) {
-      dot4_vec s = lane_sums4(acc[0], acc[1], acc[2], acc[3]);
-      memcpy(t + q - 3, &s, sizeof s);
+/* dual_group for the 12-row groups (contact elements), read from the scaled columns
+ * themselves (bval, contiguous per column) rather than from a transposed copy: a dual
+ * evaluation is bound by memory traffic and the Newton matrix reads the same layout, so one
+ * copy of the columns stays in the cache (at n = 4,500 they take 430 kB). Four columns at a
+ * time: t = b . lam as three 4-vector products per column, their lanes summed for the four
+ * columns at once; then the activations and their share of g as 4-vectors (lanes beyond the
+ * group have t = 0 and bound 0, so a = 0). Then B_g a as contiguous updates of three
+ * 4-vectors, alternating between two sets of sums so that each update does not wait for the
+ * one before. */
+typedef double double2_vec __attribute__((vector_size(2 * sizeof(double))));
+/* Square roots of two lanes: SSE2 (in every x86-64 build, so both clones give the same bits),
+ * lane by lane elsewhere. */
+static SOLVER_ALWAYS_INLINE double2_vec sqrt2(double2_vec v) {
+#if defined(__SSE2__)
+  return __builtin_ia32_sqrtpd(v);
+#else
+  double2_vec r = {sqrt(v[0]), sqrt(v[1])};
+  return r;
+#endif
+}
+
+static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const solver_workspace *ws, const int *rows,
+                                                int q0, int q1, const double *restrict bg, double pw,
+                                                const double *lam, double *tval, double *act, double *grad) {
+  typedef long long mask4 __attribute__((vector_size(4 * sizeof(long long))));
+  int k = q1 - q0;
+  const int *cols = ws->group_col + q0;
+  double *restrict a = ws->ga;
+  dot4_vec l0 = {lam[rows[0]], lam[rows[1]], lam[rows[2]], lam[rows[3]]};
+  dot4_vec l1 = {lam[rows[4]], lam[rows[5]], lam[rows[6]], lam[rows[7]]};
+  dot4_vec l2 = {lam[rows[8]], lam[rows[9]], lam[rows[10]], lam[rows[11]]};
+  dot4_vec gs = {0, 0, 0, 0}, zero = {0, 0, 0, 0};
+  for (int q = 0; q < k; q += 4) {
+    int nq = k - q < 4 ? k - q : 4, i0 = cols[q], i1 = nq > 1 ? cols[q + 1] : i0, i2 = nq > 2 ? cols[q + 2] : i0,
+        i3 = nq > 3 ? cols[q + 3] : i0;
+    dot4_vec x[4], up = {p->upper[i0], p->upper[i1], p->upper[i2], p->upper[i3]};
+    const double *b[4] = {bg + 12 * q, bg + 12 * (q + (nq > 1)), bg + 12 * (q + 2 * (nq > 2)),
+                          bg + 12 * (q + 3 * (nq > 3))};
+    for (int c = 0; c < 4; c++) {
+      dot4_vec b0, b1, b2;
+      memcpy(&b0, b[c], sizeof b0), memcpy(&b1, b[c] + 4, sizeof b1), memcpy(&b2, b[c] + 8, sizeof b2);
+      x[c] = (b0 * l0 + b1 * l1) + b2 * l2;
+    }
+    dot4_vec t4 = lane_sums4(x[0], x[1], x[2], x[3]), a4, a4p;
+    mask4 lanes = {0, nq > 1 ? -1 : 0, nq > 2 ? -1 : 0, nq > 3 ? -1 : 0};
+    lanes[0] = -1;
+    /* branch-free (the sign of t is a coin toss across a group): t <= 0 and lanes beyond
+     * the group give a = 0 */
+    dot4_vec tp = (dot4_vec)((mask4)t4 & (t4 > zero) & lanes);
+    if (pw == 3.0) { /* sqrt(t / 3), two lanes at a time (SSE2, so also in the baseline build) */
+      dot4_vec u = tp * (1.0 / 3.0);
+      double2_vec lo = {u[0], u[1]}, hi = {u[2], u[3]};
+      lo = sqrt2(lo), hi = sqrt2(hi);
+      a4 = (dot4_vec){lo[0], lo[1], hi[0], hi[1]};
+    } else {
+      for (int l = 0; l < 4; l++) a4[l] = solver_act_of_t(tp[l], pw);
+    }
+    mask4 below = a4 < up;
+    a4 = (dot4_vec)(((mask4)a4 & below) | ((mask4)up & ~below));
+    a4 = (dot4_vec)((mask4)a4 & lanes);
+    if (pw == 3.0) a4p = a4 * a4 * a4;
+    else if (pw == 2.0) a4p = a4 * a4;
+    else
+      for (int l = 0; l < 4; l++) a4p[l] = solver_act_pow(a4[l], pw);
+    gs += tp * a4 - a4p;
+    memcpy(a + q, &a4, sizeof(double) * (size_t)nq);
+    for (int c = 0; c < nq; c++) {
+      tval[cols[q + c]] = t4[c];
+      act[cols[q + c]] = a4[c];
     }
   }
-  for (int r = q & ~3; r < k; r++) t[r] = (acc[r & 3][0] + acc[r & 3][1]) + (acc[r & 3][2] + acc[r & 3][3]);
+  dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0, u0 = s0, u1 = s0, u2 = s0;
+  int q = 0;
+  for (; q + 2 <= k; q += 2) {
+    const double *restrict b = bg + 12 * q, *restrict c = bg + 12 * (q + 1);
+    dot4_vec b0, b1, b2, c0, c1, c2;
+    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+    memcpy(&c0, c, sizeof c0), memcpy(&c1, c + 4, sizeof c1), memcpy(&c2, c + 8, sizeof c2);
+    s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
+    u0 += a[q + 1] * c0, u1 += a[q + 1] * c1, u2 += a[q + 1] * c2;
+  }
+  if (q < k) {
+    const double *restrict b = bg + 12 * q;
+    dot4_vec b0, b1, b2;
+    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+    s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
+  }
+  s0 += u0, s1 += u1, s2 += u2;
+  double sg[GROUP_LEN_COMMON];
+  memcpy(sg, &s0, sizeof s0), memcpy(sg + 4, &s1, sizeof s1), memcpy(sg + 8, &s2, sizeof s2);
+  for (int e = 0; e < GROUP_LEN_COMMON; e++) grad[rows[e]] -= sg[e];
+  return (gs[0] + gs[1]) + (gs[2] + gs[3]);
 }
 #endif
 
@@ -239,10 +309,6 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
   for (int e = 0; e < len; e++) lr[e] = lam[rows[e]];
   int q = 0;
 #if defined(__GNUC__)
-  if (len == GROUP_LEN_COMMON) { /* t from the columns themselves (see group12_t), bt not read */
-    group12_t(ws->bval, p->col_start, ws->group_col + q0, k, lr, t);
-    q = k;
-  }
   /* four columns at a time in a register, summed over e in the same order as the loop below */
   for (; q + 4 <= k; q += 4) {
     dot4_vec acc = {0, 0, 0, 0};
@@ -268,21 +334,6 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
     gsum += tp * aq - solver_act_pow(aq, pw);
     a[q] = act[i] = aq;
   }
-#if defined(__GNUC__)
-  if (len == GROUP_LEN_COMMON) { /* B_g a as k contiguous updates of three 4-vectors, no reductions */
-    dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0;
-    for (int q = 0; q < k; q++) {
-      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
-      dot4_vec b0, b1, b2;
-      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
-      s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
-    }
-    double s[GROUP_LEN_COMMON];
-    memcpy(s, &s0, sizeof s0), memcpy(s + 4, &s1, sizeof s1), memcpy(s + 8, &s2, sizeof s2);
-    for (int e = 0; e < len; e++) grad[rows[e]] -= s[e];
-    return gsum;
-  }
-#endif
   for (int e = 0; e < len; e++) grad[rows[e]] -= dot4(bt + (size_t)e * k, a, k);
   return gsum;
 }
@@ -311,6 +362,12 @@ static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const s
       act[c0] = a;
       continue;
     }
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) {
+      g -= dual_group12(p, ws, rows, q0, q1, ws->bt + ws->bt_off[gi], pw, lam, tval, act, grad);
+      continue;
+    }
+#endif
     g -= dual_group(p, ws, rows, len, q0, q1, ws->bt + ws->bt_off[gi], pw, lam, tval, act, grad);
   }
   return g;
@@ -371,10 +428,13 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
     int q0 = ws->group_start[gi], k = ws->group_start[gi + 1] - q0, c0 = ws->group_col[q0];
     int len = p->col_start[c0 + 1] - p->col_start[c0];
     if (len > SOLVER_GROUP_MAX_LEN) continue;
-#if defined(__GNUC__)
-    if (len == GROUP_LEN_COMMON) continue; /* read from bval directly (group12_t) */
-#endif
     double *bt = ws->bt + ws->bt_off[gi];
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) { /* not transposed: the columns one after the other (dual_group12) */
+      for (int q = 0; q < k; q++) memcpy(bt + (size_t)q * len, ws->bval + p->col_start[ws->group_col[q0 + q]], sizeof(double) * GROUP_LEN_COMMON);
+      continue;
+    }
+#endif
     for (int q = 0; q < k; q++) {
       const double *b = ws->bval + p->col_start[ws->group_col[q0 + q]];
       for (int e = 0; e < len; e++) bt[(size_t)e * k + q] = b[e];
@@ -576,10 +636,10 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
         double a = act[i], wq = solver_act_curv(a > afloor ? a : afloor, pw);
         int on = (a > 0) & (a < p->upper[i]);
         w[used] = wq;
-        off[used] = p->col_start[i];
+        off[used] = ws->bt_off[gi] + GROUP_LEN_COMMON * q;
         used += on;
       }
-      if (used) group_block12(ws->bval, off, used, w, G);
+      if (used) group_block12(ws->bt, off, used, w, G);
     } else
 #endif
       used = group_block(p, ws, act, q0, q1, len, afloor, pw, G);
