@@ -48,8 +48,6 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
 void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda, double *b,
              const int *ldb, int *info);
-void dgemv_(const char *t, const int *m, const int *n, const double *alpha, const double *a, const int *lda,
-            const double *x, const int *incx, const double *beta, double *y, const int *incy);
 void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, const double *a, const int *lda,
             double *x, const int *incx);
 
@@ -390,6 +388,22 @@ static double norm2(const double *v, int n) {
   return sqrt(s);
 }
 
+/* y = Z x (m), Z an m x kd column-major array: axpys over its columns. And y = Z^T v (kd):
+ * dot products of length m. By hand rather than dgemv: the reference BLAS does not
+ * vectorise these 100 x 30 products, and they run a few times per iteration. */
+SOLVER_VECTOR_CLONES static void z_mul(const double *restrict Z, int m, int kd, const double *restrict x,
+                                       double *restrict y) {
+  for (int j = 0; j < m; j++) y[j] = 0;
+  for (int c = 0; c < kd; c++) {
+    double xc = x[c];
+    const double *restrict z = Z + (size_t)c * m;
+    for (int j = 0; j < m; j++) y[j] += xc * z[j];
+  }
+}
+static void zt_mul(const double *restrict Z, int m, int kd, const double *restrict v, double *restrict y) {
+  for (int c = 0; c < kd; c++) y[c] = dot4(Z + (size_t)c * m, v, m);
+}
+
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
   int m = p->m, n = p->n;
@@ -494,8 +508,7 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
     if (p->kind[i] == SOLVER_FREE) ws->f[i] = 0;
   if (nf == 0 || r == 0) return;
   /* ws->grad = d - B a at the final activations: what the reactions must balance */
-  double done = 1, zero = 0;
-  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->grad, &one, &zero, ws->x, &one);
+  zt_mul(ws->Q, m, r, ws->grad, ws->x);
   dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
@@ -697,7 +710,7 @@ static double resid_floor(const solver_problem *p, solver_workspace *ws, const d
 static void polish(const solver_problem *p, solver_workspace *ws, const double *Z, int kd, double dnorm,
                    double *resid) {
   int m = p->m, n = p->n, one = 1, info = 0;
-  double pw = p->criterion.power, done = 1, zero = 0, amax = 0;
+  double pw = p->criterion.power, amax = 0;
   if (kd == 0 || !ws->chol_valid || ws->chol_kd != kd) return;
   for (int i = 0; i < n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) amax = fmax(amax, ws->activation[i]);
@@ -706,7 +719,7 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
     memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
     dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
     if (info) return;
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    z_mul(Z, m, kd, ws->x, ws->dlam);
     for (int j = 0; j < m; j++) ws->grad_try[j] = ws->dsc[j];
     for (int i = 0; i < n; i++) {
       if (p->kind[i] != SOLVER_UNILATERAL) continue;
@@ -719,7 +732,7 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
       ws->act_try[i] = a;
       for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->grad_try[p->row[k]] -= ws->bval[k] * a;
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     double r = norm2(ws->rhs, kd) / dnorm;
     if (!(r < *resid)) return;
     *resid = r;
@@ -782,7 +795,7 @@ static int bfgs_update(double *R, int kd, const double *s, double *y, double *u,
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
-  double pw = p->criterion.power, done = 1, zero = 0;
+  double pw = p->criterion.power;
   hexi_status st = prepare(p, ws, err);
   if (st) return st;
   int r = ws->rank, kd = m - r;
@@ -803,12 +816,12 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       if (ws->have_prev2) v = 2 * l1 - ws->lambda_prev2[j];
       ws->rhs[j] = v / ws->rscale[j];
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    zt_mul(Z, m, kd, ws->rhs, ws->x);
+    z_mul(Z, m, kd, ws->x, lam);
     g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   } else if (kd > 0) {
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->dsc, &one, &zero, ws->x, &one);
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    zt_mul(Z, m, kd, ws->dsc, ws->x);
+    z_mul(Z, m, kd, ws->x, lam);
     dual_eval(p, ws, lam, ws->tval, act, ws->grad);
     double vd = 0, s = 0;
     for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
@@ -823,7 +836,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   }
   double resid = 0;
   if (kd > 0) {
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad, &one, &zero, ws->zg, &one);
+    zt_mul(Z, m, kd, ws->grad, ws->zg);
     resid = norm2(ws->zg, kd) / dnorm;
   }
   double nu = NU_INIT;
@@ -869,7 +882,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
     double slope = 0;
     for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    z_mul(Z, m, kd, ws->x, ws->dlam);
     /* Line search on the concave phi(alpha) = g(lam + alpha dlam): sufficient increase
      * (Armijo) and a slope reduced to at most LS_CURV of the initial one (weak Wolfe), by
      * extension (model too stiff: elements locked near their switching point) or by a
@@ -883,7 +896,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       int armijo = g_try >= g + ARMIJO * alpha * slope;
       if (!armijo && alpha * slope <= ROUNDOFF * (1 + fabs(g))) {
         /* increase below roundoff: judge by the gradient norm */
-        dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+        zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
         armijo = norm2(ws->rhs, kd) / dnorm < resid;
       }
       if (armijo && fabs(dphi) <= LS_CURV * slope) {
@@ -916,7 +929,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
       g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     resid_try = norm2(ws->rhs, kd) / dnorm;
     nu = alpha >= LS_NEAR_FULL ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
     memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
