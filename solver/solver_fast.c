@@ -163,6 +163,20 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
       off += (ws->group_start[gi + 1] - ws->group_start[gi]) * (p->col_start[c0 + 1] - p->col_start[c0]);
     }
   }
+  /* where each column's scaled entries live (scaled_col), and the columns prepare scales one
+   * by one: all but those of the 12-row groups, which it scales group by group */
+  for (int i = 0; i < n; i++) ws->colpos[i] = -1;
+#if defined(__GNUC__)
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int c0 = ws->group_col[ws->group_start[gi]];
+    if (p->col_start[c0 + 1] - p->col_start[c0] != GROUP_LEN_COMMON) continue;
+    for (int q = ws->group_start[gi]; q < ws->group_start[gi + 1]; q++)
+      ws->colpos[ws->group_col[q]] = ws->bt_off[gi] + GROUP_LEN_COMMON * (q - ws->group_start[gi]);
+  }
+#endif
+  ws->nother = 0;
+  for (int i = 0; i < n; i++)
+    if (ws->colpos[i] < 0) ws->other_col[ws->nother++] = i;
   /* the entries of B B^T that some group touches, by column (symmetric, rows ascending) */
   int m = p->m;
   memset(ws->hmark, 0, (size_t)m * m);
@@ -292,6 +306,12 @@ static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const s
 }
 #endif
 
+/* The scaled entries of column i (rows p->row[col_start[i] ..]): in the group-ordered block
+ * of its 12-row group, or in bval. */
+static inline const double *scaled_col(const solver_problem *p, const solver_workspace *ws, int i) {
+  return ws->colpos[i] >= 0 ? ws->bt + ws->colpos[i] : ws->bval + p->col_start[i];
+}
+
 /* One group of k columns with the same rows, stored transposed (bt: entry e of the group's
  * q-th column at bt[e k + q]): t = B_g^T lam summed over the len rows, four columns at a
  * time in a register, then per column the activation and its share of g, then the group's
@@ -404,51 +424,92 @@ static void zt_mul(const double *restrict Z, int m, int kd, const double *restri
   for (int c = 0; c < kd; c++) y[c] = dot4(Z + (size_t)c * m, v, m);
 }
 
+#if defined(__GNUC__)
+/* Scale the columns of the 12-row groups into their blocks (column after column in group
+ * order, see dual_group12): rscale[row] * (N_i C), as in prepare, and raise rmax (the first
+ * copy) to the largest |N_i C_ji| of each row. Group by group with the rows' scales and maxima
+ * in 4-vectors: the rows are the same for every column of a group. */
+SOLVER_VECTOR_CLONES static void scale_groups12(const solver_problem *p, solver_workspace *ws, double *rmax) {
+  typedef long long mask4 __attribute__((vector_size(4 * sizeof(long long))));
+  const mask4 nosign = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  const double *rs = ws->rscale;
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1], c0 = ws->group_col[q0];
+    if (p->col_start[c0 + 1] - p->col_start[c0] != GROUP_LEN_COMMON) continue;
+    const int *rows = p->row + p->col_start[c0];
+    dot4_vec r0 = {rs[rows[0]], rs[rows[1]], rs[rows[2]], rs[rows[3]]};
+    dot4_vec r1 = {rs[rows[4]], rs[rows[5]], rs[rows[6]], rs[rows[7]]};
+    dot4_vec r2 = {rs[rows[8]], rs[rows[9]], rs[rows[10]], rs[rows[11]]};
+    mask4 m0 = {0, 0, 0, 0}, m1 = m0, m2 = m0; /* |v| as bits: non-negative doubles order as integers */
+    double *bt = ws->bt + ws->bt_off[gi];
+    for (int q = q0; q < q1; q++, bt += GROUP_LEN_COMMON) {
+      int i = ws->group_col[q];
+      const double *v = p->val + p->col_start[i];
+      double s = p->strength[i];
+      dot4_vec v0, v1, v2;
+      memcpy(&v0, v, sizeof v0), memcpy(&v1, v + 4, sizeof v1), memcpy(&v2, v + 8, sizeof v2);
+      v0 *= s, v1 *= s, v2 *= s;
+      dot4_vec b0 = r0 * v0, b1 = r1 * v1, b2 = r2 * v2;
+      memcpy(bt, &b0, sizeof b0), memcpy(bt + 4, &b1, sizeof b1), memcpy(bt + 8, &b2, sizeof b2);
+      mask4 a0 = (mask4)v0 & nosign, a1 = (mask4)v1 & nosign, a2 = (mask4)v2 & nosign;
+      mask4 g0 = a0 > m0, g1 = a1 > m1, g2 = a2 > m2;
+      m0 = (a0 & g0) | (m0 & ~g0), m1 = (a1 & g1) | (m1 & ~g1), m2 = (a2 & g2) | (m2 & ~g2);
+    }
+    double mx[GROUP_LEN_COMMON];
+    dot4_vec d0 = (dot4_vec)m0, d1 = (dot4_vec)m1, d2 = (dot4_vec)m2;
+    memcpy(mx, &d0, sizeof d0), memcpy(mx + 4, &d1, sizeof d1), memcpy(mx + 8, &d2, sizeof d2);
+    for (int e = 0; e < GROUP_LEN_COMMON; e++)
+      if (mx[e] > rmax[rows[e]]) rmax[rows[e]] = mx[e];
+  }
+}
+#endif
+
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
   int m = p->m, n = p->n;
   /* Row scales (solver_row_scales) and scaled columns in one pass over C: the columns are
    * scaled with the previous solve's row scales — powers of two, which rarely change from
-   * frame to frame — while the new ones are found; a second pass only if one changed. */
-  double *rmax = ws->rowmax;
-  for (int j = 0; j < SOLVER_ROWMAX_COPIES * m; j++) rmax[j] = 0;
-  ws->nfree = 0;
-  for (int i = 0; i < n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0, *rm = rmax + (size_t)(i % SOLVER_ROWMAX_COPIES) * m;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      int j = p->row[k];
-      double v = s * p->val[k], av = fabs(v);
-      ws->bval[k] = ws->rscale[j] * v;
-      rm[j] = av > rm[j] ? av : rm[j]; /* not fmax: a library call here */
-    }
-    if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
-  }
-  int rescale = 0;
-  for (int j = 0; j < m; j++) {
-    double mx = rmax[j];
-    for (int c = 1; c < SOLVER_ROWMAX_COPIES; c++) mx = rmax[(size_t)c * m + j] > mx ? rmax[(size_t)c * m + j] : mx;
-    double sc = solver_row_scale_of(mx);
-    rescale |= sc != ws->rscale[j];
-    ws->rscale[j] = sc;
-  }
-  if (rescale)
-    for (int i = 0; i < n; i++) {
-      double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * (s * p->val[k]);
-    }
-  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
+   * frame to frame — while the new ones are found; a second pass only if one changed. The
+   * 12-row groups go group by group into their block (scale_groups12), the other columns
+   * one by one into bval. */
   build_groups(p, ws);
+  double *rmax = ws->rowmax;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int j = 0; j < SOLVER_ROWMAX_COPIES * m; j++) rmax[j] = 0;
+#if defined(__GNUC__)
+    scale_groups12(p, ws, rmax);
+#endif
+    ws->nfree = 0;
+    for (int o = 0; o < ws->nother; o++) {
+      int i = ws->other_col[o];
+      double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0, *rm = rmax + (size_t)(o % SOLVER_ROWMAX_COPIES) * m;
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+        int j = p->row[k];
+        double v = s * p->val[k], av = fabs(v);
+        ws->bval[k] = ws->rscale[j] * v;
+        rm[j] = av > rm[j] ? av : rm[j]; /* not fmax: a library call here */
+      }
+      if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
+    }
+    int rescale = 0;
+    for (int j = 0; j < m; j++) {
+      double mx = rmax[j];
+      for (int c = 1; c < SOLVER_ROWMAX_COPIES; c++) mx = rmax[(size_t)c * m + j] > mx ? rmax[(size_t)c * m + j] : mx;
+      double sc = solver_row_scale_of(mx);
+      rescale |= sc != ws->rscale[j];
+      ws->rscale[j] = sc;
+    }
+    if (!rescale) break;
+  }
+  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
   for (int gi = 0; gi < ws->ngroup; gi++) { /* the grouped columns, transposed (see dual_group) */
     int q0 = ws->group_start[gi], k = ws->group_start[gi + 1] - q0, c0 = ws->group_col[q0];
     int len = p->col_start[c0 + 1] - p->col_start[c0];
     if (len > SOLVER_GROUP_MAX_LEN) continue;
-    double *bt = ws->bt + ws->bt_off[gi];
 #if defined(__GNUC__)
-    if (len == GROUP_LEN_COMMON) { /* not transposed: the columns one after the other (dual_group12) */
-      for (int q = 0; q < k; q++) memcpy(bt + (size_t)q * len, ws->bval + p->col_start[ws->group_col[q0 + q]], sizeof(double) * GROUP_LEN_COMMON);
-      continue;
-    }
+    if (len == GROUP_LEN_COMMON) continue; /* scaled in place by scale_groups12 */
 #endif
+    double *bt = ws->bt + ws->bt_off[gi];
     for (int q = 0; q < k; q++) {
       const double *b = ws->bval + p->col_start[ws->group_col[q0 + q]];
       for (int e = 0; e < len; e++) bt[(size_t)e * k + q] = b[e];
@@ -688,16 +749,19 @@ static double resid_floor(const solver_problem *p, solver_workspace *ws, const d
   for (int j = 0; j < p->m; j++) ws->rhs[j] = 0;
   for (int i = 0; i < p->n; i++) {
     if (p->kind[i] != SOLVER_UNILATERAL || act[i] >= p->upper[i]) continue;
+    const double *b = scaled_col(p, ws, i);
+    const int *rows = p->row + p->col_start[i];
+    int len = p->col_start[i + 1] - p->col_start[i];
     double t = 0, dt = 0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      t += ws->bval[k] * lam[p->row[k]];
-      dt += fabs(ws->bval[k] * lam[p->row[k]]);
+    for (int e = 0; e < len; e++) {
+      t += b[e] * lam[rows[e]];
+      dt += fabs(b[e] * lam[rows[e]]);
     }
     dt *= DBL_EPSILON;
     if (!(dt > 0) || t < -dt) continue;
     double da = solver_act_of_t(dt, pw);
     if (act[i] > 0) da = fmin(da, solver_act_curv(act[i], pw) * dt);
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] += fabs(ws->bval[k]) * da;
+    for (int e = 0; e < len; e++) ws->rhs[rows[e]] += fabs(b[e]) * da;
   }
   return norm2(ws->rhs, p->m);
 }
@@ -724,13 +788,16 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
     for (int i = 0; i < n; i++) {
       if (p->kind[i] != SOLVER_UNILATERAL) continue;
       double a = ws->activation[i];
+      const double *b = scaled_col(p, ws, i);
+      const int *rows = p->row + p->col_start[i];
+      int len = p->col_start[i + 1] - p->col_start[i];
       if (a > 0 && a < p->upper[i]) {
         double dt = 0;
-        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) dt += ws->bval[k] * ws->dlam[p->row[k]];
+        for (int e = 0; e < len; e++) dt += b[e] * ws->dlam[rows[e]];
         a = fmin(fmax(a + solver_act_curv(a > afloor ? a : afloor, pw) * dt, 0.0), p->upper[i]);
       }
       ws->act_try[i] = a;
-      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->grad_try[p->row[k]] -= ws->bval[k] * a;
+      for (int e = 0; e < len; e++) ws->grad_try[rows[e]] -= b[e] * a;
     }
     zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     double r = norm2(ws->rhs, kd) / dnorm;

@@ -21,7 +21,9 @@ struct solver_workspace {
   double *rscale;      /* 1 / largest |N_i C_ji| (or |C_jr|) of row j (m) */
   double *rowmax;      /* scratch: largest |N_i C_ji| of each row, in ROWMAX_COPIES interleaved copies (copies x m) */
   double *dsc;         /* rscale .* d (m) */
-  double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free) (nnz) */
+  double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free), at
+                        * the positions of C; not kept for the columns of 12-row groups, which are
+                        * scaled into bt (see colpos) (nnz) */
   int *free_col;       /* ids of the free unknowns with at least one entry (nfree_max) */
   int nfree;           /* how many of them this solve */
   /* dual Newton iteration, scaled units */
@@ -47,12 +49,16 @@ struct solver_workspace {
   struct solver_colkey *keys; /* sort scratch (n) */
   int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
   int pat_valid;
-  double *bt;          /* the scaled entries of the grouped columns, group by group, transposed: group g
-                        * of k columns and len rows at bt_off[g], entry e of its q-th column at
-                        * [e k + q] (nnz) */
+  double *bt;          /* the scaled entries of the grouped columns, group by group: group g of k
+                        * columns and len rows at bt_off[g], transposed (entry e of its q-th column at
+                        * [e k + q]), or for 12-row groups column after column ([q len + e]) (nnz) */
   int *bt_off;         /* (n+1) */
   double *gt, *ga;     /* per-column scratch of one group (n each) */
   int *gidx;           /* per-column scratch of one group (n) */
+  int *colpos;         /* where column i's scaled entries are in bt (its 12-row group's block), or -1:
+                        * in bval (n) */
+  int *other_col;      /* the columns not in a 12-row group, ascending (nother of n) */
+  int nother;
   double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
   unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
   int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..

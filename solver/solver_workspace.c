@@ -28,6 +28,8 @@ void solver_workspace_destroy(solver_workspace *ws) {
   free(ws->hmark);
   free(ws->bt_off);
   free(ws->gidx);
+  free(ws->colpos);
+  free(ws->other_col);
   free(ws->hpat_start);
   free(ws->hpat_row);
   free(ws->free_col);
@@ -82,6 +84,8 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->ga = dalloc(n, &ok);
   ws->bt_off = calloc((size_t)n + 1, sizeof(int));
   ws->gidx = calloc((size_t)n, sizeof(int));
+  ws->colpos = calloc((size_t)n, sizeof(int));
+  ws->other_col = calloc((size_t)n, sizeof(int));
   ws->hmark = calloc(mm, 1);
   ws->hpat_start = calloc((size_t)m + 1, sizeof(int));
   ws->hpat_row = calloc(mm, sizeof(int));
@@ -103,7 +107,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
   ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
   if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
-      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->gidx || !ws->hpat_start || !ws->hpat_row)
+      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->gidx || !ws->colpos || !ws->other_col || !ws->hpat_start || !ws->hpat_row)
     goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
