@@ -74,6 +74,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 #define GROUP_LEN_COMMON 12   /* rows of a contact element: its group block gets unrolled code */
+#define ZT_STRIDE(kd) (((kd) + 3) / 4 * 4) /* row length of Zt and HZ: kd rounded up to whole 4-vectors */
 #define CHOL_DOWNDATE_MIN 1e-12 /* a downdated pivot below this fraction of its square: the factor is lost */
 #define BFGS_CURV_MIN 1e-10   /* y^T s below this times |y| |s|: no curvature along the step, no update */
 
@@ -657,7 +658,7 @@ SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, in
   }
   memset(Hk, 0, sizeof(double) * (size_t)kd * kd);
   for (int j = 0; j < m; j++) {
-    const double *zj = ws->Zt + (size_t)j * kd, *hj = ws->HZ + (size_t)j * kd;
+    const double *zj = ws->Zt + (size_t)j * ZT_STRIDE(kd), *hj = ws->HZ + (size_t)j * ZT_STRIDE(kd);
     for (int c2 = 0; c2 < kd; c2++) {
       double v = hj[c2];
       if (v == 0) continue;
@@ -724,15 +725,27 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
     reduced_from_hz(ws, m, kd);
     return;
   }
+  /* HZ row j = sum over the pattern of H_jk (row k of Z): sixteen entries at a time summed in
+   * registers (Zt and HZ have rows of ZT_STRIDE(kd), zero-padded to whole 4-vectors), since
+   * summing in memory would make every update wait for the one before */
+  int kdp = ZT_STRIDE(kd);
   for (int j = 0; j < m; j++) {
-    double *hz = ws->HZ + (size_t)j * kd;
-    memset(hz, 0, sizeof(double) * (size_t)kd);
-    for (int e = ws->hpat_start[j]; e < ws->hpat_start[j + 1]; e++) {
-      int k = ws->hpat_row[e];
-      double h = H[(size_t)j * m + k];
-      if (h == 0) continue;
-      const double *zk = ws->Zt + (size_t)k * kd;
-      for (int c = 0; c < kd; c++) hz[c] += h * zk[c];
+    double *hz = ws->HZ + (size_t)j * kdp;
+    for (int c0 = 0; c0 < kdp; c0 += 16) {
+      int nv = (kdp - c0 < 16 ? kdp - c0 : 16) / 4;
+      dot4_vec acc[4] = {{0}};
+      for (int e = ws->hpat_start[j]; e < ws->hpat_start[j + 1]; e++) {
+        int k = ws->hpat_row[e];
+        double h = H[(size_t)j * m + k];
+        const double *zk = ws->Zt + (size_t)k * kdp + c0;
+        for (int v = 0; v < 4; v++) {
+          if (v >= nv) break;
+          dot4_vec z;
+          memcpy(&z, zk + 4 * v, sizeof z);
+          acc[v] += h * z;
+        }
+      }
+      memcpy(hz + c0, acc, sizeof(double) * 4 * (size_t)nv);
     }
   }
   reduced_from_hz(ws, m, kd);
@@ -867,8 +880,8 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   if (st) return st;
   int r = ws->rank, kd = m - r;
   const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
-  for (int c = 0; c < kd; c++) /* Zt = Z^T (kd x m), for the Newton matrix */
-    for (int k = 0; k < m; k++) ws->Zt[(size_t)k * kd + c] = Z[(size_t)c * m + k];
+  for (int k = 0; k < m; k++) /* Zt = Z^T (kd x m, rows of Z zero-padded to ZT_STRIDE), for the Newton matrix */
+    for (int c = 0; c < ZT_STRIDE(kd); c++) ws->Zt[(size_t)k * ZT_STRIDE(kd) + c] = c < kd ? Z[(size_t)c * m + k] : 0.0;
   double dnorm = fmax(1.0, norm2(ws->dsc, m));
   double *lam = ws->lam, *act = ws->activation;
   /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear

@@ -30,7 +30,8 @@ struct solver_workspace {
   double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
   double *tval, *act_try;                                       /* (n) */
   double *H, *Hk, *HZ;  /* Hessian of the dual in row space (H), reduced (Hk, kd x kd), and (H Z)^T
-                         * (HZ, kd x m; H itself when there are no reactions) (m x m each) */
+                         * (HZ, kd x m with rows padded to whole 4-vectors; H itself when there are no
+                         * reactions) (m x m each, HZ m x (m + SOLVER_PAD4)) */
   /* reactions: A = dense scaled reaction columns (m x nfree), pivoted QR A P = Q R */
   double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree_max), column-major */
   double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree_max) */
@@ -63,7 +64,8 @@ struct solver_workspace {
   unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
   int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..
                                * hpat_start[j+1]) ascending (m+1), (m x m) */
-  double *Zt;          /* Z^T, kd x m column-major: row k of Z is the contiguous Zt[k kd .. (k+1) kd) (m x m) */
+  double *Zt;          /* Z^T, row k of Z contiguous and zero-padded to whole 4-vectors (solver_fast.c,
+                         * ZT_STRIDE) (m x (m + SOLVER_PAD4)) */
   int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
@@ -107,6 +109,9 @@ static inline double solver_act_curv(double a, double p) {
 /* Copies of the row maxima that consecutive columns update in turn (prepare in solver_fast.c):
  * columns next to each other share rows, and one copy would make each update wait for the last. */
 #define SOLVER_ROWMAX_COPIES 4
+
+/* Room for padding rows of length <= m to whole 4-vectors. */
+#define SOLVER_PAD4 4
 
 /* Longest column handled as a dense block; longer columns are treated entry by entry. */
 #define SOLVER_GROUP_MAX_LEN 48

@@ -77,8 +77,8 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->act_try = dalloc(n, &ok);
   ws->H = dalloc(mm, &ok);
   ws->Hk = dalloc(mm, &ok);
-  ws->HZ = dalloc(mm, &ok);
-  ws->Zt = dalloc(mm, &ok);
+  ws->HZ = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
+  ws->Zt = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
   ws->bt = dalloc(nnz, &ok);
   ws->gt = dalloc(n, &ok);
   ws->ga = dalloc(n, &ok);
