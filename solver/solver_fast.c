@@ -584,7 +584,20 @@ static inline double newton_weight(const solver_problem *p, const double *act, i
 
 /* Add a dense len x len block over rows[] into H (m x m, column-major, both triangles); a
  * row repeated within the pattern simply meets itself more than once. */
-static void scatter_block(double *restrict H, int m, const int *rows, int len, const double *restrict G) {
+SOLVER_VECTOR_CLONES static void scatter_block(double *restrict H, int m, const int *rows, int len, const double *restrict G) {
+  if (len == GROUP_LEN_COMMON && rows[5] == rows[0] + 5 && rows[11] == rows[6] + 5) {
+    int runs = 1; /* the six rows of each segment consecutive (as six equations per segment give them) */
+    for (int e = 1; e < 6; e++) runs &= (rows[e] == rows[0] + e) & (rows[6 + e] == rows[6] + e);
+    if (runs) { /* two contiguous runs of six per row of G, which vectorise */
+      for (int ea = 0; ea < GROUP_LEN_COMMON; ea++) {
+        double *col = H + (size_t)rows[ea] * m, *c0 = col + rows[0], *c1 = col + rows[6];
+        const double *Grow = G + (size_t)ea * GROUP_LEN_COMMON;
+        for (int e = 0; e < 6; e++) c0[e] += Grow[e];
+        for (int e = 0; e < 6; e++) c1[e] += Grow[6 + e];
+      }
+      return;
+    }
+  }
   for (int ea = 0; ea < len; ea++) {
     double *col = H + (size_t)rows[ea] * m;
     const double *Grow = G + (size_t)ea * len;
