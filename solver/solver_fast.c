@@ -917,12 +917,28 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     z_mul(Z, m, kd, ws->x, lam);
     dual_eval(p, ws, lam, ws->tval, act, ws->grad);
     double vd = 0, s = 0;
+    int bounded = 0;
     for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
     for (int i = 0; i < n; i++)
-      if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
-    double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
+      if (p->kind[i] == SOLVER_UNILATERAL) {
+        if (ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
+        bounded |= isfinite(p->upper[i]);
+      }
+    double c = s > 0 && vd > 0 ? vd / s : 1.0, alpha = pow(c, pw - 1);
     for (int j = 0; j < m; j++) lam[j] *= alpha;
-    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    if (bounded) {
+      g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    } else { /* a(alpha t) = c a(t) exactly without upper bounds: the dual at alpha lam by scaling */
+      double apow = 0;
+      for (int i = 0; i < n; i++) {
+        if (p->kind[i] != SOLVER_UNILATERAL) continue;
+        apow += solver_act_pow(act[i], pw);
+        act[i] *= c;
+        ws->tval[i] *= alpha;
+      }
+      for (int j = 0; j < m; j++) ws->grad[j] = ws->dsc[j] - c * (ws->dsc[j] - ws->grad[j]);
+      g = alpha * vd - alpha * c * s + solver_act_pow(c, pw) * apow;
+    }
   } else {
     for (int j = 0; j < m; j++) lam[j] = 0;
     g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
