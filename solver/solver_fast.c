@@ -896,7 +896,9 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   for (int k = 0; k < m; k++) /* Zt = Z^T (kd x m, rows of Z zero-padded to ZT_STRIDE), for the Newton matrix */
     for (int c = 0; c < ZT_STRIDE(kd); c++) ws->Zt[(size_t)k * ZT_STRIDE(kd) + c] = c < kd ? Z[(size_t)c * m + k] : 0.0;
   double dnorm = fmax(1.0, norm2(ws->dsc, m));
-  double *lam = ws->lam, *act = ws->activation;
+  /* act and act_try trade places when a step is accepted (no copy per iteration); act is
+   * copied back into ws->activation after the iteration if it ended in the other array */
+  double *lam = ws->lam, *act = ws->activation, *act_try = ws->act_try;
   /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear
    * extrapolation over the last two frames when that has the higher dual value — or cold
    * along Z Z^T d with the step that maximises the dual when no upper bound is active (closed
@@ -999,7 +1001,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     double alpha = 1, g_try = g, resid_try = resid, lo = 0, hi = -1, dlo = slope, dhi = 0, best = -1;
     for (int ls = 0; ls < MAX_BACKTRACK; ls++) {
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
-      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, act_try, ws->grad_try);
       double dphi = 0;
       for (int j = 0; j < m; j++) dphi += ws->grad_try[j] * ws->dlam[j];
       int armijo = g_try >= g + ARMIJO * alpha * slope;
@@ -1036,13 +1038,15 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     if (best != alpha) {
       alpha = best;
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
-      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, act_try, ws->grad_try);
     }
     zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     resid_try = norm2(ws->rhs, kd) / dnorm;
     nu = alpha >= LS_NEAR_FULL ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
     memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
-    memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+    double *swap = act;
+    act = act_try;
+    act_try = swap;
     memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
     if (ws->chol_valid) { /* the secant pair of this step corrects the kept factor (bfgs_update) */
       for (int c = 0; c < kd; c++) ws->lam_try[c] = ws->zg[c] - ws->rhs[c], ws->dlam[c] = alpha * ws->x[c];
@@ -1060,6 +1064,10 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
+  }
+  if (act != ws->activation) {
+    memcpy(ws->activation, act, sizeof(double) * (size_t)n);
+    act = ws->activation;
   }
   if (converged && resid > opt->tol) polish(p, ws, Z, kd, dnorm, &resid);
   res->iterations = it;
