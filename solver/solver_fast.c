@@ -421,7 +421,8 @@ SOLVER_VECTOR_CLONES static void z_mul(const double *restrict Z, int m, int kd, 
     for (int j = 0; j < m; j++) y[j] += xc * z[j];
   }
 }
-static void zt_mul(const double *restrict Z, int m, int kd, const double *restrict v, double *restrict y) {
+SOLVER_VECTOR_CLONES static void zt_mul(const double *restrict Z, int m, int kd, const double *restrict v,
+                                        double *restrict y) {
   for (int c = 0; c < kd; c++) y[c] = dot4(Z + (size_t)c * m, v, m);
 }
 
@@ -845,11 +846,11 @@ static int chol_rank1(double *R, int kd, double *v, double sign) {
   for (int k = 0; k < kd; k++) {
     double rkk = R[(size_t)k * kd + k], r2 = rkk * rkk + sign * v[k] * v[k];
     if (!(r2 > CHOL_DOWNDATE_MIN * rkk * rkk)) return -1;
-    double r = sqrt(r2), c = r / rkk, sn = v[k] / rkk;
+    double r = sqrt(r2), c = r / rkk, sn = v[k] / rkk, rc = rkk / r, ssn = sign * sn;
     R[(size_t)k * kd + k] = r;
     for (int j = k + 1; j < kd; j++) {
       double *rkj = R + (size_t)j * kd + k;
-      *rkj = (*rkj + sign * sn * v[j]) / c;
+      *rkj = (*rkj + ssn * v[j]) * rc;
       v[j] = c * v[j] - sn * *rkj;
     }
   }
