@@ -48,8 +48,6 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
 void dpotrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda, double *b,
              const int *ldb, int *info);
-void dgemv_(const char *t, const int *m, const int *n, const double *alpha, const double *a, const int *lda,
-            const double *x, const int *incx, const double *beta, double *y, const int *incy);
 void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, const double *a, const int *lda,
             double *x, const int *incx);
 
@@ -66,7 +64,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define LS_SAFEGUARD 0.1      /* secant point kept this fraction away from the bracket ends */
 #define LS_NEAR_FULL 0.25     /* a step at least this long counts as a good model: nu shrinks */
 #define ROUNDOFF 1e-13        /* relative size of g below which increase is judged by the gradient norm */
-#define CHORD_RATE 0.1        /* a chord step must cut the residual at least this much to be repeated */
+#define CHORD_RATE 0.3        /* a chord step must cut the residual at least this much to be repeated */
 #define STALL_WINDOW 25       /* every this many iterations the residual must have fallen ... */
 #define STALL_FACTOR 0.5      /* ... below this fraction of its value a window earlier, */
 #define STALL_GAIN 1e-6       /* ... or the dual have risen by this fraction of max(1, |g|) */
@@ -78,6 +76,9 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
 #define GROUP_LEN_COMMON 12   /* rows of a contact element: its group block gets unrolled code */
+#define ZT_STRIDE(kd) (((kd) + 3) / 4 * 4) /* row length of Zt and HZ: kd rounded up to whole 4-vectors */
+#define CHOL_DOWNDATE_MIN 1e-12 /* a downdated pivot below this fraction of its square: the factor is lost */
+#define BFGS_CURV_MIN 1e-10   /* y^T s below this times |y| |s|: no curvature along the step, no update */
 
 /* x . y with four partial sums: the dependent chain of a plain loop (one add per entry)
  * is what limits a dual evaluation; the fixed order keeps results bit-reproducible. With GCC
@@ -85,6 +86,11 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
  * bits), which the compiler does not find by itself. */
 #if defined(__GNUC__)
 typedef double dot4_vec __attribute__((vector_size(4 * sizeof(double))));
+/* 4-vectors are passed only to always-inlined helpers, so the ABI note GCC gives for the
+ * baseline (non-AVX) clone does not apply. */
+#if !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 #endif
 static inline double dot4(const double *x, const double *y, int len) {
   int e = 0;
@@ -160,6 +166,20 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
       off += (ws->group_start[gi + 1] - ws->group_start[gi]) * (p->col_start[c0 + 1] - p->col_start[c0]);
     }
   }
+  /* where each column's scaled entries live (scaled_col), and the columns prepare scales one
+   * by one: all but those of the 12-row groups, which it scales group by group */
+  for (int i = 0; i < n; i++) ws->colpos[i] = -1;
+#if defined(__GNUC__)
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int c0 = ws->group_col[ws->group_start[gi]];
+    if (p->col_start[c0 + 1] - p->col_start[c0] != GROUP_LEN_COMMON) continue;
+    for (int q = ws->group_start[gi]; q < ws->group_start[gi + 1]; q++)
+      ws->colpos[ws->group_col[q]] = ws->bt_off[gi] + GROUP_LEN_COMMON * (q - ws->group_start[gi]);
+  }
+#endif
+  ws->nother = 0;
+  for (int i = 0; i < n; i++)
+    if (ws->colpos[i] < 0) ws->other_col[ws->nother++] = i;
   /* the entries of B B^T that some group touches, by column (symmetric, rows ascending) */
   int m = p->m;
   memset(ws->hmark, 0, (size_t)m * m);
@@ -176,6 +196,123 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
   }
   ws->hpat_start[m] = e;
   ws->pat_valid = 1;
+}
+
+#if defined(__GNUC__)
+/* The four sums of the lanes of x, y, z, w: ((x0 + x1) + (x2 + x3), ...) for each. */
+static SOLVER_ALWAYS_INLINE dot4_vec lane_sums4(dot4_vec x, dot4_vec y, dot4_vec z, dot4_vec w) {
+#if defined(__clang__)
+  dot4_vec r = {(x[0] + x[1]) + (x[2] + x[3]), (y[0] + y[1]) + (y[2] + y[3]), (z[0] + z[1]) + (z[2] + z[3]),
+                (w[0] + w[1]) + (w[2] + w[3])};
+  return r;
+#else
+  typedef long long idx4 __attribute__((vector_size(4 * sizeof(long long))));
+  const idx4 ev = {0, 4, 2, 6}, od = {1, 5, 3, 7}, lo = {0, 1, 4, 5}, hi = {2, 3, 6, 7};
+  dot4_vec xy = __builtin_shuffle(x, y, ev) + __builtin_shuffle(x, y, od); /* x0+x1, y0+y1, x2+x3, y2+y3 */
+  dot4_vec zw = __builtin_shuffle(z, w, ev) + __builtin_shuffle(z, w, od);
+  return __builtin_shuffle(xy, zw, lo) + __builtin_shuffle(xy, zw, hi);
+#endif
+}
+
+/* dual_group for the 12-row groups (contact elements), read from the scaled columns
+ * themselves (bval, contiguous per column) rather than from a transposed copy: a dual
+ * evaluation is bound by memory traffic and the Newton matrix reads the same layout, so one
+ * copy of the columns stays in the cache (at n = 4,500 they take 430 kB). Four columns at a
+ * time: t = b . lam as three 4-vector products per column, their lanes summed for the four
+ * columns at once; then the activations and their share of g as 4-vectors (lanes beyond the
+ * group have t = 0 and bound 0, so a = 0). Then B_g a as contiguous updates of three
+ * 4-vectors, alternating between two sets of sums so that each update does not wait for the
+ * one before. */
+typedef double double2_vec __attribute__((vector_size(2 * sizeof(double))));
+/* Square roots of two lanes: SSE2 (in every x86-64 build, so both clones give the same bits),
+ * lane by lane elsewhere. */
+static SOLVER_ALWAYS_INLINE double2_vec sqrt2(double2_vec v) {
+#if defined(__SSE2__)
+  return __builtin_ia32_sqrtpd(v);
+#else
+  double2_vec r = {sqrt(v[0]), sqrt(v[1])};
+  return r;
+#endif
+}
+
+static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const solver_workspace *ws, const int *rows,
+                                                int q0, int q1, const double *restrict bg, double pw,
+                                                const double *lam, double *tval, double *act, double *grad) {
+  typedef long long mask4 __attribute__((vector_size(4 * sizeof(long long))));
+  int k = q1 - q0;
+  const int *cols = ws->group_col + q0;
+  double *restrict a = ws->ga;
+  dot4_vec l0 = {lam[rows[0]], lam[rows[1]], lam[rows[2]], lam[rows[3]]};
+  dot4_vec l1 = {lam[rows[4]], lam[rows[5]], lam[rows[6]], lam[rows[7]]};
+  dot4_vec l2 = {lam[rows[8]], lam[rows[9]], lam[rows[10]], lam[rows[11]]};
+  dot4_vec gs = {0, 0, 0, 0}, zero = {0, 0, 0, 0};
+  for (int q = 0; q < k; q += 4) {
+    int nq = k - q < 4 ? k - q : 4, i0 = cols[q], i1 = nq > 1 ? cols[q + 1] : i0, i2 = nq > 2 ? cols[q + 2] : i0,
+        i3 = nq > 3 ? cols[q + 3] : i0;
+    dot4_vec x[4], up = {p->upper[i0], p->upper[i1], p->upper[i2], p->upper[i3]};
+    const double *b[4] = {bg + 12 * q, bg + 12 * (q + (nq > 1)), bg + 12 * (q + 2 * (nq > 2)),
+                          bg + 12 * (q + 3 * (nq > 3))};
+    for (int c = 0; c < 4; c++) {
+      dot4_vec b0, b1, b2;
+      memcpy(&b0, b[c], sizeof b0), memcpy(&b1, b[c] + 4, sizeof b1), memcpy(&b2, b[c] + 8, sizeof b2);
+      x[c] = (b0 * l0 + b1 * l1) + b2 * l2;
+    }
+    dot4_vec t4 = lane_sums4(x[0], x[1], x[2], x[3]), a4, a4p;
+    mask4 lanes = {0, nq > 1 ? -1 : 0, nq > 2 ? -1 : 0, nq > 3 ? -1 : 0};
+    lanes[0] = -1;
+    /* branch-free (the sign of t is a coin toss across a group): t <= 0 and lanes beyond
+     * the group give a = 0 */
+    dot4_vec tp = (dot4_vec)((mask4)t4 & (t4 > zero) & lanes);
+    if (pw == 3.0) { /* sqrt(t / 3), two lanes at a time (SSE2, so also in the baseline build) */
+      dot4_vec u = tp * (1.0 / 3.0);
+      double2_vec lo = {u[0], u[1]}, hi = {u[2], u[3]};
+      lo = sqrt2(lo), hi = sqrt2(hi);
+      a4 = (dot4_vec){lo[0], lo[1], hi[0], hi[1]};
+    } else {
+      for (int l = 0; l < 4; l++) a4[l] = solver_act_of_t(tp[l], pw);
+    }
+    mask4 below = a4 < up;
+    a4 = (dot4_vec)(((mask4)a4 & below) | ((mask4)up & ~below));
+    a4 = (dot4_vec)((mask4)a4 & lanes);
+    if (pw == 3.0) a4p = a4 * a4 * a4;
+    else if (pw == 2.0) a4p = a4 * a4;
+    else
+      for (int l = 0; l < 4; l++) a4p[l] = solver_act_pow(a4[l], pw);
+    gs += tp * a4 - a4p;
+    memcpy(a + q, &a4, sizeof(double) * (size_t)nq);
+    for (int c = 0; c < nq; c++) {
+      tval[cols[q + c]] = t4[c];
+      act[cols[q + c]] = a4[c];
+    }
+  }
+  dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0, u0 = s0, u1 = s0, u2 = s0;
+  int q = 0;
+  for (; q + 2 <= k; q += 2) {
+    const double *restrict b = bg + 12 * q, *restrict c = bg + 12 * (q + 1);
+    dot4_vec b0, b1, b2, c0, c1, c2;
+    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+    memcpy(&c0, c, sizeof c0), memcpy(&c1, c + 4, sizeof c1), memcpy(&c2, c + 8, sizeof c2);
+    s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
+    u0 += a[q + 1] * c0, u1 += a[q + 1] * c1, u2 += a[q + 1] * c2;
+  }
+  if (q < k) {
+    const double *restrict b = bg + 12 * q;
+    dot4_vec b0, b1, b2;
+    memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
+    s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
+  }
+  s0 += u0, s1 += u1, s2 += u2;
+  double sg[GROUP_LEN_COMMON];
+  memcpy(sg, &s0, sizeof s0), memcpy(sg + 4, &s1, sizeof s1), memcpy(sg + 8, &s2, sizeof s2);
+  for (int e = 0; e < GROUP_LEN_COMMON; e++) grad[rows[e]] -= sg[e];
+  return (gs[0] + gs[1]) + (gs[2] + gs[3]);
+}
+#endif
+
+/* The scaled entries of column i (rows p->row[col_start[i] ..]): in the group-ordered block
+ * of its 12-row group, or in bval. */
+static inline const double *scaled_col(const solver_problem *p, const solver_workspace *ws, int i) {
+  return ws->colpos[i] >= 0 ? ws->bt + ws->colpos[i] : ws->bval + p->col_start[i];
 }
 
 /* One group of k columns with the same rows, stored transposed (bt: entry e of the group's
@@ -218,21 +355,6 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
     gsum += tp * aq - solver_act_pow(aq, pw);
     a[q] = act[i] = aq;
   }
-#if defined(__GNUC__)
-  if (len == GROUP_LEN_COMMON) { /* B_g a as k contiguous updates of three 4-vectors, no reductions */
-    dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0;
-    for (int q = 0; q < k; q++) {
-      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
-      dot4_vec b0, b1, b2;
-      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
-      s0 += a[q] * b0, s1 += a[q] * b1, s2 += a[q] * b2;
-    }
-    double s[GROUP_LEN_COMMON];
-    memcpy(s, &s0, sizeof s0), memcpy(s + 4, &s1, sizeof s1), memcpy(s + 8, &s2, sizeof s2);
-    for (int e = 0; e < len; e++) grad[rows[e]] -= s[e];
-    return gsum;
-  }
-#endif
   for (int e = 0; e < len; e++) grad[rows[e]] -= dot4(bt + (size_t)e * k, a, k);
   return gsum;
 }
@@ -261,6 +383,12 @@ static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const s
       act[c0] = a;
       continue;
     }
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) {
+      g -= dual_group12(p, ws, rows, q0, q1, ws->bt + ws->bt_off[gi], pw, lam, tval, act, grad);
+      continue;
+    }
+#endif
     g -= dual_group(p, ws, rows, len, q0, q1, ws->bt + ws->bt_off[gi], pw, lam, tval, act, grad);
   }
   return g;
@@ -283,22 +411,108 @@ static double norm2(const double *v, int n) {
   return sqrt(s);
 }
 
+/* y = Z x (m), Z an m x kd column-major array: axpys over its columns. And y = Z^T v (kd):
+ * dot products of length m. By hand rather than dgemv: the reference BLAS does not
+ * vectorise these 100 x 30 products, and they run a few times per iteration. */
+SOLVER_VECTOR_CLONES static void z_mul(const double *restrict Z, int m, int kd, const double *restrict x,
+                                       double *restrict y) {
+  for (int j = 0; j < m; j++) y[j] = 0;
+  for (int c = 0; c < kd; c++) {
+    double xc = x[c];
+    const double *restrict z = Z + (size_t)c * m;
+    for (int j = 0; j < m; j++) y[j] += xc * z[j];
+  }
+}
+SOLVER_VECTOR_CLONES static void zt_mul(const double *restrict Z, int m, int kd, const double *restrict v,
+                                        double *restrict y) {
+  for (int c = 0; c < kd; c++) y[c] = dot4(Z + (size_t)c * m, v, m);
+}
+
+#if defined(__GNUC__)
+/* Scale the columns of the 12-row groups into their blocks (column after column in group
+ * order, see dual_group12): rscale[row] * (N_i C), as in prepare, and raise rmax (the first
+ * copy) to the largest |N_i C_ji| of each row. Group by group with the rows' scales and maxima
+ * in 4-vectors: the rows are the same for every column of a group. */
+SOLVER_VECTOR_CLONES static void scale_groups12(const solver_problem *p, solver_workspace *ws, double *rmax) {
+  typedef long long mask4 __attribute__((vector_size(4 * sizeof(long long))));
+  const mask4 nosign = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  const double *rs = ws->rscale;
+  for (int gi = 0; gi < ws->ngroup; gi++) {
+    int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1], c0 = ws->group_col[q0];
+    if (p->col_start[c0 + 1] - p->col_start[c0] != GROUP_LEN_COMMON) continue;
+    const int *rows = p->row + p->col_start[c0];
+    dot4_vec r0 = {rs[rows[0]], rs[rows[1]], rs[rows[2]], rs[rows[3]]};
+    dot4_vec r1 = {rs[rows[4]], rs[rows[5]], rs[rows[6]], rs[rows[7]]};
+    dot4_vec r2 = {rs[rows[8]], rs[rows[9]], rs[rows[10]], rs[rows[11]]};
+    mask4 m0 = {0, 0, 0, 0}, m1 = m0, m2 = m0; /* |v| as bits: non-negative doubles order as integers */
+    double *bt = ws->bt + ws->bt_off[gi];
+    for (int q = q0; q < q1; q++, bt += GROUP_LEN_COMMON) {
+      int i = ws->group_col[q];
+      const double *v = p->val + p->col_start[i];
+      double s = p->strength[i];
+      dot4_vec v0, v1, v2;
+      memcpy(&v0, v, sizeof v0), memcpy(&v1, v + 4, sizeof v1), memcpy(&v2, v + 8, sizeof v2);
+      v0 *= s, v1 *= s, v2 *= s;
+      dot4_vec b0 = r0 * v0, b1 = r1 * v1, b2 = r2 * v2;
+      memcpy(bt, &b0, sizeof b0), memcpy(bt + 4, &b1, sizeof b1), memcpy(bt + 8, &b2, sizeof b2);
+      mask4 a0 = (mask4)v0 & nosign, a1 = (mask4)v1 & nosign, a2 = (mask4)v2 & nosign;
+      mask4 g0 = a0 > m0, g1 = a1 > m1, g2 = a2 > m2;
+      m0 = (a0 & g0) | (m0 & ~g0), m1 = (a1 & g1) | (m1 & ~g1), m2 = (a2 & g2) | (m2 & ~g2);
+    }
+    double mx[GROUP_LEN_COMMON];
+    dot4_vec d0 = (dot4_vec)m0, d1 = (dot4_vec)m1, d2 = (dot4_vec)m2;
+    memcpy(mx, &d0, sizeof d0), memcpy(mx + 4, &d1, sizeof d1), memcpy(mx + 8, &d2, sizeof d2);
+    for (int e = 0; e < GROUP_LEN_COMMON; e++)
+      if (mx[e] > rmax[rows[e]]) rmax[rows[e]] = mx[e];
+  }
+}
+#endif
+
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
   int m = p->m, n = p->n;
-  solver_row_scales(p, ws->rscale);
-  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
-  ws->nfree = 0;
-  for (int i = 0; i < n; i++) {
-    double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->bval[k] = ws->rscale[p->row[k]] * s * p->val[k];
-    if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
-  }
+  /* Row scales (solver_row_scales) and scaled columns in one pass over C: the columns are
+   * scaled with the previous solve's row scales — powers of two, which rarely change from
+   * frame to frame — while the new ones are found; a second pass only if one changed. The
+   * 12-row groups go group by group into their block (scale_groups12), the other columns
+   * one by one into bval. */
   build_groups(p, ws);
+  double *rmax = ws->rowmax;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int j = 0; j < SOLVER_ROWMAX_COPIES * m; j++) rmax[j] = 0;
+#if defined(__GNUC__)
+    scale_groups12(p, ws, rmax);
+#endif
+    ws->nfree = 0;
+    for (int o = 0; o < ws->nother; o++) {
+      int i = ws->other_col[o];
+      double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0, *rm = rmax + (size_t)(o % SOLVER_ROWMAX_COPIES) * m;
+      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
+        int j = p->row[k];
+        double v = s * p->val[k], av = fabs(v);
+        ws->bval[k] = ws->rscale[j] * v;
+        rm[j] = av > rm[j] ? av : rm[j]; /* not fmax: a library call here */
+      }
+      if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
+    }
+    int rescale = 0;
+    for (int j = 0; j < m; j++) {
+      double mx = rmax[j];
+      for (int c = 1; c < SOLVER_ROWMAX_COPIES; c++) mx = rmax[(size_t)c * m + j] > mx ? rmax[(size_t)c * m + j] : mx;
+      double sc = solver_row_scale_of(mx);
+      rescale |= sc != ws->rscale[j];
+      ws->rscale[j] = sc;
+    }
+    if (!rescale) break;
+  }
+  for (int j = 0; j < m; j++) ws->dsc[j] = ws->rscale[j] * p->d[j];
   for (int gi = 0; gi < ws->ngroup; gi++) { /* the grouped columns, transposed (see dual_group) */
     int q0 = ws->group_start[gi], k = ws->group_start[gi + 1] - q0, c0 = ws->group_col[q0];
     int len = p->col_start[c0 + 1] - p->col_start[c0];
     if (len > SOLVER_GROUP_MAX_LEN) continue;
+#if defined(__GNUC__)
+    if (len == GROUP_LEN_COMMON) continue; /* scaled in place by scale_groups12 */
+#endif
     double *bt = ws->bt + ws->bt_off[gi];
     for (int q = 0; q < k; q++) {
       const double *b = ws->bval + p->col_start[ws->group_col[q0 + q]];
@@ -359,8 +573,7 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
     if (p->kind[i] == SOLVER_FREE) ws->f[i] = 0;
   if (nf == 0 || r == 0) return;
   /* ws->grad = d - B a at the final activations: what the reactions must balance */
-  double done = 1, zero = 0;
-  dgemv_("T", &m, &r, &done, ws->Q, &m, ws->grad, &one, &zero, ws->x, &one);
+  zt_mul(ws->Q, m, r, ws->grad, ws->x);
   dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
   for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
@@ -374,7 +587,20 @@ static inline double newton_weight(const solver_problem *p, const double *act, i
 
 /* Add a dense len x len block over rows[] into H (m x m, column-major, both triangles); a
  * row repeated within the pattern simply meets itself more than once. */
-static void scatter_block(double *restrict H, int m, const int *rows, int len, const double *restrict G) {
+SOLVER_VECTOR_CLONES static void scatter_block(double *restrict H, int m, const int *rows, int len, const double *restrict G) {
+  if (len == GROUP_LEN_COMMON && rows[5] == rows[0] + 5 && rows[11] == rows[6] + 5) {
+    int runs = 1; /* the six rows of each segment consecutive (as six equations per segment give them) */
+    for (int e = 1; e < 6; e++) runs &= (rows[e] == rows[0] + e) & (rows[6 + e] == rows[6] + e);
+    if (runs) { /* two contiguous runs of six per row of G, which vectorise */
+      for (int ea = 0; ea < GROUP_LEN_COMMON; ea++) {
+        double *col = H + (size_t)rows[ea] * m, *c0 = col + rows[0], *c1 = col + rows[6];
+        const double *Grow = G + (size_t)ea * GROUP_LEN_COMMON;
+        for (int e = 0; e < 6; e++) c0[e] += Grow[e];
+        for (int e = 0; e < 6; e++) c1[e] += Grow[6 + e];
+      }
+      return;
+    }
+  }
   for (int ea = 0; ea < len; ea++) {
     double *col = H + (size_t)rows[ea] * m;
     const double *Grow = G + (size_t)ea * len;
@@ -405,29 +631,37 @@ static SOLVER_ALWAYS_INLINE int group_block(const solver_problem *p, const solve
 }
 
 #if defined(__GNUC__)
-/* group_block for len = GROUP_LEN_COMMON with G held in registers: three rows of G (nine
- * 4-vectors) at a time, each column's contribution broadcast into them, so that G is
- * written once instead of loaded and stored per column. Same products and the same order of
- * summation per entry as group_block. w: the weights of the group's columns (k). */
-static SOLVER_ALWAYS_INLINE void group_block12(const solver_problem *p, const solver_workspace *ws, int q0, int k,
-                                               const double *restrict w, double *restrict G) {
-  for (int r0 = 0; r0 < GROUP_LEN_COMMON; r0 += 3) {
-    dot4_vec a00 = {0}, a01 = {0}, a02 = {0}, a10 = {0}, a11 = {0}, a12 = {0}, a20 = {0}, a21 = {0}, a22 = {0};
-    for (int q = 0; q < k; q++) {
-      if (w[q] == 0) continue;
-      const double *restrict b = ws->bval + p->col_start[ws->group_col[q0 + q]];
-      dot4_vec b0, b1, b2;
-      memcpy(&b0, b, sizeof b0), memcpy(&b1, b + 4, sizeof b1), memcpy(&b2, b + 8, sizeof b2);
-      double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
-      a00 += s0 * b0, a01 += s0 * b1, a02 += s0 * b2;
-      a10 += s1 * b0, a11 += s1 * b1, a12 += s1 * b2;
-      a20 += s2 * b0, a21 += s2 * b1, a22 += s2 * b2;
-    }
-    double *g = G + (size_t)r0 * GROUP_LEN_COMMON;
-    memcpy(g, &a00, sizeof a00), memcpy(g + 4, &a01, sizeof a01), memcpy(g + 8, &a02, sizeof a02);
-    memcpy(g + 12, &a10, sizeof a10), memcpy(g + 16, &a11, sizeof a11), memcpy(g + 20, &a12, sizeof a12);
-    memcpy(g + 24, &a20, sizeof a20), memcpy(g + 28, &a21, sizeof a21), memcpy(g + 32, &a22, sizeof a22);
+/* group_block for len = GROUP_LEN_COMMON with G held in registers: three rows of G (up to
+ * nine 4-vectors) at a time, each column's contribution broadcast into them, so that G is
+ * written once instead of loaded and stored per column; only the 4-vectors that reach the
+ * upper triangle (9 of 12 per column), then G is mirrored. Same products and the same order
+ * of summation per entry as group_block. off, w: the nz columns with w > 0 (their offsets in
+ * bval and their weights), compacted beforehand so that no branch depends on whether an
+ * element is on (a coin toss across a group). */
+static SOLVER_ALWAYS_INLINE void block12_band(const double *restrict bval, const int *restrict off, int nz,
+                                              const double *restrict w, double *restrict G, int r0, int v0) {
+  enum { L = GROUP_LEN_COMMON };
+  dot4_vec a[3][3] = {{{0}}};
+  for (int q = 0; q < nz; q++) {
+    const double *restrict b = bval + off[q];
+    dot4_vec bv[3];
+    memcpy(&bv[0], b, sizeof bv[0]), memcpy(&bv[1], b + 4, sizeof bv[1]), memcpy(&bv[2], b + 8, sizeof bv[2]);
+    double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
+    for (int v = v0; v < 3; v++) a[0][v] += s0 * bv[v], a[1][v] += s1 * bv[v], a[2][v] += s2 * bv[v];
   }
+  for (int r = 0; r < 3; r++)
+    for (int v = v0; v < 3; v++) memcpy(G + (size_t)(r0 + r) * L + 4 * v, &a[r][v], sizeof a[r][v]);
+}
+static SOLVER_ALWAYS_INLINE void group_block12(const double *restrict bval, const int *restrict off, int nz,
+                                               const double *restrict w, double *restrict G) {
+  enum { L = GROUP_LEN_COMMON };
+  /* rows r0 .. r0 + 2 from the first 4-vector of columns that reaches the diagonal */
+  block12_band(bval, off, nz, w, G, 0, 0);
+  block12_band(bval, off, nz, w, G, 3, 0);
+  block12_band(bval, off, nz, w, G, 6, 1);
+  block12_band(bval, off, nz, w, G, 9, 2);
+  for (int r = 0; r < L; r++) /* lower triangle from the upper */
+    for (int c = 0; c < r; c++) G[(size_t)r * L + c] = G[(size_t)c * L + r];
 }
 #endif
 
@@ -440,7 +674,7 @@ SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, in
   }
   memset(Hk, 0, sizeof(double) * (size_t)kd * kd);
   for (int j = 0; j < m; j++) {
-    const double *zj = ws->Zt + (size_t)j * kd, *hj = ws->HZ + (size_t)j * kd;
+    const double *zj = ws->Zt + (size_t)j * ZT_STRIDE(kd), *hj = ws->HZ + (size_t)j * ZT_STRIDE(kd);
     for (int c2 = 0; c2 < kd; c2++) {
       double v = hj[c2];
       if (v == 0) continue;
@@ -486,12 +720,17 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
 #if defined(__GNUC__)
     if (len == GROUP_LEN_COMMON) {
       double *restrict w = ws->gt;
+      int *restrict off = ws->gidx;
       used = 0;
-      for (int q = 0; q < q1 - q0; q++) {
-        w[q] = newton_weight(p, act, ws->group_col[q0 + q], afloor, pw);
-        used += w[q] != 0;
+      for (int q = 0; q < q1 - q0; q++) { /* compact the columns with w > 0, without branches */
+        int i = ws->group_col[q0 + q];
+        double a = act[i], wq = solver_act_curv(a > afloor ? a : afloor, pw);
+        int on = (a > 0) & (a < p->upper[i]);
+        w[used] = wq;
+        off[used] = ws->bt_off[gi] + GROUP_LEN_COMMON * q;
+        used += on;
       }
-      if (used) group_block12(p, ws, q0, q1 - q0, w, G);
+      if (used) group_block12(ws->bt, off, used, w, G);
     } else
 #endif
       used = group_block(p, ws, act, q0, q1, len, afloor, pw, G);
@@ -502,15 +741,27 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
     reduced_from_hz(ws, m, kd);
     return;
   }
+  /* HZ row j = sum over the pattern of H_jk (row k of Z): sixteen entries at a time summed in
+   * registers (Zt and HZ have rows of ZT_STRIDE(kd), zero-padded to whole 4-vectors), since
+   * summing in memory would make every update wait for the one before */
+  int kdp = ZT_STRIDE(kd);
   for (int j = 0; j < m; j++) {
-    double *hz = ws->HZ + (size_t)j * kd;
-    memset(hz, 0, sizeof(double) * (size_t)kd);
-    for (int e = ws->hpat_start[j]; e < ws->hpat_start[j + 1]; e++) {
-      int k = ws->hpat_row[e];
-      double h = H[(size_t)j * m + k];
-      if (h == 0) continue;
-      const double *zk = ws->Zt + (size_t)k * kd;
-      for (int c = 0; c < kd; c++) hz[c] += h * zk[c];
+    double *hz = ws->HZ + (size_t)j * kdp;
+    for (int c0 = 0; c0 < kdp; c0 += 16) {
+      int nv = (kdp - c0 < 16 ? kdp - c0 : 16) / 4;
+      dot4_vec acc[4] = {{0}};
+      for (int e = ws->hpat_start[j]; e < ws->hpat_start[j + 1]; e++) {
+        int k = ws->hpat_row[e];
+        double h = H[(size_t)j * m + k];
+        const double *zk = ws->Zt + (size_t)k * kdp + c0;
+        for (int v = 0; v < 4; v++) {
+          if (v >= nv) break;
+          dot4_vec z;
+          memcpy(&z, zk + 4 * v, sizeof z);
+          acc[v] += h * z;
+        }
+      }
+      memcpy(hz + c0, acc, sizeof(double) * 4 * (size_t)nv);
     }
   }
   reduced_from_hz(ws, m, kd);
@@ -527,16 +778,19 @@ static double resid_floor(const solver_problem *p, solver_workspace *ws, const d
   for (int j = 0; j < p->m; j++) ws->rhs[j] = 0;
   for (int i = 0; i < p->n; i++) {
     if (p->kind[i] != SOLVER_UNILATERAL || act[i] >= p->upper[i]) continue;
+    const double *b = scaled_col(p, ws, i);
+    const int *rows = p->row + p->col_start[i];
+    int len = p->col_start[i + 1] - p->col_start[i];
     double t = 0, dt = 0;
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) {
-      t += ws->bval[k] * lam[p->row[k]];
-      dt += fabs(ws->bval[k] * lam[p->row[k]]);
+    for (int e = 0; e < len; e++) {
+      t += b[e] * lam[rows[e]];
+      dt += fabs(b[e] * lam[rows[e]]);
     }
     dt *= DBL_EPSILON;
     if (!(dt > 0) || t < -dt) continue;
     double da = solver_act_of_t(dt, pw);
     if (act[i] > 0) da = fmin(da, solver_act_curv(act[i], pw) * dt);
-    for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->rhs[p->row[k]] += fabs(ws->bval[k]) * da;
+    for (int e = 0; e < len; e++) ws->rhs[rows[e]] += fabs(b[e]) * da;
   }
   return norm2(ws->rhs, p->m);
 }
@@ -549,7 +803,7 @@ static double resid_floor(const solver_problem *p, solver_workspace *ws, const d
 static void polish(const solver_problem *p, solver_workspace *ws, const double *Z, int kd, double dnorm,
                    double *resid) {
   int m = p->m, n = p->n, one = 1, info = 0;
-  double pw = p->criterion.power, done = 1, zero = 0, amax = 0;
+  double pw = p->criterion.power, amax = 0;
   if (kd == 0 || !ws->chol_valid || ws->chol_kd != kd) return;
   for (int i = 0; i < n; i++)
     if (p->kind[i] == SOLVER_UNILATERAL) amax = fmax(amax, ws->activation[i]);
@@ -558,20 +812,23 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
     memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
     dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
     if (info) return;
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    z_mul(Z, m, kd, ws->x, ws->dlam);
     for (int j = 0; j < m; j++) ws->grad_try[j] = ws->dsc[j];
     for (int i = 0; i < n; i++) {
       if (p->kind[i] != SOLVER_UNILATERAL) continue;
       double a = ws->activation[i];
+      const double *b = scaled_col(p, ws, i);
+      const int *rows = p->row + p->col_start[i];
+      int len = p->col_start[i + 1] - p->col_start[i];
       if (a > 0 && a < p->upper[i]) {
         double dt = 0;
-        for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) dt += ws->bval[k] * ws->dlam[p->row[k]];
+        for (int e = 0; e < len; e++) dt += b[e] * ws->dlam[rows[e]];
         a = fmin(fmax(a + solver_act_curv(a > afloor ? a : afloor, pw) * dt, 0.0), p->upper[i]);
       }
       ws->act_try[i] = a;
-      for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) ws->grad_try[p->row[k]] -= ws->bval[k] * a;
+      for (int e = 0; e < len; e++) ws->grad_try[rows[e]] -= b[e] * a;
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     double r = norm2(ws->rhs, kd) / dnorm;
     if (!(r < *resid)) return;
     *resid = r;
@@ -582,18 +839,69 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
   }
 }
 
+/* R (upper triangle of a kd x kd column-major array, M = R^T R) becomes the Cholesky factor
+ * of M + sign v v^T (sign +1 or -1), by the classical sequence of plane rotations
+ * (LINPACK dchud/dchdd; LAPACK has no rank-1 update, and refactoring would cost kd^3/3).
+ * v is overwritten. Returns 0, or -1 when a downdate would leave M not positive definite
+ * (R is then partly modified and must be rebuilt). */
+static int chol_rank1(double *R, int kd, double *v, double sign) {
+  for (int k = 0; k < kd; k++) {
+    double rkk = R[(size_t)k * kd + k], r2 = rkk * rkk + sign * v[k] * v[k];
+    if (!(r2 > CHOL_DOWNDATE_MIN * rkk * rkk)) return -1;
+    double r = sqrt(r2), c = r / rkk, sn = v[k] / rkk, rc = rkk / r, ssn = sign * sn;
+    R[(size_t)k * kd + k] = r;
+    for (int j = k + 1; j < kd; j++) {
+      double *rkj = R + (size_t)j * kd + k;
+      *rkj = (*rkj + ssn * v[j]) * rc;
+      v[j] = c * v[j] - sn * *rkj;
+    }
+  }
+  return 0;
+}
+
+/* BFGS correction of the kept factor after a step s (reduced coordinates) that changed the
+ * reduced gradient by -y: M + y y^T / (y^T s) - (M s)(M s)^T / (s^T M s), so that the next
+ * chord step sees the curvature measured along s (the dual's Hessian drifts as elements
+ * switch on and off and their curvatures change; a secant pair is free, a Newton matrix is
+ * not). Skipped when y^T s shows no curvature. u, v: scratch (kd). Returns 0, or -1 when
+ * the factor was lost (roundoff in the downdate) and must be rebuilt. */
+static int bfgs_update(double *R, int kd, const double *s, double *y, double *u, double *v) {
+  double ys = 0, yy = 0, ss = 0;
+  for (int c = 0; c < kd; c++) ys += y[c] * s[c], yy += y[c] * y[c], ss += s[c] * s[c];
+  if (!(ys > BFGS_CURV_MIN * sqrt(yy * ss))) return 0;
+  double sms = 0;
+  for (int k = 0; k < kd; k++) { /* u = R s */
+    double t = 0;
+    for (int j = k; j < kd; j++) t += R[(size_t)j * kd + k] * s[j];
+    u[k] = t;
+    sms += t * t;
+  }
+  if (!(sms > 0)) return 0;
+  for (int j = 0; j < kd; j++) { /* v = R^T u / |u| = M s / sqrt(s^T M s) */
+    double t = 0;
+    for (int k = 0; k <= j; k++) t += R[(size_t)j * kd + k] * u[k];
+    v[j] = t / sqrt(sms);
+  }
+  double ry = 1 / sqrt(ys);
+  for (int c = 0; c < kd; c++) y[c] *= ry;
+  if (chol_rank1(R, kd, y, 1.0)) return -1;
+  return chol_rank1(R, kd, v, -1.0);
+}
+
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
   int m = p->m, n = p->n, one = 1;
-  double pw = p->criterion.power, done = 1, zero = 0;
+  double pw = p->criterion.power;
   hexi_status st = prepare(p, ws, err);
   if (st) return st;
   int r = ws->rank, kd = m - r;
   const double *Z = ws->Q + (size_t)r * m; /* m x kd, orthonormal columns spanning null(A^T) */
-  for (int c = 0; c < kd; c++) /* Zt = Z^T (kd x m), for the Newton matrix */
-    for (int k = 0; k < m; k++) ws->Zt[(size_t)k * kd + c] = Z[(size_t)c * m + k];
+  for (int k = 0; k < m; k++) /* Zt = Z^T (kd x m, rows of Z zero-padded to ZT_STRIDE), for the Newton matrix */
+    for (int c = 0; c < ZT_STRIDE(kd); c++) ws->Zt[(size_t)k * ZT_STRIDE(kd) + c] = c < kd ? Z[(size_t)c * m + k] : 0.0;
   double dnorm = fmax(1.0, norm2(ws->dsc, m));
-  double *lam = ws->lam, *act = ws->activation;
+  /* act and act_try trade places when a step is accepted (no copy per iteration); act is
+   * copied back into ws->activation after the iteration if it ended in the other array */
+  double *lam = ws->lam, *act = ws->activation, *act_try = ws->act_try;
   /* Start: warm from the previous multipliers projected onto range(Z) — or from their linear
    * extrapolation over the last two frames when that has the higher dual value — or cold
    * along Z Z^T d with the step that maximises the dual when no upper bound is active (closed
@@ -606,27 +914,43 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       if (ws->have_prev2) v = 2 * l1 - ws->lambda_prev2[j];
       ws->rhs[j] = v / ws->rscale[j];
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->rhs, &one, &zero, ws->x, &one);
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    zt_mul(Z, m, kd, ws->rhs, ws->x);
+    z_mul(Z, m, kd, ws->x, lam);
     g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   } else if (kd > 0) {
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->dsc, &one, &zero, ws->x, &one);
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, lam, &one);
+    zt_mul(Z, m, kd, ws->dsc, ws->x);
+    z_mul(Z, m, kd, ws->x, lam);
     dual_eval(p, ws, lam, ws->tval, act, ws->grad);
     double vd = 0, s = 0;
+    int bounded = 0;
     for (int j = 0; j < m; j++) vd += lam[j] * ws->dsc[j];
     for (int i = 0; i < n; i++)
-      if (p->kind[i] == SOLVER_UNILATERAL && ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
-    double alpha = s > 0 && vd > 0 ? pow(vd / s, pw - 1) : 1.0;
+      if (p->kind[i] == SOLVER_UNILATERAL) {
+        if (ws->tval[i] > 0) s += solver_act_of_t(ws->tval[i], pw) * ws->tval[i];
+        bounded |= isfinite(p->upper[i]);
+      }
+    double c = s > 0 && vd > 0 ? vd / s : 1.0, alpha = pow(c, pw - 1);
     for (int j = 0; j < m; j++) lam[j] *= alpha;
-    g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    if (bounded) {
+      g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
+    } else { /* a(alpha t) = c a(t) exactly without upper bounds: the dual at alpha lam by scaling */
+      double apow = 0;
+      for (int i = 0; i < n; i++) {
+        if (p->kind[i] != SOLVER_UNILATERAL) continue;
+        apow += solver_act_pow(act[i], pw);
+        act[i] *= c;
+        ws->tval[i] *= alpha;
+      }
+      for (int j = 0; j < m; j++) ws->grad[j] = ws->dsc[j] - c * (ws->dsc[j] - ws->grad[j]);
+      g = alpha * vd - alpha * c * s + solver_act_pow(c, pw) * apow;
+    }
   } else {
     for (int j = 0; j < m; j++) lam[j] = 0;
     g = dual_eval(p, ws, lam, ws->tval, act, ws->grad);
   }
   double resid = 0;
   if (kd > 0) {
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad, &one, &zero, ws->zg, &one);
+    zt_mul(Z, m, kd, ws->grad, ws->zg);
     resid = norm2(ws->zg, kd) / dnorm;
   }
   double nu = NU_INIT;
@@ -673,7 +997,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
     double slope = 0;
     for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
-    dgemv_("N", &m, &kd, &done, Z, &m, ws->x, &one, &zero, ws->dlam, &one);
+    z_mul(Z, m, kd, ws->x, ws->dlam);
     /* Line search on the concave phi(alpha) = g(lam + alpha dlam): sufficient increase
      * (Armijo) and a slope reduced to at most LS_CURV of the initial one (weak Wolfe), by
      * extension (model too stiff: elements locked near their switching point) or by a
@@ -681,13 +1005,13 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     double alpha = 1, g_try = g, resid_try = resid, lo = 0, hi = -1, dlo = slope, dhi = 0, best = -1;
     for (int ls = 0; ls < MAX_BACKTRACK; ls++) {
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
-      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, act_try, ws->grad_try);
       double dphi = 0;
       for (int j = 0; j < m; j++) dphi += ws->grad_try[j] * ws->dlam[j];
       int armijo = g_try >= g + ARMIJO * alpha * slope;
       if (!armijo && alpha * slope <= ROUNDOFF * (1 + fabs(g))) {
         /* increase below roundoff: judge by the gradient norm */
-        dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+        zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
         armijo = norm2(ws->rhs, kd) / dnorm < resid;
       }
       if (armijo && fabs(dphi) <= LS_CURV * slope) {
@@ -718,14 +1042,20 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     if (best != alpha) {
       alpha = best;
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
-      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, ws->act_try, ws->grad_try);
+      g_try = dual_eval(p, ws, ws->lam_try, ws->tval, act_try, ws->grad_try);
     }
-    dgemv_("T", &m, &kd, &done, Z, &m, ws->grad_try, &one, &zero, ws->rhs, &one);
+    zt_mul(Z, m, kd, ws->grad_try, ws->rhs);
     resid_try = norm2(ws->rhs, kd) / dnorm;
     nu = alpha >= LS_NEAR_FULL ? fmax(nu * 0.1, NU_MIN) : fmin(nu * 10, NU_MAX);
     memcpy(lam, ws->lam_try, sizeof(double) * (size_t)m);
-    memcpy(act, ws->act_try, sizeof(double) * (size_t)n);
+    double *swap = act;
+    act = act_try;
+    act_try = swap;
     memcpy(ws->grad, ws->grad_try, sizeof(double) * (size_t)m);
+    if (ws->chol_valid) { /* the secant pair of this step corrects the kept factor (bfgs_update) */
+      for (int c = 0; c < kd; c++) ws->lam_try[c] = ws->zg[c] - ws->rhs[c], ws->dlam[c] = alpha * ws->x[c];
+      if (bfgs_update(ws->Hk, kd, ws->dlam, ws->lam_try, ws->x, ws->grad_try)) ws->chol_valid = 0;
+    }
     memcpy(ws->zg, ws->rhs, sizeof(double) * (size_t)kd);
     g = g_try;
     resid = resid_try;
@@ -743,6 +1073,10 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));
     if (lmax > LAMBDA_DIVERGE) break; /* the dual is unbounded: infeasible */
+  }
+  if (act != ws->activation) {
+    memcpy(ws->activation, act, sizeof(double) * (size_t)n);
+    act = ws->activation;
   }
   if (converged && resid > opt->tol) polish(p, ws, Z, kd, dnorm, &resid);
   res->iterations = it;

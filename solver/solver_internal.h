@@ -19,15 +19,19 @@ struct solver_workspace {
   int *infeasible_row; /* (m) */
   /* scaled problem: rows scaled by rscale, unilateral columns by their strength */
   double *rscale;      /* 1 / largest |N_i C_ji| (or |C_jr|) of row j (m) */
+  double *rowmax;      /* scratch: largest |N_i C_ji| of each row, in ROWMAX_COPIES interleaved copies (copies x m) */
   double *dsc;         /* rscale .* d (m) */
-  double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free) (nnz) */
+  double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free), at
+                        * the positions of C; not kept for the columns of 12-row groups, which are
+                        * scaled into bt (see colpos) (nnz) */
   int *free_col;       /* ids of the free unknowns with at least one entry (nfree_max) */
   int nfree;           /* how many of them this solve */
   /* dual Newton iteration, scaled units */
   double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
   double *tval, *act_try;                                       /* (n) */
   double *H, *Hk, *HZ;  /* Hessian of the dual in row space (H), reduced (Hk, kd x kd), and (H Z)^T
-                         * (HZ, kd x m; H itself when there are no reactions) (m x m each) */
+                         * (HZ, kd x m with rows padded to whole 4-vectors; H itself when there are no
+                         * reactions) (m x m each, HZ m x (m + SOLVER_PAD4)) */
   /* reactions: A = dense scaled reaction columns (m x nfree), pivoted QR A P = Q R */
   double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree_max), column-major */
   double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree_max) */
@@ -46,16 +50,22 @@ struct solver_workspace {
   struct solver_colkey *keys; /* sort scratch (n) */
   int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
   int pat_valid;
-  double *bt;          /* the scaled entries of the grouped columns, group by group, transposed: group g
-                        * of k columns and len rows at bt_off[g], entry e of its q-th column at
-                        * [e k + q] (nnz) */
+  double *bt;          /* the scaled entries of the grouped columns, group by group: group g of k
+                        * columns and len rows at bt_off[g], transposed (entry e of its q-th column at
+                        * [e k + q]), or for 12-row groups column after column ([q len + e]) (nnz) */
   int *bt_off;         /* (n+1) */
   double *gt, *ga;     /* per-column scratch of one group (n each) */
+  int *gidx;           /* per-column scratch of one group (n) */
+  int *colpos;         /* where column i's scaled entries are in bt (its 12-row group's block), or -1:
+                        * in bval (n) */
+  int *other_col;      /* the columns not in a 12-row group, ascending (nother of n) */
+  int nother;
   double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
   unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
   int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..
                                * hpat_start[j+1]) ascending (m+1), (m x m) */
-  double *Zt;          /* Z^T, kd x m column-major: row k of Z is the contiguous Zt[k kd .. (k+1) kd) (m x m) */
+  double *Zt;          /* Z^T, row k of Z contiguous and zero-padded to whole 4-vectors (solver_fast.c,
+                         * ZT_STRIDE) (m x (m + SOLVER_PAD4)) */
   int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
   int have_prev;
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
@@ -80,6 +90,14 @@ static inline double solver_act_pow(double a, double p) {
   if (p == 5.0) return (a * a) * (a * a) * a;
   return pow(a, p);
 }
+/* p a^(p-1), the derivative of a^p (a >= 0). */
+static inline double solver_act_dpow(double a, double p) {
+  if (p == 2.0) return 2.0 * a;
+  if (p == 3.0) return 3.0 * (a * a);
+  if (p == 4.0) return 4.0 * (a * a * a);
+  if (p == 5.0) return 5.0 * ((a * a) * (a * a));
+  return p * pow(a, p - 1.0);
+}
 static inline double solver_act_curv(double a, double p) {
   if (p == 2.0) return 0.5;
   if (p == 3.0) return 1.0 / (6.0 * a);
@@ -87,6 +105,13 @@ static inline double solver_act_curv(double a, double p) {
   if (p == 5.0) return 1.0 / (20.0 * a * a * a);
   return pow(a, 2.0 - p) / (p * (p - 1.0));
 }
+
+/* Copies of the row maxima that consecutive columns update in turn (prepare in solver_fast.c):
+ * columns next to each other share rows, and one copy would make each update wait for the last. */
+#define SOLVER_ROWMAX_COPIES 4
+
+/* Room for padding rows of length <= m to whole 4-vectors. */
+#define SOLVER_PAD4 4
 
 /* Longest column handled as a dense block; longer columns are treated entry by entry. */
 #define SOLVER_GROUP_MAX_LEN 48
@@ -116,6 +141,8 @@ struct solver_colkey {
  * N = 1 for free unknowns), 1 for an empty row. Powers of two scale exactly and do not move
  * when the coefficients change a little from frame to frame. */
 void solver_row_scales(const solver_problem *p, double *rscale);
+/* The scale of one row from its largest |N_i C_ji| (the rule above). */
+double solver_row_scale_of(double rowmax);
 
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

@@ -12,7 +12,7 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
-  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale,  ws->dsc,     ws->bval,  ws->lam,
+  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale, ws->rowmax,  ws->dsc,     ws->bval,  ws->lam,
                    ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
                    ws->tval,  ws->act_try,    ws->H, ws->Zt, ws->bt, ws->gt, ws->ga,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
                    ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
@@ -27,6 +27,9 @@ void solver_workspace_destroy(solver_workspace *ws) {
   free(ws->gbuf);
   free(ws->hmark);
   free(ws->bt_off);
+  free(ws->gidx);
+  free(ws->colpos);
+  free(ws->other_col);
   free(ws->hpat_start);
   free(ws->hpat_row);
   free(ws->free_col);
@@ -59,6 +62,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->activation = dalloc(n, &ok);
   ws->lambda = dalloc(m, &ok);
   ws->rscale = dalloc(m, &ok);
+  ws->rowmax = dalloc((size_t)SOLVER_ROWMAX_COPIES * m, &ok);
   ws->dsc = dalloc(m, &ok);
   ws->bval = dalloc(nnz, &ok);
   ws->lam = dalloc(m, &ok);
@@ -73,12 +77,15 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->act_try = dalloc(n, &ok);
   ws->H = dalloc(mm, &ok);
   ws->Hk = dalloc(mm, &ok);
-  ws->HZ = dalloc(mm, &ok);
-  ws->Zt = dalloc(mm, &ok);
+  ws->HZ = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
+  ws->Zt = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
   ws->bt = dalloc(nnz, &ok);
   ws->gt = dalloc(n, &ok);
   ws->ga = dalloc(n, &ok);
   ws->bt_off = calloc((size_t)n + 1, sizeof(int));
+  ws->gidx = calloc((size_t)n, sizeof(int));
+  ws->colpos = calloc((size_t)n, sizeof(int));
+  ws->other_col = calloc((size_t)n, sizeof(int));
   ws->hmark = calloc(mm, 1);
   ws->hpat_start = calloc((size_t)m + 1, sizeof(int));
   ws->hpat_row = calloc(mm, sizeof(int));
@@ -100,7 +107,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
   ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
   if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
-      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->hpat_start || !ws->hpat_row)
+      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->gidx || !ws->colpos || !ws->other_col || !ws->hpat_start || !ws->hpat_row)
     goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
