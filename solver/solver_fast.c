@@ -223,16 +223,12 @@ static SOLVER_ALWAYS_INLINE dot4_vec lane_sums4(dot4_vec x, dot4_vec y, dot4_vec
  * group have t = 0 and bound 0, so a = 0). Then B_g a as contiguous updates of three
  * 4-vectors, alternating between two sets of sums so that each update does not wait for the
  * one before. */
-typedef double double2_vec __attribute__((vector_size(2 * sizeof(double))));
-/* Square roots of two lanes: SSE2 (in every x86-64 build, so both clones give the same bits),
- * lane by lane elsewhere. */
-static SOLVER_ALWAYS_INLINE double2_vec sqrt2(double2_vec v) {
-#if defined(__SSE2__)
-  return __builtin_ia32_sqrtpd(v);
-#else
-  double2_vec r = {sqrt(v[0]), sqrt(v[1])};
+/* Square roots of four lanes: written lane by lane, which GCC turns into one vsqrtpd on four
+ * lanes in the AVX2 build (-fno-math-errno) and two on two lanes in the baseline one. */
+static SOLVER_ALWAYS_INLINE dot4_vec sqrt4(dot4_vec v) {
+  dot4_vec r = v;
+  for (int l = 0; l < 4; l++) r[l] = sqrt(v[l]);
   return r;
-#endif
 }
 
 static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const solver_workspace *ws, const int *rows,
@@ -263,12 +259,11 @@ static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const s
     /* branch-free (the sign of t is a coin toss across a group): t <= 0 and lanes beyond
      * the group give a = 0 */
     dot4_vec tp = (dot4_vec)((mask4)t4 & (t4 > zero) & lanes);
-    if (pw == 3.0) { /* sqrt(t / 3), two lanes at a time (SSE2, so also in the baseline build) */
-      dot4_vec u = tp * (1.0 / 3.0);
-      double2_vec lo = {u[0], u[1]}, hi = {u[2], u[3]};
-      lo = sqrt2(lo), hi = sqrt2(hi);
-      a4 = (dot4_vec){lo[0], lo[1], hi[0], hi[1]};
+    if (pw == 3.0) { /* sqrt(t / 3): one 4-lane square root in the AVX2 build, two 2-lane ones
+                      * (SSE2) in the baseline build; correctly rounded either way, same bits */
+      a4 = sqrt4(tp * (1.0 / 3.0));
     } else {
+      a4 = tp;
       for (int l = 0; l < 4; l++) a4[l] = solver_act_of_t(tp[l], pw);
     }
     mask4 below = a4 < up;
@@ -665,6 +660,53 @@ static SOLVER_ALWAYS_INLINE void group_block12(const double *restrict bval, cons
 }
 #endif
 
+/* x += v for the four (or two) doubles at x, unaligned. */
+static SOLVER_ALWAYS_INLINE void add4(double *x, dot4_vec v) {
+  dot4_vec h;
+  memcpy(&h, x, sizeof h);
+  h += v;
+  memcpy(x, &h, sizeof h);
+}
+static SOLVER_ALWAYS_INLINE void add2(double *x, double a, double b) {
+  x[0] += a;
+  x[1] += b;
+}
+
+/* Three rows r0 .. r0 + 2 of a 12-row group's block, all twelve columns, added straight into
+ * H (m x m, column-major) for a group whose rows are two runs of six consecutive ones (six
+ * equations per segment): row e of the block is H's column rows[e], its entries go to two
+ * contiguous runs of that column, added as 4-vectors (the middle one split at the seam).
+ * Compared with the upper triangle into a block (block12_band), its mirror and scatter_block,
+ * a third more products but no block in memory: the scatter read back the block's rows as
+ * 4-vectors that straddle the 4-vectors (and the single entries of the mirror) just stored,
+ * which the processor cannot forward and waits for. */
+static SOLVER_ALWAYS_INLINE void block12_band_h(const double *restrict bval, const int *restrict off, int nz,
+                                                const double *restrict w, double *restrict H, int m, const int *rows,
+                                                int r0) {
+  dot4_vec a[3][3] = {{{0}}};
+  for (int q = 0; q < nz; q++) {
+    const double *restrict b = bval + off[q];
+    dot4_vec bv[3];
+    memcpy(&bv[0], b, sizeof bv[0]), memcpy(&bv[1], b + 4, sizeof bv[1]), memcpy(&bv[2], b + 8, sizeof bv[2]);
+    double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
+    for (int v = 0; v < 3; v++) a[0][v] += s0 * bv[v], a[1][v] += s1 * bv[v], a[2][v] += s2 * bv[v];
+  }
+  for (int r = 0; r < 3; r++) {
+    double *col = H + (size_t)rows[r0 + r] * m, *c0 = col + rows[0], *c1 = col + rows[6];
+    add4(c0, a[r][0]);
+    add2(c0 + 4, a[r][1][0], a[r][1][1]);
+    add2(c1, a[r][1][2], a[r][1][3]);
+    add4(c1 + 2, a[r][2]);
+  }
+}
+
+/* Whether the 12 rows are two runs of six consecutive rows each (block12_band_h). */
+static inline int rows_two_runs(const int *rows) {
+  int runs = 1;
+  for (int e = 1; e < 6; e++) runs &= (rows[e] == rows[0] + e) & (rows[6 + e] == rows[6] + e);
+  return runs;
+}
+
 /* Hk (upper triangle, kd x kd) = Zt HZt^T, summed over the m rows in a fixed order. */
 SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, int kd) {
   double *Hk = ws->Hk;
@@ -701,16 +743,30 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
     if (p->kind[i] == SOLVER_UNILATERAL && act[i] > amax) amax = act[i];
   double afloor = ACT_FLOOR_REL * amax;
   double *G = ws->gbuf;
+  int single = 0; /* some column went into H on and below its diagonal only */
   for (int gi = 0; gi < ws->ngroup; gi++) {
     int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
     int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
     const int *rows = p->row + k00;
-    if (len > SOLVER_GROUP_MAX_LEN) { /* a long column (a group of its own): straight into H */
+    if (q1 - q0 == 1) {
+      /* a group of one column (a muscle, whose rows no other column shares, or a long column):
+       * w b b^T straight into H, each pair of rows once, on and below the diagonal (a row
+       * repeated in the column meets itself twice off the block's diagonal); the upper
+       * triangle is mirrored from it below. Half the work of a block and its scatter. */
       double w = newton_weight(p, act, c0, afloor, pw);
       if (w == 0) continue;
-      const double *b = ws->bval + k00;
-      for (int ea = 0; ea < len; ea++)
-        for (int eb = 0; eb < len; eb++) H[(size_t)rows[ea] * m + rows[eb]] += w * b[ea] * b[eb];
+      const double *b = scaled_col(p, ws, c0);
+      for (int ea = 0; ea < len; ea++) {
+        double wb = w * b[ea];
+        int ra = rows[ea];
+        H[(size_t)ra * m + ra] += wb * b[ea];
+        for (int eb = ea + 1; eb < len; eb++) {
+          int rb = rows[eb], lo = ra < rb ? ra : rb, hi = ra < rb ? rb : ra;
+          double v = wb * b[eb];
+          H[(size_t)lo * m + hi] += ra == rb ? v + v : v;
+        }
+      }
+      single = 1;
       continue;
     }
     /* G = B_g W B_g^T as a sum of rank-1 updates w_q b_q b_q^T over the group's columns with
@@ -730,12 +786,19 @@ SOLVER_VECTOR_CLONES static void reduced_hessian(const solver_problem *p, solver
         off[used] = ws->bt_off[gi] + GROUP_LEN_COMMON * q;
         used += on;
       }
+      if (used && rows_two_runs(rows)) {
+        for (int r0 = 0; r0 < GROUP_LEN_COMMON; r0 += 3) block12_band_h(ws->bt, off, used, w, H, m, rows, r0);
+        continue;
+      }
       if (used) group_block12(ws->bt, off, used, w, G);
     } else
 #endif
       used = group_block(p, ws, act, q0, q1, len, afloor, pw, G);
     if (used) scatter_block(H, m, rows, len, G);
   }
+  if (single) /* H above its diagonal from below it: the blocks gave both triangles, the single columns only this one */
+    for (int c = 1; c < m; c++)
+      for (int r = 0; r < c; r++) H[(size_t)c * m + r] = H[(size_t)r * m + c];
   if (ws->nfree == 0) { /* no reactions, Z = I: the reduced matrix is H itself */
     memcpy(ws->HZ, H, sizeof(double) * (size_t)m * m);
     reduced_from_hz(ws, m, kd);
