@@ -274,10 +274,14 @@ static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const s
     else
       for (int l = 0; l < 4; l++) a4p[l] = solver_act_pow(a4[l], pw);
     gs += tp * a4 - a4p;
-    memcpy(a + q, &a4, sizeof(double) * (size_t)nq);
-    for (int c = 0; c < nq; c++) {
-      tval[cols[q + c]] = t4[c];
-      act[cols[q + c]] = a4[c];
+    /* without branches on nq (k mod 4 changes from group to group): all four lanes, a
+     * lane beyond the group into the group's column q, and lane 0 last so that q ends with
+     * its own values; ga has room for whole 4-vectors */
+    memcpy(a + q, &a4, sizeof a4);
+    const int ix[4] = {i0, i1, i2, i3};
+    for (int c = 3; c >= 0; c--) {
+      tval[ix[c]] = t4[c];
+      act[ix[c]] = a4[c];
     }
   }
   dot4_vec s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0, u0 = s0, u1 = s0, u2 = s0;

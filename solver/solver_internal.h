@@ -54,7 +54,7 @@ struct solver_workspace {
                         * columns and len rows at bt_off[g], transposed (entry e of its q-th column at
                         * [e k + q]), or for 12-row groups column after column ([q len + e]) (nnz) */
   int *bt_off;         /* (n+1) */
-  double *gt, *ga;     /* per-column scratch of one group (n each) */
+  double *gt, *ga;     /* per-column scratch of one group (n, n + SOLVER_PAD4) */
   int *gidx;           /* per-column scratch of one group (n) */
   int *colpos;         /* where column i's scaled entries are in bt (its 12-row group's block), or -1:
                         * in bval (n) */

@@ -81,7 +81,7 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->Zt = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
   ws->bt = dalloc(nnz, &ok);
   ws->gt = dalloc(n, &ok);
-  ws->ga = dalloc(n, &ok);
+  ws->ga = dalloc((size_t)n + SOLVER_PAD4, &ok);
   ws->bt_off = calloc((size_t)n + 1, sizeof(int));
   ws->gidx = calloc((size_t)n, sizeof(int));
   ws->colpos = calloc((size_t)n, sizeof(int));
