@@ -370,16 +370,18 @@ static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const s
     int q0 = ws->group_start[gi], q1 = ws->group_start[gi + 1];
     int c0 = ws->group_col[q0], k00 = p->col_start[c0], len = p->col_start[c0 + 1] - k00;
     const int *rows = p->row + k00;
-    if (len > SOLVER_GROUP_MAX_LEN) { /* a long column: entry by entry */
-      double t = 0, a = 0;
-      for (int e = 0; e < len; e++) t += ws->bval[k00 + e] * lam[rows[e]];
+    if (len > SOLVER_GROUP_MAX_LEN || (q1 - q0 == 1 && len != GROUP_LEN_COMMON)) {
+      /* a column of its own (a long one, in bval, or a muscle whose rows no other column
+       * shares, contiguous in bt): entry by entry, without branches on the sign of t */
+      const double *b = len > SOLVER_GROUP_MAX_LEN ? ws->bval + k00 : ws->bt + ws->bt_off[gi];
+      double t = 0;
+      for (int e = 0; e < len; e++) t += b[e] * lam[rows[e]];
+      double tp = t > 0 ? t : 0, a = solver_act_of_t(tp, pw), up = p->upper[c0];
+      a = a < up ? a : up;
       tval[c0] = t;
-      if (t > 0) {
-        a = fmin(solver_act_of_t(t, pw), p->upper[c0]);
-        g -= t * a - solver_act_pow(a, pw);
-        for (int e = 0; e < len; e++) grad[rows[e]] -= ws->bval[k00 + e] * a;
-      }
       act[c0] = a;
+      g -= tp * a - solver_act_pow(a, pw);
+      for (int e = 0; e < len; e++) grad[rows[e]] -= b[e] * a;
       continue;
     }
 #if defined(__GNUC__)
