@@ -908,6 +908,25 @@ static void polish(const solver_problem *p, solver_workspace *ws, const double *
   }
 }
 
+/* x = M^-1 x for M = R^T R, R the upper triangle of a kd x kd column-major array: the two
+ * triangular solves, both along the columns of R (contiguous). By hand rather than dpotrs,
+ * whose reference dtrsm costs more in its checks and calls than the kd^2 products of a
+ * 30 x 30 solve, done once per iteration. */
+static void chol_solve(const double *R, int kd, double *x) {
+  for (int k = 0; k < kd; k++) { /* R^T y = x: row k of R^T is column k of R */
+    const double *rk = R + (size_t)k * kd;
+    double t = x[k];
+    for (int j = 0; j < k; j++) t -= rk[j] * x[j];
+    x[k] = t / rk[k];
+  }
+  for (int k = kd - 1; k >= 0; k--) { /* R x = y */
+    const double *rk = R + (size_t)k * kd;
+    double xk = x[k] / rk[k];
+    x[k] = xk;
+    for (int j = 0; j < k; j++) x[j] -= rk[j] * xk;
+  }
+}
+
 /* R (upper triangle of a kd x kd column-major array, M = R^T R) becomes the Cholesky factor
  * of M + sign v v^T (sign +1 or -1), by the classical sequence of plane rotations
  * (LINPACK dchud/dchdd; LAPACK has no rank-1 update, and refactoring would cost kd^3/3).
@@ -959,7 +978,7 @@ static int bfgs_update(double *R, int kd, const double *s, double *y, double *u,
 
 hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err) {
-  int m = p->m, n = p->n, one = 1;
+  int m = p->m, n = p->n;
   double pw = p->criterion.power;
   hexi_status st = prepare(p, ws, err);
   if (st) return st;
@@ -1061,9 +1080,8 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       ws->chol_kd = kd;
     }
     double resid_before = resid;
-    int info = 0;
     memcpy(ws->x, ws->zg, sizeof(double) * (size_t)kd);
-    dpotrs_("U", &kd, &one, ws->Hk, &kd, ws->x, &kd, &info);
+    chol_solve(ws->Hk, kd, ws->x);
     double slope = 0;
     for (int c = 0; c < kd; c++) slope += ws->zg[c] * ws->x[c];
     z_mul(Z, m, kd, ws->x, ws->dlam);
