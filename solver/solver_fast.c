@@ -639,10 +639,11 @@ static SOLVER_ALWAYS_INLINE int group_block(const solver_problem *p, const solve
  * of summation per entry as group_block. off, w: the nz columns with w > 0 (their offsets in
  * bval and their weights), compacted beforehand so that no branch depends on whether an
  * element is on (a coin toss across a group). */
-static SOLVER_ALWAYS_INLINE void block12_band(const double *restrict bval, const int *restrict off, int nz,
-                                              const double *restrict w, double *restrict G, int r0, int v0) {
-  enum { L = GROUP_LEN_COMMON };
-  dot4_vec a[3][3] = {{{0}}};
+/* Rows r0 .. r0 + 2 of the block, 4-vectors v0 .. 2 of each, summed in a (the registers). */
+static SOLVER_ALWAYS_INLINE void band_sums(const double *restrict bval, const int *restrict off, int nz,
+                                           const double *restrict w, int r0, int v0, dot4_vec a[3][3]) {
+  for (int r = 0; r < 3; r++)
+    for (int v = 0; v < 3; v++) a[r][v] = (dot4_vec){0, 0, 0, 0};
   for (int q = 0; q < nz; q++) {
     const double *restrict b = bval + off[q];
     dot4_vec bv[3];
@@ -650,6 +651,12 @@ static SOLVER_ALWAYS_INLINE void block12_band(const double *restrict bval, const
     double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
     for (int v = v0; v < 3; v++) a[0][v] += s0 * bv[v], a[1][v] += s1 * bv[v], a[2][v] += s2 * bv[v];
   }
+}
+static SOLVER_ALWAYS_INLINE void block12_band(const double *restrict bval, const int *restrict off, int nz,
+                                              const double *restrict w, double *restrict G, int r0, int v0) {
+  enum { L = GROUP_LEN_COMMON };
+  dot4_vec a[3][3];
+  band_sums(bval, off, nz, w, r0, v0, a);
   for (int r = 0; r < 3; r++)
     for (int v = v0; v < 3; v++) memcpy(G + (size_t)(r0 + r) * L + 4 * v, &a[r][v], sizeof a[r][v]);
 }
@@ -664,7 +671,6 @@ static SOLVER_ALWAYS_INLINE void group_block12(const double *restrict bval, cons
   for (int r = 0; r < L; r++) /* lower triangle from the upper */
     for (int c = 0; c < r; c++) G[(size_t)r * L + c] = G[(size_t)c * L + r];
 }
-#endif
 
 /* x += v for the four (or two) doubles at x, unaligned. */
 static SOLVER_ALWAYS_INLINE void add4(double *x, dot4_vec v) {
@@ -689,14 +695,8 @@ static SOLVER_ALWAYS_INLINE void add2(double *x, double a, double b) {
 static SOLVER_ALWAYS_INLINE void block12_band_h(const double *restrict bval, const int *restrict off, int nz,
                                                 const double *restrict w, double *restrict H, int m, const int *rows,
                                                 int r0) {
-  dot4_vec a[3][3] = {{{0}}};
-  for (int q = 0; q < nz; q++) {
-    const double *restrict b = bval + off[q];
-    dot4_vec bv[3];
-    memcpy(&bv[0], b, sizeof bv[0]), memcpy(&bv[1], b + 4, sizeof bv[1]), memcpy(&bv[2], b + 8, sizeof bv[2]);
-    double s0 = w[q] * b[r0], s1 = w[q] * b[r0 + 1], s2 = w[q] * b[r0 + 2];
-    for (int v = 0; v < 3; v++) a[0][v] += s0 * bv[v], a[1][v] += s1 * bv[v], a[2][v] += s2 * bv[v];
-  }
+  dot4_vec a[3][3];
+  band_sums(bval, off, nz, w, r0, 0, a);
   for (int r = 0; r < 3; r++) {
     double *col = H + (size_t)rows[r0 + r] * m, *c0 = col + rows[0], *c1 = col + rows[6];
     add4(c0, a[r][0]);
@@ -712,6 +712,7 @@ static inline int rows_two_runs(const int *rows) {
   for (int e = 1; e < 6; e++) runs &= (rows[e] == rows[0] + e) & (rows[6 + e] == rows[6] + e);
   return runs;
 }
+#endif
 
 /* Hk (upper triangle, kd x kd) = Zt HZt^T, summed over the m rows in a fixed order. */
 SOLVER_VECTOR_CLONES static void reduced_from_hz(solver_workspace *ws, int m, int kd) {
