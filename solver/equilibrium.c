@@ -7,11 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* LAPACK: minimum-norm least squares by the SVD (divide and conquer). */
-void dgelsd_(const int *m, const int *n, const int *nrhs, double *a, const int *lda, double *b, const int *ldb,
-             double *s, const double *rcond, int *rank, double *work, const int *lwork, int *iwork, int *info);
+/* LAPACK: minimum-norm least squares by a complete orthogonal factorisation. */
+void dgelsy_(const int *m, const int *n, const int *nrhs, double *a, const int *lda, double *b, const int *ldb,
+             int *jpvt, const double *rcond, int *rank, double *work, const int *lwork, int *info);
 
-#define NET_RCOND 1e-12     /* singular values below this times the largest count as zero (dgelsd) */
+#define NET_RCOND 1e-12     /* a leading triangle whose condition estimate exceeds 1/this is cut (dgelsy) */
 #define MOBILITY_RTOL 1e-10 /* a joint's mobility vectors are dependent below this relative pivot */
 #define MAX_COLUMN_BODIES 64 /* bodies one column may touch (a muscle's path) */
 
@@ -32,6 +32,9 @@ void solver_eq_destroy(solver_eq *eq) {
   free(eq->joint_dual);
   free(eq->joint_reaction);
   free(eq->extra_body);
+  free(eq->row_work);
+  free(eq->net_work);
+  free(eq->net_jpvt);
   free(eq);
 }
 
@@ -167,7 +170,9 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
   for (int c = 0; c < m->ncoord; c++) nact += needs_actuator(m, eq, &opt, c);
   eq->nmuscle = eq->net_forces ? 0 : m->nmuscle;
   eq->nactuator = eq->net_forces ? nact : 2 * nact;
-  eq->nresidual = eq->residual_body > 0 ? 12 : 0;
+  /* a +/- pair per direction whose strength is positive (a strength-0 residual would be an
+   * unknown fixed at 0) */
+  eq->nresidual = eq->residual_body > 0 ? 6 * (opt.residual_force > 0) + 6 * (opt.residual_moment > 0) : 0;
   eq->nreaction = 0;
   for (int j = 0; j < m->njoint; j++) eq->nreaction += 6 - eq->joint_nmobile[j];
   eq->nextra = opt.nextra;
@@ -201,7 +206,7 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
       }
   for (int r = 0; r < eq->nresidual; r++, i++) {
     eq->col_type[i] = SOLVER_COL_RESIDUAL;
-    eq->col_ref[i] = r / 2;
+    eq->col_ref[i] = r / 2 + (opt.residual_force > 0 ? 0 : 3); /* direction 0..5: forces, then moments */
     eq->col_sign[i] = r % 2 ? -1 : 1;
   }
   for (int c = 0; c < m->ncoupler; c++, i++) {
@@ -276,6 +281,22 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
     if (!p->name[i]) goto oom;
   }
   p->col_start[n] = 6 * blk;
+  eq->row_work = calloc((size_t)p->m + 1, sizeof *eq->row_work);
+  if (!eq->row_work) goto oom;
+  if (eq->net_forces) {
+    /* dense C, the right-hand side and dgelsy's work, sized once by a workspace query */
+    int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
+        info = 0, query = -1;
+    ldb = ldb > 1 ? ldb : 1;
+    double size = 0.0, rcond = NET_RCOND;
+    eq->net_jpvt = calloc((size_t)cols + 1, sizeof *eq->net_jpvt);
+    if (!eq->net_jpvt) goto oom;
+    dgelsy_(&rows, &cols, &nrhs, NULL, &lda, NULL, &ldb, eq->net_jpvt, &rcond, &rank, &size, &query, &info);
+    eq->net_lwork = info == 0 && size >= 1 ? (int)size : 1;
+    size_t dense = (size_t)rows * (size_t)cols + (size_t)ldb;
+    eq->net_work = malloc((dense + (size_t)eq->net_lwork) * sizeof *eq->net_work);
+    if (!eq->net_work) goto oom;
+  }
   return eq;
 oom:
   solver_eq_destroy(eq);
@@ -554,51 +575,40 @@ void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, d
 
 double solver_eq_residual(const solver_eq *eq, const double *f) {
   const solver_problem *p = eq->prob;
-  double worst = 0.0;
-  for (int r = 0; r < p->m; r++) {
-    double s = -p->d[r];
-    for (int i = 0; i < p->n; i++)
-      for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++)
-        if (p->row[e] == r) s += p->val[e] * f[i];
-    worst = fmax(worst, fabs(s));
-  }
+  double *r = eq->row_work, worst = 0.0;
+  for (int j = 0; j < p->m; j++) r[j] = -p->d[j];
+  for (int i = 0; i < p->n; i++)
+    for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++) r[p->row[e]] += p->val[e] * f[i];
+  for (int j = 0; j < p->m; j++) worst = fmax(worst, fabs(r[j]));
   return worst;
 }
 
 hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
   const solver_problem *p = eq->prob;
   const solver_model *m = eq->model;
+  if (!eq->net_forces)
+    return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: the equations of model '%s' were not created with "
+                     "net_forces = 1", m->name);
   for (int i = 0; i < p->n; i++)
     if (p->kind[i] != SOLVER_FREE)
-      return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: unknown %d ('%s') is not free; create the equations "
-                       "with net_forces = 1", i, p->name[i] ? p->name[i] : "");
-  int rows = p->m, cols = p->n, ld = rows > cols ? rows : cols, nrhs = 1, rank = 0, info = 0, lwork = -1;
-  int liwork = 0;
-  double q = 0.0, rcond = NET_RCOND;
-  double *A = calloc((size_t)rows * (size_t)cols + 1, sizeof *A), *b = calloc((size_t)ld + 1, sizeof *b),
-         *sv = calloc((size_t)(rows < cols ? rows : cols) + 1, sizeof *sv);
-  int iq = 0;
-  if (A && b && sv) dgelsd_(&rows, &cols, &nrhs, A, &rows, b, &ld, sv, &rcond, &rank, &q, &lwork, &iq, &info);
-  lwork = (int)q + 1;
-  liwork = iq > 1 ? iq : 1;
-  double *work = A ? malloc((size_t)lwork * sizeof *work) : NULL;
-  int *iwork = work ? malloc((size_t)liwork * sizeof *iwork) : NULL;
-  if (!A || !b || !sv || !work || !iwork || info) {
-    free(A), free(b), free(sv), free(work), free(iwork);
-    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory solving the equations of model '%s' for net forces", m->name);
-  }
+      return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: unknown %d ('%s') is not free; inverse dynamics "
+                       "through the equations takes free unknowns only", i, p->name[i] ? p->name[i] : "");
+  int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
+      info = 0;
+  ldb = ldb > 1 ? ldb : 1;
+  double rcond = NET_RCOND, *A = eq->net_work, *b = A + (size_t)rows * (size_t)cols, *work = b + ldb;
+  memset(A, 0, (size_t)rows * (size_t)cols * sizeof *A);
   for (int i = 0; i < cols; i++)
     for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++) A[(size_t)i * rows + p->row[e]] += p->val[e];
+  memset(b, 0, (size_t)ldb * sizeof *b);
   memcpy(b, p->d, (size_t)rows * sizeof *b);
-  if (rows > 0 && cols > 0) dgelsd_(&rows, &cols, &nrhs, A, &rows, b, &ld, sv, &rcond, &rank, work, &lwork, iwork, &info);
-  free(A), free(sv), free(work), free(iwork);
-  if (info) {
-    free(b);
-    return hexi_fail(err, HEXI_ECOMPUTE, "the SVD of the equations of model '%s' did not converge (dgelsd info %d)",
+  memset(eq->net_jpvt, 0, (size_t)cols * sizeof *eq->net_jpvt);
+  if (rows > 0 && cols > 0)
+    dgelsy_(&rows, &cols, &nrhs, A, &lda, b, &ldb, eq->net_jpvt, &rcond, &rank, work, &eq->net_lwork, &info);
+  if (info)
+    return hexi_fail(err, HEXI_ECOMPUTE, "the least-squares solve of the equations of model '%s' failed (dgelsy info %d)",
                      m->name, info);
-  }
   memcpy(f, b, (size_t)cols * sizeof *f);
-  free(b);
   if (tau) {
     memset(tau, 0, (size_t)m->ncoord * sizeof *tau);
     for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++) tau[eq->col_ref[i]] = f[i];

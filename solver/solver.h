@@ -513,7 +513,7 @@ void solver_loads_at(const solver_model *model, const solver_kin *kin, const cad
  *                 Joints from the ground with six mobilities (the pelvis) get none.
  *   residuals     +/- pairs of forces along ground x, y, z at the mass centre of the
  *                 residual body and moments about x, y, z; strengths residual_force N and
- *                 residual_moment N·m; unilateral
+ *                 residual_moment N·m (a kind whose strength is 0 gets no columns); unilateral
  *   couplers      one free generalized force per coordinate coupler (its constraint)
  *   reactions     per joint the constrained directions: a basis of the wrenches (at the
  *                 child-frame origin) that do no work on the joint's mobilities (its unlocked
@@ -549,7 +549,7 @@ typedef struct solver_extra_column {
 
 typedef struct solver_eq_options {
   double actuator_strength; /* default SOLVER_ACTUATOR_STRENGTH */
-  double residual_force;    /* default SOLVER_RESIDUAL_FORCE; 0 with residual_moment 0: no residual columns */
+  double residual_force;    /* default SOLVER_RESIDUAL_FORCE; 0: no residual force columns (both 0: none) */
   double residual_moment;   /* default SOLVER_RESIDUAL_MOMENT */
   int residual_body;        /* body id; -1 (default): the child of the first joint from the ground with mobilities */
   int nextra;               /* extra columns */
@@ -584,6 +584,10 @@ typedef struct solver_eq {
   double *joint_reaction;    /* per frame: reaction wrench basis (njoint x 6 x 6) */
   int *extra_body;           /* body_a, body_b of each extra column (nextra x 2) */
   int warnings;              /* frames where a joint's mobilities were degenerate */
+  double *row_work;          /* scratch of solver_eq_residual (m) */
+  double *net_work;          /* net_forces: dense C (m x n), right-hand side (max(m, n)), LAPACK work (net_lwork) */
+  int *net_jpvt;             /* net_forces: column pivots of dgelsy (n) */
+  int net_lwork;             /* net_forces: length of the LAPACK work part of net_work */
 } solver_eq;
 
 /* Compile the equations' structure for model. NULL with err filled when out of memory or an
@@ -606,10 +610,12 @@ void solver_eq_set_extra(solver_eq *eq, const solver_dyn *dyn, int k, const doub
  * solver_joint_compression's sign convention, -force . tibia axis is the compression). */
 void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, double force[3], double moment[3]);
 /* Solve equations created with net_forces = 1 (every unknown free): f (n) = the minimum-norm
- * least-squares solution of C f = d (LAPACK dgelsd), *residual = ||C f - d||_inf (N or N·m;
- * not zero when the loads cannot be balanced: a coordinate-free direction, e.g. an exoskeleton
- * held by too few attachment directions). tau (ncoord, may be NULL) gets the net generalized
- * force of every coordinate (0 for those without a column). Allocates (a dense copy of C). */
+ * least-squares solution of C f = d (LAPACK dgelsy: complete orthogonal factorisation with
+ * column pivoting, rank cut at a relative condition of 1e-12), *residual = ||C f - d||_inf (N
+ * or N·m; not zero when the loads cannot be balanced: a coordinate-free direction, e.g. an
+ * exoskeleton held by too few attachment directions). tau (ncoord, may be NULL) gets the net
+ * generalized force of every coordinate (0 for those without a column). Works in the dense
+ * copy of C that solver_eq_create allocated: allocates nothing. */
 hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, double *residual, hexi_error *err);
 /* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
 double solver_eq_residual(const solver_eq *eq, const double *f);
