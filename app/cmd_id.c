@@ -345,17 +345,10 @@ int cmd_id(int argc, char **argv) {
     if (muscle_path) {
       solver_result res;
       solver_eq_fill(eq, r.kin, r.dyn, r.loads ? r.loads->nforce : 0, r.load);
-      st = solver_solve(eq->prob, &sopt, ws, &res, &err);
-      if (sopt.method == SOLVER_FAST && (st == HEXI_ECOMPUTE || (!st && res.status != SOLVER_OPTIMAL))) {
-        /* the reference solver for the frames the fast path does not finish */
-        solver_options ref = sopt;
-        ref.method = SOLVER_IPOPT;
-        hexi_error_clear(&err);
-        st = solver_solve(eq->prob, &ref, ws, &res, &err);
-        solver_workspace_reset(ws);
-      }
+      int fell_back = 0;
+      st = solver_solve_frame(eq->prob, &sopt, ws, &res, &fell_back, &err);
       if (st) break;
-      nfallback += sopt.method == SOLVER_FAST && res.method == SOLVER_IPOPT; /* here or inside the solve */
+      nfallback += fell_back;
       nbad += res.status != SOLVER_OPTIMAL;
       if (json) write_muscles_json_row(mout.fp, eq, r.kin, &res, r.frames.time[f], f == 0);
       else write_muscles_row(mout.fp, eq, r.kin, &res, r.frames.time[f]);

@@ -155,6 +155,14 @@ void solver_workspace_reset(solver_workspace *ws);
 hexi_status solver_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                          solver_result *res, hexi_error *err);
 
+/* solver_solve for a sequence of frames: when opt asks for the fast path and it does not
+ * finish (a numerical failure, or a status other than optimal), solve the frame again with
+ * Ipopt and forget the warm start (the next frame starts cold). *fell_back (may be NULL) is
+ * 1 when the result came from Ipopt although the fast path was asked for — after this retry
+ * or inside the fast solve — and 0 otherwise. Returns as solver_solve. */
+hexi_status solver_solve_frame(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                               solver_result *res, int *fell_back, hexi_error *err);
+
 /* KKT residuals of (f, lambda) for prob, as defined for solver_result (objective too). */
 void solver_kkt(const solver_problem *prob, const double *f, const double *lambda, double *objective,
                 double *primal, double *stationarity, double *complementarity);

@@ -71,7 +71,7 @@ void dtrsv_(const char *uplo, const char *t, const char *diag, const int *n, con
 #define FLOOR_SAFETY 10.0     /* a residual within this factor of its roundoff floor (first-order estimate) ... */
 #define FLOOR_CAP 3e-9        /* ... and below this counts as converged when the floor lies above opt->tol */
 #define FLOOR_SLOW 0.1        /* the floor is looked at only after a step that cut the residual less than this */
-#define FLOOR_PATIENCE 4      /* below FLOOR_CAP, this many steps in a row that do not halve the best residual
+#define FLOOR_PATIENCE 4      /* below FLOOR_CAP, this many steps in a row that together do not halve the residual
                                  mean the roundoff floor is reached even when its first-order estimate is lower */
 #define POLISH_STEPS 3        /* primal corrections after convergence at the roundoff floor */
 #define LAMBDA_DIVERGE 1e14   /* |scaled lambda| beyond this: the dual is unbounded (infeasible) */
@@ -1046,7 +1046,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   int it = 0, converged = resid <= opt->tol;
   double resid_mark = resid, g_mark = g;
   int chord_ok = 1, flat = 0;
-  double resid_best = resid;
+  double flat_ref = resid; /* residual where the current run of steps without halving began */
   while (!converged && it < opt->max_iter) {
     it++;
     if (it % STALL_WINDOW == 0) {
@@ -1126,7 +1126,13 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
       if (!(a <= hi - margin)) a = hi - margin;
       alpha = a;
     }
-    if (best < 0) break; /* no ascent possible at roundoff level: let the LP judge */
+    if (best < 0) {
+      /* no ascent possible at roundoff level: converged at the floor when the residual is
+       * already that small (a warm squat frame stopped at 1.07e-11 against a tolerance of
+       * 1e-11), else let the LP judge */
+      converged = resid <= FLOOR_CAP;
+      break;
+    }
     if (best != alpha) {
       alpha = best;
       for (int j = 0; j < m; j++) ws->lam_try[j] = lam[j] + alpha * ws->dlam[j];
@@ -1155,8 +1161,12 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
                                       resid * dnorm <= FLOOR_SAFETY * resid_floor(p, ws, lam, act));
     /* the estimate can be low on ill-conditioned reduced problems (strengths of 10 N beside
      * 3,000 N): steps that keep wandering at that level without progress also end the solve */
-    flat = resid <= FLOOR_CAP && resid > 0.5 * resid_best ? flat + 1 : 0;
-    resid_best = fmin(resid_best, resid);
+    if (resid <= FLOOR_CAP && resid > 0.5 * flat_ref) {
+      flat++;
+    } else {
+      flat = 0;
+      flat_ref = resid;
+    }
     converged = converged || flat >= FLOOR_PATIENCE;
     double lmax = 0;
     for (int j = 0; j < m; j++) lmax = fmax(lmax, fabs(lam[j]));

@@ -183,3 +183,20 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   }
   return HEXI_OK;
 }
+
+hexi_status solver_solve_frame(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                               solver_result *res, int *fell_back, hexi_error *err) {
+  solver_options opt = opt_in ? *opt_in : solver_options_default();
+  hexi_status st = solver_solve(prob, &opt, ws, res, err);
+  int fast = opt.method == SOLVER_FAST;
+  if (fast && (st == HEXI_ECOMPUTE || (!st && res->status != SOLVER_OPTIMAL))) {
+    /* the reference solver for the frames the fast path does not finish */
+    solver_options ref = opt;
+    ref.method = SOLVER_IPOPT;
+    hexi_error_clear(err);
+    st = solver_solve(prob, &ref, ws, res, err);
+    solver_workspace_reset(ws);
+  }
+  if (fell_back) *fell_back = !st && fast && res->method == SOLVER_IPOPT;
+  return st;
+}

@@ -468,22 +468,16 @@ static hexi_status net_frame(solver_study *s, int f, hexi_error *err) {
   return HEXI_OK;
 }
 
-/* Recruitment of frame f through eq (filled), with the fast -> Ipopt fallback. */
+/* Recruitment of frame f through eq (filled), with the fast -> Ipopt fallback (counted also
+ * when the fast solve handed the frame to Ipopt itself). */
 static hexi_status recruit_frame(solver_study *s, int f, hexi_error *err) {
   const solver_model *m = s->model;
   solver_result res;
-  hexi_status st = solver_solve(s->eq->prob, &s->options, s->ws, &res, err);
-  if (s->options.method == SOLVER_FAST && (st == HEXI_ECOMPUTE || (!st && res.status != SOLVER_OPTIMAL))) {
-    /* the reference solver for the frames the fast path does not finish */
-    solver_options ref = s->options;
-    ref.method = SOLVER_IPOPT;
-    hexi_error_clear(err);
-    st = solver_solve(s->eq->prob, &ref, s->ws, &res, err);
-    solver_workspace_reset(s->ws);
-    s->fallback[f] = 1;
-    s->nfallback++;
-  }
+  int fell_back = 0;
+  hexi_status st = solver_solve_frame(s->eq->prob, &s->options, s->ws, &res, &fell_back, err);
   if (st) return st;
+  s->fallback[f] = fell_back;
+  s->nfallback += fell_back;
   size_t n = (size_t)s->n, nj = (size_t)m->njoint;
   memcpy(s->force + (size_t)f * n, res.f, n * sizeof *res.f);
   memcpy(s->activation + (size_t)f * n, res.activation, n * sizeof *res.activation);
