@@ -610,7 +610,8 @@ typedef struct cadin_study {
   int model_line;             /* model: */
   int motion_line;            /* motion: */
   int exo_line;               /* exoskeleton: */
-  int recruitment_line;       /* recruitment: (criterion, residual body) */
+  int recruitment_line;       /* recruitment: (residual body) */
+  int criterion_line;         /* recruitment: criterion: (its power is checked against the solver's range later) */
   double length_scale;        /* metres per length_unit of the file */
 } cadin_study;
 

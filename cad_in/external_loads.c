@@ -9,8 +9,6 @@
 
 static const char *const axis_suffix[3] = {"x", "y", "z"};
 
-/* Trimmed text of the child element name into buf ("" when absent). Returns 0
- * when it does not fit. */
 /* Depth-first search for the first element named name. */
 static xmlNode *find_element(xmlNode *node, const char *name) {
   for (xmlNode *c = node; c; c = c->next) {

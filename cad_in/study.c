@@ -273,6 +273,7 @@ static hexi_status read_recruitment(cadin_yaml *c, struct fy_node *n, cadin_stud
     return cadin_yaml_bad(c, sv, "recruitment solver must be fast or ipopt%s%s", "", "");
   if (cr) {
     if ((st = cadin_yaml_string(c, cr, "criterion", s->criterion, sizeof s->criterion))) return st;
+    s->criterion_line = cadin_yaml_line(cr);
     double p;
     const char *colon = strchr(s->criterion, ':');
     int ok = !strcmp(s->criterion, "minmax") || !strcmp(s->criterion, "poly") ||

@@ -40,7 +40,7 @@ xmlDoc *cadin_xml_parse(const char *path, const char *text, size_t len, const ch
   xmlSetStructuredErrorFunc(NULL, NULL);
   int wellformed = ctx->wellFormed;
   xmlFreeParserCtxt(ctx);
-  if (!doc || !wellformed || first.set) {
+  if (!doc || !wellformed) { /* libxml2 also reports errors (namespaces) in documents it parsed: those are kept */
     xmlFreeDoc(doc);
     hexi_fail(err, HEXI_EINPUT, "%s:%d: not well-formed XML (%s)", path, first.line,
               first.set ? first.msg : "parse error");

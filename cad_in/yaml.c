@@ -52,7 +52,11 @@ hexi_status cadin_yaml_vec3(cadin_yaml *c, struct fy_node *n, const char *key, d
 
 hexi_status cadin_yaml_string(cadin_yaml *c, struct fy_node *n, const char *key, char *buf, size_t size) {
   const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;
-  if (!s || !*s || strlen(s) >= size) return cadin_yaml_bad(c, n, "'%s' needs a name or file name (at most %s characters)", key, size > 200 ? "4095" : "127");
+  if (!s || !*s || strlen(s) >= size) {
+    char most[32];
+    snprintf(most, sizeof most, "%zu", size - 1);
+    return cadin_yaml_bad(c, n, "'%s' needs a name or file name (at most %s characters)", key, most);
+  }
   snprintf(buf, size, "%s", s);
   return HEXI_OK;
 }

@@ -412,10 +412,17 @@ hexi_status report_study_write(const solver_study *s, const char *dir, hexi_erro
     open[i] = 1;
     if (files[i].write(out[i].fp, s)) st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory writing it", path);
   }
+  int committed = 0;
   for (int i = 0; i <= NFILE; i++) {
     if (!open[i]) continue;
-    if (st) hexi_outfile_abort(&out[i]);
-    else st = hexi_outfile_commit(&out[i], err);
+    if (st) {
+      hexi_outfile_abort(&out[i]);
+    } else if ((st = hexi_outfile_commit(&out[i], err)) && committed) {
+      hexi_warn("%s: %d output file%s had already been replaced when this one failed; the others in the folder "
+                "are from an earlier run", dir, committed, committed == 1 ? "" : "s");
+    } else {
+      committed += !st;
+    }
   }
   if (!st) hexi_note("%s: %s of %d frame%s written", dir, s->mode == SOLVER_STUDY_RUN ? "inverse dynamics, muscles, reactions" : "inverse dynamics", s->nframe, s->nframe == 1 ? "" : "s");
   return st;

@@ -1,6 +1,6 @@
 /* Upper-body loads of a study (point masses, constant forces) as known loads of a frame
  * (solver.h, section "studies"; docs/study.md). */
-#include "solver/solver.h"
+#include "solver/solver_internal.h"
 
 #include <string.h>
 
@@ -16,11 +16,6 @@ hexi_status solver_study_loads_map(const solver_model *m, const cadin_study *spe
   return HEXI_OK;
 }
 
-/* out = R x for a 3 x 3 row-major R. */
-static void rotate(const double R[9], const double x[3], double out[3]) {
-  for (int r = 0; r < 3; r++) out[r] = R[3 * r] * x[0] + R[3 * r + 1] * x[1] + R[3 * r + 2] * x[2];
-}
-
 void solver_study_loads(const solver_model *m, const solver_kin *kin, const solver_dyn *dyn, int nload,
                         const cadin_study_load *load, const int *load_body, solver_load *out) {
   for (int i = 0; i < nload; i++) {
@@ -30,7 +25,7 @@ void solver_study_loads(const solver_model *m, const solver_kin *kin, const solv
     solver_load *o = &out[i];
     memset(o, 0, sizeof *o);
     o->body = b;
-    rotate(R, l->point, o->point);
+    solver_mat_vec(o->point, R, l->point);
     hexi_v3_add(o->point, o->point, kin->body_p + 3 * b);
     if (l->type == CADIN_LOAD_POINT_MASS) {
       double v[3], a[3];
@@ -41,8 +36,8 @@ void solver_study_loads(const solver_model *m, const solver_kin *kin, const solv
       hexi_v3_copy(o->force, l->force);
       hexi_v3_copy(o->torque, l->torque);
     } else {
-      rotate(R, l->force, o->force);
-      rotate(R, l->torque, o->torque);
+      solver_mat_vec(o->force, R, l->force);
+      solver_mat_vec(o->torque, R, l->torque);
     }
   }
 }

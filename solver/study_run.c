@@ -341,7 +341,8 @@ static hexi_status equations(solver_study *s, hexi_error *err) {
     return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source, sp->recruitment_line, e.msg);
   if (!(s->eq = solver_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
   if (solver_criterion_parse(sp->criterion, &s->eq->prob->criterion, &e))
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source, sp->recruitment_line, e.msg);
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source,
+                     sp->criterion_line ? sp->criterion_line : sp->recruitment_line, e.msg);
   if (!(s->ws = solver_workspace_create(s->eq->prob, err))) return err->status ? err->status : HEXI_ECOMPUTE;
   s->n = s->eq->prob->n;
   return HEXI_OK;
