@@ -181,9 +181,10 @@ static void reader_defaults(void **state) {
   assert_int_equal(s->placement, CADIN_EXO_ATTACHED);
   assert_string_equal(s->solver, "fast");
   assert_string_equal(s->criterion, "poly:3");
-  assert_close(s->actuator_strength, 100, 0);
-  assert_close(s->residual_force, 10, 0);
-  assert_close(s->residual_moment, 10, 0);
+  /* the reader's defaults are the solver's (cad_in cannot include solver.h) */
+  assert_close(s->actuator_strength, SOLVER_ACTUATOR_STRENGTH, 0);
+  assert_close(s->residual_force, SOLVER_RESIDUAL_FORCE, 0);
+  assert_close(s->residual_moment, SOLVER_RESIDUAL_MOMENT, 0);
   assert_string_equal(s->residual_body, "");
   assert_close(s->length_scale, 1, 0);
   cadin_study_free(s);
