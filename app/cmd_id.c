@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEFAULT_LOWPASS_HZ 6.0 /* issue 4: default cut-off of the coordinate filter */
 
 typedef struct id_run {
   cadin_osim_model *spec;
@@ -223,7 +222,7 @@ int cmd_id(int argc, char **argv) {
   if (cli_study_form(argc, argv)) return cmd_id_study(argc, argv);
   const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
              *body_path = NULL, *muscle_path = NULL, *method_text = "fast";
-  double lowpass = DEFAULT_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
+  double lowpass = CADIN_MOTION_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   const cli_opt opts[] = {
