@@ -837,6 +837,8 @@ typedef struct solver_study {
   int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
   int *exo_prescribed;          /* 1 for the exoskeleton coordinates read from spec->exo_motion (ncoord) */
   int nplaced;                  /* placements done (raw motion rows, or 1 for a posture) */
+  double fit_worst_weighted;    /* largest weighted misfit of one placement (m + SOLVER_EXO_FIT_LENGTH_M rad):
+                                   fit.worst_attach is the worst attachment of that placement */
   solver_exo_fit fit;           /* worst over the placements: largest translation (m) and rotation (rad)
                                    misfit, most iterations, the attachment of the largest weighted misfit */
   double *attach_reaction;      /* RUN: reaction of every attachment in the recruitment, on the exoskeleton by

@@ -158,9 +158,11 @@ static hexi_status place(solver_study *s, double *q, double t, hexi_error *err) 
   hexi_error_clear(&e);
   hexi_status st = solver_exo_place(s->exo, s->exo_prescribed, q, s->kin, &fit, &e);
   if (st) return hexi_fail(err, st, "%s: placing the exoskeleton at t = %g s: %s", s->spec->source, t, e.msg);
-  double w = fit.max_translation_m + SOLVER_EXO_FIT_LENGTH_M * fit.max_rotation_rad,
-         w_old = s->fit.max_translation_m + SOLVER_EXO_FIT_LENGTH_M * s->fit.max_rotation_rad;
-  if (s->nplaced == 0 || w > w_old) s->fit.worst_attach = fit.worst_attach;
+  double w = fit.max_translation_m + SOLVER_EXO_FIT_LENGTH_M * fit.max_rotation_rad;
+  if (s->nplaced == 0 || w > s->fit_worst_weighted) {
+    s->fit_worst_weighted = w;
+    s->fit.worst_attach = fit.worst_attach;
+  }
   s->fit.max_translation_m = fmax(s->fit.max_translation_m, fit.max_translation_m);
   s->fit.max_rotation_rad = fmax(s->fit.max_rotation_rad, fit.max_rotation_rad);
   if (fit.iterations > s->fit.iterations) s->fit.iterations = fit.iterations;
