@@ -318,8 +318,22 @@ void geom_ray_packet(const geom_scene *s, int n, const double *orig, const doubl
   double d[GEOM_PACKET][3];
   if (n > GEOM_PACKET) n = GEOM_PACKET;
   for (int i = 0; i < GEOM_PACKET; i++) {
+    /* Inactive lanes are also made inactive by their data (tnear > tfar, finite origin):
+     * on CPUs without 16-wide kernels Embree 3.13 splits the packet into a ray stream
+     * that decides activity from tnear <= tfar, not from the valid mask, and its
+     * debug assertions (enabled in Debian's build) abort on garbage lanes. */
     valid[i] = 0;
+    rh.ray.org_x[i] = rh.ray.org_y[i] = rh.ray.org_z[i] = 0.0f;
+    rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f;
+    rh.ray.dir_z[i] = 1.0f;
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tfar[i] = -INFINITY;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = (unsigned)i;
+    rh.ray.flags[i] = 0;
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     if (i >= n) continue;
     hexi_v3_copy(d[i], dir + 3 * i);
     if (hexi_v3_normalize(d[i]) == 0) continue;
