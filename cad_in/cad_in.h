@@ -249,9 +249,6 @@ double cadin_osim_total_mass(const cadin_osim_model *model);
  * a `time` column, then rows of numbers. Read as a specification: names and numbers,
  * times in s, values as in the file. See docs/motions.md. */
 
-/* pi, for readers that convert degrees (M_PI is not C11). */
-#define CADIN_PI 3.14159265358979323846
-
 #define CADIN_LABEL_MAX 128 /* longest name (segment, joint, force, frame) + 1 */
 
 /* Default low-pass cut-off for coordinates before differentiation, Hz. */
@@ -518,8 +515,6 @@ int cadin_exo_segment_find(const cadin_exo *exo, const char *name);
  * increasing, force finite and >= 0, >= 2 rows. *time and *force are malloc'd
  * (caller frees). Errors name the file and line. */
 hexi_status cadin_tension_csv_read(const char *path, int *nsample, double **time, double **force, hexi_error *err);
-/* Rotation matrix (row-major) from URDF roll-pitch-yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll). */
-void cadin_rpy_to_R(const double rpy[3], double R[9]);
 
 /* ================================================================ study
  * A study file (YAML, libfyaml; docs/study.md): which human model and subject, the

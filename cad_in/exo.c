@@ -14,37 +14,21 @@
 #define INERTIA_SYM_RTOL 1e-9
 
 void cadin_pose_identity(cadin_pose *pose) {
-  memset(pose, 0, sizeof *pose);
-  pose->R[0] = pose->R[4] = pose->R[8] = 1.0;
-}
-
-void cadin_rpy_to_R(const double rpy[3], double R[9]) {
-  double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]), sp = sin(rpy[1]), cy = cos(rpy[2]), sy = sin(rpy[2]);
-  R[0] = cy * cp; R[1] = cy * sp * sr - sy * cr; R[2] = cy * sp * cr + sy * sr;
-  R[3] = sy * cp; R[4] = sy * sp * sr + cy * cr; R[5] = sy * sp * cr - cy * sr;
-  R[6] = -sp;     R[7] = cp * sr;                R[8] = cp * cr;
-}
-
-void cadin_mat3_mul(const double A[9], const double B[9], double C[9]) {
-  double T[9];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) T[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
-  memcpy(C, T, sizeof T);
+  memset(pose->p, 0, sizeof pose->p);
+  hexi_m3_identity(pose->R);
 }
 
 void cadin_pose_compose(const cadin_pose *a, const cadin_pose *b, cadin_pose *c) {
   double p[3];
   for (int i = 0; i < 3; i++) p[i] = a->p[i] + a->R[3 * i] * b->p[0] + a->R[3 * i + 1] * b->p[1] + a->R[3 * i + 2] * b->p[2];
-  cadin_mat3_mul(a->R, b->R, c->R);
+  hexi_m3_mul(c->R, a->R, b->R);
   memcpy(c->p, p, sizeof p);
 }
 
 void cadin_inertia_rotate(const double R[9], const double I[9], double out[9]) {
-  double T[9], Rt[9];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) Rt[3 * i + j] = R[3 * j + i];
-  cadin_mat3_mul(R, I, T);
-  cadin_mat3_mul(T, Rt, out);
+  double T[9];
+  hexi_m3_mul(T, R, I);
+  hexi_m3_mul_t(out, T, R);
 }
 
 /* Eigenvalues of a symmetric 3x3 matrix, ascending, by the closed form of Smith
@@ -59,9 +43,9 @@ void cadin_sym3_eigenvalues(const double A[9], double ev[3]) {
     double p = sqrt(p2 / 6.0), B[9];
     for (int i = 0; i < 9; i++) B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
     double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) + B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double r = detB / 2.0, phi = r <= -1 ? CADIN_PI / 3 : r >= 1 ? 0.0 : acos(r) / 3.0;
+    double r = detB / 2.0, phi = r <= -1 ? HEXI_PI / 3 : r >= 1 ? 0.0 : acos(r) / 3.0;
     ev[2] = q + 2 * p * cos(phi);
-    ev[0] = q + 2 * p * cos(phi + 2 * CADIN_PI / 3);
+    ev[0] = q + 2 * p * cos(phi + 2 * HEXI_PI / 3);
     ev[1] = 3 * q - ev[0] - ev[2];
   }
   for (int i = 0; i < 2; i++)

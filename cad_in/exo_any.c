@@ -167,7 +167,7 @@ static hexi_status factor(any_ctx *c, double *x) {
     return next(c);
   }
   if (c->tok.kind == TK_IDENT && !strcmp(c->tok.text, "pi")) {
-    *x = CADIN_PI;
+    *x = HEXI_PI;
     return next(c);
   }
   char msg[700];

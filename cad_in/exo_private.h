@@ -6,8 +6,7 @@
 
 /* Identity pose. */
 void cadin_pose_identity(cadin_pose *pose);
-/* C = A B for 3x3 row-major matrices (C may alias A or B). */
-void cadin_mat3_mul(const double A[9], const double B[9], double C[9]);
+
 /* c = a * b: a point in b's child frame, mapped by b then by a (c may alias a or b). */
 void cadin_pose_compose(const cadin_pose *a, const cadin_pose *b, cadin_pose *c);
 /* out = R I R^T: an inertia given in a frame rotated by R, in the outer frame's axes. */

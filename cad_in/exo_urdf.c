@@ -59,7 +59,7 @@ static hexi_status origin(urdf_ctx *c, xmlNode *parent, cadin_pose *pose) {
   hexi_status st;
   if ((st = attr_numbers(c, o, "xyz", 3, xyz)) || (st = attr_numbers(c, o, "rpy", 3, rpy))) return st;
   memcpy(pose->p, xyz, sizeof xyz);
-  cadin_rpy_to_R(rpy, pose->R);
+  hexi_m3_from_rpy(rpy, pose->R);
   return HEXI_OK;
 }
 

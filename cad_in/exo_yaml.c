@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (CADIN_PI / 180.0)
+#define DEG (HEXI_PI / 180.0)
 
 static hexi_status read_mesh(cadin_yaml *c, struct fy_node *n, cadin_exo_segment *s, cadin_exo_mesh *m) {
   static const char *const k[] = {"file", "unit", "scale", "origin", NULL};

@@ -25,9 +25,9 @@ typedef struct biquad {
 /* Butterworth low-pass sections by the bilinear transform, pre-warped so the
  * digital filter has |H| = 1/sqrt(2) exactly at the cut-off. */
 static void design(double sample_hz, double cutoff_hz, biquad *sec) {
-  double w = tan(CADIN_PI * cutoff_hz / sample_hz);
+  double w = tan(HEXI_PI * cutoff_hz / sample_hz);
   for (int k = 0; k < NSECTION; k++) {
-    double two_zeta = 2.0 * sin(CADIN_PI * (2 * k + 1) / (2.0 * CADIN_MOTION_FILTER_ORDER));
+    double two_zeta = 2.0 * sin(HEXI_PI * (2 * k + 1) / (2.0 * CADIN_MOTION_FILTER_ORDER));
     double a0 = 1.0 + two_zeta * w + w * w;
     sec[k].b0 = w * w / a0;
     sec[k].b1 = 2.0 * w * w / a0;
@@ -79,7 +79,7 @@ hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, dou
   biquad sec[NSECTION];
   design(sample_hz, cutoff_hz, sec);
   /* Slowest pole: the section with the smallest damping, sin(pi/(2N)). */
-  double tau = sample_hz / (2.0 * CADIN_PI * cutoff_hz * sin(CADIN_PI / (2.0 * CADIN_MOTION_FILTER_ORDER)));
+  double tau = sample_hz / (2.0 * HEXI_PI * cutoff_hz * sin(HEXI_PI / (2.0 * CADIN_MOTION_FILTER_ORDER)));
   int pad = (int)ceil(PAD_TIME_CONSTANTS * tau);
   if (pad < PAD_MIN) pad = PAD_MIN;
   if (pad > n - 1) pad = n - 1;

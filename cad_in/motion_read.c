@@ -39,7 +39,7 @@ void cadin_motion_to_radians(cadin_motion *m, const int *rotational) {
   if (!m->in_degrees) return;
   for (int c = 0; c < m->ncol; c++) {
     if (!rotational[c]) continue;
-    for (int r = 0; r < m->nrow; r++) m->value[(size_t)r * m->ncol + c] *= CADIN_PI / 180.0;
+    for (int r = 0; r < m->nrow; r++) m->value[(size_t)r * m->ncol + c] *= HEXI_PI / 180.0;
   }
   m->in_degrees = 0;
 }

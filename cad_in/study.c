@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (CADIN_PI / 180.0)
+#define DEG (HEXI_PI / 180.0)
 /* Defaults of the recruitment section, the solver's (SOLVER_ACTUATOR_STRENGTH,
  * SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT in solver.h, which cad_in does not include). */
 #define DEFAULT_ACTUATOR_STRENGTH 100.0 /* N·m */
@@ -198,7 +198,7 @@ static hexi_status read_attach(cadin_yaml *c, struct fy_node *n, const cadin_exo
   double rpy[3] = {0, 0, 0};
   if (cadin_yaml_get(n, "xyz") && (st = cadin_yaml_vec3(c, cadin_yaml_get(n, "xyz"), "xyz", c->length, a->pose.p))) return st;
   if (cadin_yaml_get(n, "rpy") && (st = cadin_yaml_vec3(c, cadin_yaml_get(n, "rpy"), "rpy", DEG, rpy))) return st;
-  cadin_rpy_to_R(rpy, a->pose.R);
+  hexi_m3_from_rpy(rpy, a->pose.R);
   if ((st = cadin_yaml_pose(c, cadin_yaml_get(n, "misalignment"), "misalignment", &a->offset))) return st;
   struct fy_node *con = cadin_yaml_get(n, "constrain");
   if (!con) {

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (CADIN_PI / 180.0)
+#define DEG (HEXI_PI / 180.0)
 
 /* 1-based line of a node (a mapping or sequence: of its first scalar). */
 int cadin_yaml_line(struct fy_node *n) {
@@ -103,7 +103,7 @@ hexi_status cadin_yaml_pose(cadin_yaml *c, struct fy_node *n, const char *key, c
   double rpy[3] = {0, 0, 0};
   if (!st && cadin_yaml_get(n, "xyz")) st = cadin_yaml_vec3(c, cadin_yaml_get(n, "xyz"), "xyz", c->length, out->p);
   if (!st && cadin_yaml_get(n, "rpy")) st = cadin_yaml_vec3(c, cadin_yaml_get(n, "rpy"), "rpy", DEG, rpy);
-  if (!st) cadin_rpy_to_R(rpy, out->R);
+  if (!st) hexi_m3_from_rpy(rpy, out->R);
   return st;
 }
 

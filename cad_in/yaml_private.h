@@ -33,7 +33,7 @@ hexi_status cadin_yaml_keys(cadin_yaml *c, struct fy_node *map, const char *what
 /* Value of key in map, NULL when absent. */
 struct fy_node *cadin_yaml_get(struct fy_node *map, const char *key);
 /* {xyz: [..], rpy: [..]} (both optional; absent node: identity) into pose; xyz in the length
- * unit, rpy in degrees (cadin_rpy_to_R). */
+ * unit, rpy in degrees (hexi_m3_from_rpy). */
 hexi_status cadin_yaml_pose(cadin_yaml *c, struct fy_node *n, const char *key, cadin_pose *out);
 /* The sequence under key of root (absent: *seq NULL, *n 0); a non-sequence is an error. */
 hexi_status cadin_yaml_items(cadin_yaml *c, struct fy_node *root, const char *key, struct fy_node **seq, int *n);

@@ -123,6 +123,97 @@ static inline double hexi_v3_normalize(double a[3]) {
   return l;
 }
 
+/* ---------------------------------------------------------------- constants */
+
+#define HEXI_PI 3.14159265358979323846
+#define HEXI_DEG (HEXI_PI / 180.0) /* rad per degree */
+
+/* ---------------------------------------------------------------- 3 x 3 matrices
+ * Row-major: entry (i, j) at [3 i + j]. A rotation R maps components in a rotated frame
+ * to components in its parent frame (v_parent = R v_frame). */
+
+static inline void hexi_m3_identity(double R[9]) {
+  for (int i = 0; i < 9; i++) R[i] = i % 4 == 0 ? 1.0 : 0.0;
+}
+/* r = R v; r may alias v. */
+static inline void hexi_m3_vec(double r[3], const double R[9], const double v[3]) {
+  double x = R[0] * v[0] + R[1] * v[1] + R[2] * v[2], y = R[3] * v[0] + R[4] * v[1] + R[5] * v[2],
+         z = R[6] * v[0] + R[7] * v[1] + R[8] * v[2];
+  r[0] = x; r[1] = y; r[2] = z;
+}
+/* r = R^T v; r may alias v. */
+static inline void hexi_m3_tvec(double r[3], const double R[9], const double v[3]) {
+  double x = R[0] * v[0] + R[3] * v[1] + R[6] * v[2], y = R[1] * v[0] + R[4] * v[1] + R[7] * v[2],
+         z = R[2] * v[0] + R[5] * v[1] + R[8] * v[2];
+  r[0] = x; r[1] = y; r[2] = z;
+}
+/* r = a b; r may alias a or b. */
+static inline void hexi_m3_mul(double r[9], const double a[9], const double b[9]) {
+  double t[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) t[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+  for (int i = 0; i < 9; i++) r[i] = t[i];
+}
+/* r = a b^T; r may alias a or b. */
+static inline void hexi_m3_mul_t(double r[9], const double a[9], const double b[9]) {
+  double t[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      t[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+  for (int i = 0; i < 9; i++) r[i] = t[i];
+}
+/* r = a^T b; r may alias a or b. */
+static inline void hexi_m3_tmul(double r[9], const double a[9], const double b[9]) {
+  double t[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) t[3 * i + j] = a[i] * b[j] + a[3 + i] * b[3 + j] + a[6 + i] * b[6 + j];
+  for (int i = 0; i < 9; i++) r[i] = t[i];
+}
+/* URDF roll-pitch-yaw (rad) to R = Rz(yaw) Ry(pitch) Rx(roll). */
+void hexi_m3_from_rpy(const double rpy[3], double R[9]);
+/* Body-fixed X-Y-Z Euler angles (rad; OpenSim's frame orientations) to R = Rx(a0) Ry(a1) Rz(a2). */
+void hexi_m3_from_euler_xyz(const double a[3], double R[9]);
+/* Its inverse: the angles of R = Rx Ry Rz, a1 in [-pi/2, pi/2]; at gimbal lock the whole turn
+ * about z goes into a2 (a0 = 0). */
+void hexi_m3_to_euler_xyz(const double R[9], double a[3]);
+/* Rotation by angle (rad) about the unit axis u (Rodrigues). */
+void hexi_m3_from_axis_angle(const double u[3], double angle, double R[9]);
+
+/* ---------------------------------------------------------------- interpolation */
+
+/* y(t) of samples (x[k], y[k * stride]), k = 0 .. n-1, x strictly increasing, n >= 1:
+ * linear between samples, held at the end values beyond them. */
+double hexi_interp_linear(int n, const double *x, const double *y, size_t stride, double t);
+
+/* ---------------------------------------------------------------- arena
+ *
+ * One allocator for everything a create function builds and its destroy function frees
+ * at once: blocks are taken from the system as needed, allocations are zeroed and 64-byte
+ * aligned, and a failed allocation is remembered (hexi_arena_failed), so a creator makes
+ * all its arrays and checks once. Not thread-safe; free everything with destroy. */
+typedef struct hexi_arena hexi_arena;
+/* An empty arena whose first block holds about block_bytes (0: a default); NULL when out of memory. */
+hexi_arena *hexi_arena_create(size_t block_bytes);
+/* count x size zeroed bytes (count 0 gives a valid unique pointer); NULL when out of memory
+ * or when count x size overflows, and the arena is marked failed. */
+void *hexi_arena_alloc(hexi_arena *arena, size_t count, size_t size);
+/* A copy of s in the arena (NULL for NULL s, or when out of memory). */
+char *hexi_arena_strdup(hexi_arena *arena, const char *s);
+/* 1 when an allocation of this arena failed. */
+int hexi_arena_failed(const hexi_arena *arena);
+/* Bytes handed out so far (for reports of model sizes). */
+size_t hexi_arena_used(const hexi_arena *arena);
+void hexi_arena_destroy(hexi_arena *arena); /* accepts NULL */
+
+/* ---------------------------------------------------------------- library calls
+ *
+ * Calls into third-party numerical libraries (Ipopt, GLPK) are bracketed by these, so an
+ * allocation audit (tests/solver/test_study_alloc.c interposes malloc) can tell what hexi
+ * allocates from the working memory a library allocates inside one call. Per thread. */
+void hexi_library_call_begin(void);
+void hexi_library_call_end(void);
+int hexi_library_call_depth(void); /* > 0 inside a bracketed call */
+
 /* ---------------------------------------------------------------- meshes */
 
 /* A triangle mesh in memory, in metres, as read by cad_in or made by geom.

@@ -105,7 +105,7 @@ hexi_status solver_dynamics(const solver_model *m, const solver_kin *k, const do
     const double *axis = k->joint_axis_g + 18 * j, *oM = k->joint_origin + 3 * j;
     /* origin of F, fixed in the parent */
     double r[3], vF[3], aF[3], t[3], vM[3], aM[3], trate[3] = {0, 0, 0}, taccel[3] = {0, 0, 0}, x[3];
-    solver_mat_vec(r, k->body_R + 9 * pb, m->joint_parent_p + 3 * j);
+    hexi_m3_vec(r, k->body_R + 9 * pb, m->joint_parent_p + 3 * j);
     transfer(d->body_v + 3 * pb, d->body_a + 3 * pb, wp, alp, r, vF, aF);
     /* translations along axes fixed in F: t = o_M - o_F */
     hexi_v3_add(x, k->body_p + 3 * pb, r);
@@ -135,7 +135,7 @@ hexi_status solver_dynamics(const solver_model *m, const solver_kin *k, const do
   }
   for (int b = 0; b < m->nbody; b++) {
     double r[3];
-    solver_mat_vec(r, k->body_R + 9 * b, m->body_com + 3 * b);
+    hexi_m3_vec(r, k->body_R + 9 * b, m->body_com + 3 * b);
     hexi_v3_add(d->com_pos + 3 * b, k->body_p + 3 * b, r);
     transfer(d->body_v + 3 * b, d->body_a + 3 * b, d->body_w + 3 * b, d->body_alpha + 3 * b, r, d->com_v + 3 * b,
              d->com_a + 3 * b);
@@ -163,10 +163,10 @@ void solver_body_loads(const solver_model *m, const solver_kin *k, solver_dyn *d
       wb[i] = R[i] * w[0] + R[3 + i] * w[1] + R[6 + i] * w[2];
       ab[i] = R[i] * al[0] + R[3 + i] * al[1] + R[6 + i] * al[2];
     }
-    solver_mat_vec(Iw, Ib, wb);
-    solver_mat_vec(Ia, Ib, ab);
-    solver_mat_vec(Iw, R, Iw);
-    solver_mat_vec(Ia, R, Ia);
+    hexi_m3_vec(Iw, Ib, wb);
+    hexi_m3_vec(Ia, Ib, ab);
+    hexi_m3_vec(Iw, R, Iw);
+    hexi_m3_vec(Ia, R, Ia);
     hexi_v3_cross(t, w, Iw);
     hexi_v3_add(M, Ia, t);
   }
@@ -219,7 +219,7 @@ void solver_inverse_dynamics(const solver_model *m, const solver_kin *k, solver_
 
 double solver_axial_compression(const solver_kin *k, const double force[3], int body, const double axis[3]) {
   double u[3];
-  solver_mat_vec(u, k->body_R + 9 * body, axis);
+  hexi_m3_vec(u, k->body_R + 9 * body, axis);
   return -hexi_v3_dot(force, u);
 }
 
@@ -246,17 +246,7 @@ hexi_status solver_loads_map(const solver_model *m, const cadin_external_loads *
 
 /* Value of column col of a table at time t: linear between rows, held beyond the ends. */
 static double table_at(const cadin_motion *tab, int col, double t) {
-  int n = tab->nrow;
-  if (t <= tab->time[0]) return tab->value[col];
-  if (t >= tab->time[n - 1]) return tab->value[(size_t)(n - 1) * tab->ncol + col];
-  int lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    int mid = (lo + hi) / 2;
-    if (tab->time[mid] <= t) lo = mid;
-    else hi = mid;
-  }
-  double s = (t - tab->time[lo]) / (tab->time[hi] - tab->time[lo]);
-  return (1.0 - s) * tab->value[(size_t)lo * tab->ncol + col] + s * tab->value[(size_t)hi * tab->ncol + col];
+  return hexi_interp_linear(tab->nrow, tab->time, tab->value + col, (size_t)tab->ncol, t);
 }
 
 void solver_loads_at(const solver_model *m, const solver_kin *k, const cadin_external_loads *loads, const int *map,
@@ -272,10 +262,10 @@ void solver_loads_at(const solver_model *m, const solver_kin *k, const cadin_ext
       if (x->col_torque[0] >= 0) T[i] = table_at(loads->data, x->col_torque[i], t);
     }
     out[f].body = map[3 * f];
-    solver_mat_vec(out[f].force, k->body_R + 9 * fb, F);
-    solver_mat_vec(out[f].torque, k->body_R + 9 * fb, T);
+    hexi_m3_vec(out[f].force, k->body_R + 9 * fb, F);
+    hexi_m3_vec(out[f].torque, k->body_R + 9 * fb, T);
     if (x->col_point[0] >= 0) {
-      solver_mat_vec(out[f].point, k->body_R + 9 * pb, P);
+      hexi_m3_vec(out[f].point, k->body_R + 9 * pb, P);
       hexi_v3_add(out[f].point, out[f].point, k->body_p + 3 * pb);
     } else {
       hexi_v3_copy(out[f].point, k->body_p + 3 * out[f].body);

@@ -23,7 +23,7 @@ void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const in
             int *info);
 
 #define EXO_ROOT_SUFFIX "_root"
-#define EXO_RANGE_ROT_RAD (2.0 * CADIN_PI) /* range +/- of an exoskeleton rotation without limits, rad */
+#define EXO_RANGE_ROT_RAD (2.0 * HEXI_PI) /* range +/- of an exoskeleton rotation without limits, rad */
 #define EXO_RANGE_LIN_M 1.0                /* range +/- of a root translation or a prismatic joint without limits, m */
 #define EXO_LOG_SERIES 1e-4                /* rad: below this angle the log Jacobian uses its series */
 #define EXO_LM_LAMBDA0 1e-3                /* first Marquardt damping (relative to the diagonal of J^T J) */
@@ -56,19 +56,6 @@ typedef struct exo_full {
 
 /* ---------------------------------------------------------------- small geometry */
 
-/* Body-fixed X-Y-Z Euler angles of R = Rx(a) Ry(b) Rz(c) (the inverse of model.c's euler_xyz). */
-static void euler_of(const double R[9], double a[3]) {
-  double cy = sqrt(R[0] * R[0] + R[1] * R[1]);
-  a[1] = atan2(R[2], cy);
-  if (cy > 1e-12) {
-    a[0] = atan2(-R[5], R[8]);
-    a[2] = atan2(-R[1], R[0]);
-  } else { /* gimbal lock: put the whole turn about z */
-    a[0] = 0.0;
-    a[2] = atan2(R[3], R[4]);
-  }
-}
-
 /* Rotation vector phi = log(R) (axis times angle in [0, pi]), rad. */
 static void rot_log(const double R[9], double phi[3]) {
   double v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]}; /* 2 sin(theta) u */
@@ -92,9 +79,9 @@ static void rot_log(const double R[9], double phi[3]) {
 /* Pose (p, R) of a frame given in body b (local p, R) in ground, for kinematics kin. */
 static void frame_in_ground(const solver_kin *kin, int b, const double *local, double p[3], double R[9]) {
   const double *Rb = kin->body_R + 9 * b;
-  solver_mat_vec(p, Rb, local);
+  hexi_m3_vec(p, Rb, local);
   hexi_v3_add(p, p, kin->body_p + 3 * b);
-  solver_mat_mul(R, Rb, local + 3);
+  hexi_m3_mul(R, Rb, local + 3);
 }
 
 /* Misfit of attachment a: translation of E's origin from T in T's axes (m), then the rotation
@@ -104,8 +91,8 @@ static void attach_misfit(const solver_exo *x, const solver_kin *kin, int a, dou
   frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
   frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
   hexi_v3_sub(d, pE, pT);
-  solver_mat_tvec(e, RT, d);
-  solver_mat_tmul(Rrel, RT, RE);
+  hexi_m3_tvec(e, RT, d);
+  hexi_m3_tmul(Rrel, RT, RE);
   rot_log(Rrel, e + 3);
 }
 
@@ -247,7 +234,7 @@ static hexi_status add_root(const name_check *c, cadin_osim_model *spec, cadin_o
   double Rt[9];
   for (int r = 0; r < 3; r++)
     for (int k = 0; k < 3; k++) Rt[3 * r + k] = seg->pose0.R[3 * k + r];
-  euler_of(Rt, j->child.orientation);
+  hexi_m3_to_euler_xyz(Rt, j->child.orientation);
   /* coordinates in the order tx, ty, tz, rx, ry, rz */
   static const int order[6] = {3, 4, 5, 0, 1, 2};
   for (int i = 0; i < 6; i++) {
@@ -282,7 +269,7 @@ static hexi_status add_joint(const name_check *c, cadin_osim_model *spec, cadin_
   snprintf(j->parent.body, sizeof j->parent.body, "%s", ej->parent);
   snprintf(j->child.body, sizeof j->child.body, "%s", ej->child);
   hexi_v3_copy(j->parent.translation, ej->origin.p);
-  euler_of(ej->origin.R, j->parent.orientation);
+  hexi_m3_to_euler_xyz(ej->origin.R, j->parent.orientation);
   j->parent.line = j->child.line = ej->line;
   double u[3], v[3], w[3];
   hexi_v3_copy(u, ej->axis);
@@ -456,9 +443,9 @@ static hexi_status resolve_attach(exo_full *e, const cadin_exo *exo, const cadin
   hexi_v3_copy(E, fr->pose.p);
   memcpy(E + 3, fr->pose.R, 9 * sizeof *E);
   /* T = H O */
-  solver_mat_vec(T, at->pose.R, at->offset.p);
+  hexi_m3_vec(T, at->pose.R, at->offset.p);
   hexi_v3_add(T, T, at->pose.p);
-  solver_mat_mul(T + 3, at->pose.R, at->offset.R);
+  hexi_m3_mul(T + 3, at->pose.R, at->offset.R);
   for (int d = 0; d < 6; d++) x->attach_constrain[6 * a + d] = at->constrain[d] != 0;
   return HEXI_OK;
 }
@@ -631,7 +618,7 @@ static void log_jacobian(const double phi[3], double Jinv[9]) {
   if (theta < EXO_LOG_SERIES) k = 1.0 / 12.0 + theta * theta / 720.0;
   else k = 1.0 / (theta * theta) - (1.0 + cos(theta)) / (2.0 * theta * sin(theta));
   double P[9] = {0, -phi[2], phi[1], phi[2], 0, -phi[0], -phi[1], phi[0], 0}, P2[9];
-  solver_mat_mul(P2, P, P);
+  hexi_m3_mul(P2, P, P);
   for (int i = 0; i < 9; i++) Jinv[i] = (i % 4 == 0) - 0.5 * P[i] + k * P2[i];
 }
 
@@ -669,9 +656,9 @@ static void jacobian(exo_full *e, const solver_kin *kin, int nfit) {
           hexi_v3_axpy(v, v, s, u);
         }
       }
-      solver_mat_tvec(dT, RT, v);
-      solver_mat_tvec(t, RT, w);
-      solver_mat_vec(dT + 3, Jinv, t);
+      hexi_m3_tvec(dT, RT, v);
+      hexi_m3_tvec(t, RT, w);
+      hexi_m3_vec(dT + 3, Jinv, t);
       double *col = e->J + (size_t)i * nr;
       for (int d = 0, k = row; d < 6; d++)
         if (x->attach_constrain[6 * a + d]) col[k++] = d < 3 ? dT[d] : SOLVER_EXO_FIT_LENGTH_M * dT[d];
@@ -694,17 +681,17 @@ static void first_guess(exo_full *e, const int *prescribed, double *q, const sol
     frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
     const double *R_root = kin->body_R + 9 * root, *p_root = kin->body_p + 3 * root;
     /* E in the root segment's frame (does not depend on the root coordinates) */
-    solver_mat_tmul(R_rE, R_root, RE);
+    hexi_m3_tmul(R_rE, R_root, RE);
     hexi_v3_sub(d, pE, p_root);
-    solver_mat_tvec(p_rE, R_root, d);
+    hexi_m3_tvec(p_rE, R_root, d);
     /* root pose that puts E on T: R_new R_rE = R_T, p_new + R_new p_rE = p_T */
-    solver_mat_mul_t(R_new, RT, R_rE);
-    solver_mat_vec(d, R_new, p_rE);
+    hexi_m3_mul_t(R_new, RT, R_rE);
+    hexi_m3_vec(d, R_new, p_rE);
     hexi_v3_sub(p_new, pT, d);
     /* R_new = R_xyz(r) R_CM^T (child frame M turned by pose0), p_new = pose0.p + t */
-    solver_mat_mul(R_xyz, R_new, m->joint_child_R + 9 * j);
+    hexi_m3_mul(R_xyz, R_new, m->joint_child_R + 9 * j);
     double ang[3];
-    euler_of(R_xyz, ang);
+    hexi_m3_to_euler_xyz(R_xyz, ang);
     for (int ax = 0; ax < 6; ax++) {
       int c = m->joint_axis_coord[6 * j + ax];
       if (c < 0 || !x->fitted[c] || (prescribed && prescribed[c])) continue;
@@ -864,16 +851,7 @@ void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double 
 /* Tension of cable c at time t, N: constant, or linear between samples and held beyond. */
 static double cable_tension(const cadin_exo_cable *c, double t) {
   if (c->nsample == 0) return c->tension;
-  if (t <= c->time[0]) return c->force[0];
-  if (t >= c->time[c->nsample - 1]) return c->force[c->nsample - 1];
-  int lo = 0, hi = c->nsample - 1;
-  while (hi - lo > 1) {
-    int mid = (lo + hi) / 2;
-    if (c->time[mid] <= t) lo = mid;
-    else hi = mid;
-  }
-  double s = (t - c->time[lo]) / (c->time[hi] - c->time[lo]);
-  return c->force[lo] + s * (c->force[hi] - c->force[lo]);
+  return hexi_interp_linear(c->nsample, c->time, c->force, 1, t);
 }
 
 void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t, solver_load *out) {
@@ -885,7 +863,7 @@ void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t
       solver_load *ld = &out[start + i];
       ld->body = x->cable_point_body[start + i];
       const double *Rb = kin->body_R + 9 * ld->body;
-      solver_mat_vec(ld->point, Rb, cb->point + 3 * i);
+      hexi_m3_vec(ld->point, Rb, cb->point + 3 * i);
       hexi_v3_add(ld->point, ld->point, kin->body_p + 3 * ld->body);
       hexi_v3_set(ld->force, 0, 0, 0);
       hexi_v3_set(ld->torque, 0, 0, 0);

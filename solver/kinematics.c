@@ -45,14 +45,6 @@ void solver_kin_destroy(solver_kin *k) {
   free(k);
 }
 
-/* Rotation by angle about the unit axis u (Rodrigues). */
-static void axis_angle(double R[9], const double u[3], double angle) {
-  double c = cos(angle), s = sin(angle), t = 1.0 - c;
-  R[0] = t * u[0] * u[0] + c;        R[1] = t * u[0] * u[1] - s * u[2]; R[2] = t * u[0] * u[2] + s * u[1];
-  R[3] = t * u[0] * u[1] + s * u[2]; R[4] = t * u[1] * u[1] + c;        R[5] = t * u[1] * u[2] - s * u[0];
-  R[6] = t * u[0] * u[2] - s * u[1]; R[7] = t * u[1] * u[2] + s * u[0]; R[8] = t * u[2] * u[2] + c;
-}
-
 /* Value and derivative of function f at its coordinate's value (0 when coord < 0). */
 static double func_eval(const solver_model *m, int f, int coord, const double *q, double *rate) {
   double v[3];
@@ -72,11 +64,11 @@ static void joint_transform(const solver_model *m, int j, const double *q, doubl
     double v = func_eval(m, m->joint_axis_func[6 * j + a], m->joint_axis_coord[6 * j + a], q, &rate[a]);
     const double *u = m->joint_axis + 18 * j + 3 * a;
     if (a < 3) {
-      solver_mat_vec(axis_F + 3 * a, R, u);
+      hexi_m3_vec(axis_F + 3 * a, R, u);
       if (v == 0.0) continue;
       double Ra[9], Rn[9];
-      axis_angle(Ra, u, v);
-      solver_mat_mul(Rn, R, Ra); /* body-fixed: each rotation about the axis of the frame turned so far */
+      hexi_m3_from_axis_angle(u, v, Ra);
+      hexi_m3_mul(Rn, R, Ra); /* body-fixed: each rotation about the axis of the frame turned so far */
       memcpy(R, Rn, sizeof Rn);
     } else {
       hexi_v3_copy(axis_F + 3 * a, u);
@@ -101,19 +93,19 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     const double *Rp = k->body_R + 9 * pb, *pp = k->body_p + 3 * pb;
     double R_FM[9], p_FM[3], R_GF[9], R_GM[9], v[3], axis_F[18];
     joint_transform(m, j, k->q, R_FM, p_FM, axis_F, k->joint_rate + 6 * j);
-    solver_mat_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
-    solver_mat_mul(R_GM, R_GF, R_FM);
-    for (int a = 0; a < 6; a++) solver_mat_vec(k->joint_axis_g + 18 * j + 3 * a, R_GF, axis_F + 3 * a);
+    hexi_m3_mul(R_GF, Rp, m->joint_parent_R + 9 * j);
+    hexi_m3_mul(R_GM, R_GF, R_FM);
+    for (int a = 0; a < 6; a++) hexi_m3_vec(k->joint_axis_g + 18 * j + 3 * a, R_GF, axis_F + 3 * a);
     /* origin of M: p_parent + R_parent p_PF + R_GF p_FM */
     double *pc = k->body_p + 3 * cb, *Rc = k->body_R + 9 * cb;
-    solver_mat_vec(v, Rp, m->joint_parent_p + 3 * j);
+    hexi_m3_vec(v, Rp, m->joint_parent_p + 3 * j);
     hexi_v3_add(pc, pp, v);
-    solver_mat_vec(v, R_GF, p_FM);
+    hexi_m3_vec(v, R_GF, p_FM);
     hexi_v3_add(pc, pc, v);
     hexi_v3_copy(k->joint_origin + 3 * j, pc);
     /* child body: R_GC = R_GM R_CM^T, p_C = p_M - R_GC p_CM */
-    solver_mat_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
-    solver_mat_vec(v, Rc, m->joint_child_p + 3 * j);
+    hexi_m3_mul_t(Rc, R_GM, m->joint_child_R + 9 * j);
+    hexi_m3_vec(v, Rc, m->joint_child_p + 3 * j);
     hexi_v3_sub(pc, pc, v);
   }
   for (int p = 0; p < m->npoint; p++) {
@@ -129,7 +121,7 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     }
     int b = m->point_body[p];
     double *x = k->point_pos + 3 * p;
-    solver_mat_vec(x, k->body_R + 9 * b, loc);
+    hexi_m3_vec(x, k->body_R + 9 * b, loc);
     hexi_v3_add(x, x, k->body_p + 3 * b);
   }
   for (int i = 0; i < m->nmuscle; i++) {
@@ -169,7 +161,7 @@ static void point_rate(const solver_model *m, const solver_kin *k, int p, int co
       if (s != 0.0) func_eval(m, m->point_func[3 * p + c], pc, k->q, &rate);
       dloc[c] = s * rate;
     }
-    solver_mat_vec(dloc, k->body_R + 9 * b, dloc);
+    hexi_m3_vec(dloc, k->body_R + 9 * b, dloc);
     hexi_v3_add(dx, dx, dloc);
   }
   for (int j = m->body_joint[b]; j >= 0; j = m->body_joint[m->joint_parent[j]]) {

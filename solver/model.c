@@ -109,14 +109,6 @@ void solver_model_destroy(solver_model *m) {
   free(m);
 }
 
-/* Body-fixed X-Y-Z Euler angles (OpenSim's PhysicalOffsetFrame orientation) to R = Rx Ry Rz. */
-static void euler_xyz(const double a[3], double R[9]) {
-  double cx = cos(a[0]), sx = sin(a[0]), cy = cos(a[1]), sy = sin(a[1]), cz = cos(a[2]), sz = sin(a[2]);
-  R[0] = cy * cz;                R[1] = -cy * sz;               R[2] = sy;
-  R[3] = cx * sz + sx * sy * cz; R[4] = cx * cz - sx * sy * sz; R[5] = -sx * cy;
-  R[6] = sx * sz - cx * sy * cz; R[7] = sx * cz + cx * sy * sz; R[8] = cx * cy;
-}
-
 /* Add a copy of f to the model's functions; its id in *id. */
 static hexi_status add_func(compiler *c, const cadin_osim_function *f, int *id) {
   solver_model *m = c->m;
@@ -245,9 +237,9 @@ static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j)
   m->joint_child[j] = child;
   m->body_joint[child] = j;
   hexi_v3_copy(m->joint_parent_p + 3 * j, sj->parent.translation);
-  euler_xyz(sj->parent.orientation, m->joint_parent_R + 9 * j);
+  hexi_m3_from_euler_xyz(sj->parent.orientation, m->joint_parent_R + 9 * j);
   hexi_v3_copy(m->joint_child_p + 3 * j, sj->child.translation);
-  euler_xyz(sj->child.orientation, m->joint_child_R + 9 * j);
+  hexi_m3_from_euler_xyz(sj->child.orientation, m->joint_child_R + 9 * j);
   for (int a = 0; a < 6; a++) {
     const cadin_osim_axis *ax = &sj->axis[a];
     double *u = m->joint_axis + 18 * j + 3 * a;

@@ -35,7 +35,7 @@ void solver_motion_warn_ranges(const solver_model *m, const cadin_motion_frames 
     const double *range = m->coord_range + 2 * c;
     if (lo >= range[0] && hi <= range[1]) continue;
     int rot = m->coord_motion[c] != CADIN_OSIM_TRANSLATIONAL;
-    double s = rot ? 180.0 / CADIN_PI : 1.0;
+    double s = rot ? 180.0 / HEXI_PI : 1.0;
     hexi_warn("%s: coordinate '%s' reaches %.4g .. %.4g %s, outside its range %.4g .. %.4g %s in the model", source,
               m->coord_name[c], lo * s, hi * s, rot ? "deg" : "m", range[0] * s, range[1] * s, rot ? "deg" : "m");
   }

@@ -170,37 +170,4 @@ void solver_body_loads(const solver_model *model, const solver_kin *kin, solver_
  * dependents, 0 otherwise (and for other < 0). */
 double solver_coord_rate(const solver_model *model, const solver_kin *kin, int other, int coord);
 
-/* r = R v (3 x 3 row-major); r may alias v. */
-static inline void solver_mat_vec(double r[3], const double R[9], const double v[3]) {
-  double x = R[0] * v[0] + R[1] * v[1] + R[2] * v[2], y = R[3] * v[0] + R[4] * v[1] + R[5] * v[2],
-         z = R[6] * v[0] + R[7] * v[1] + R[8] * v[2];
-  r[0] = x; r[1] = y; r[2] = z;
-}
-
-/* r = R^T v (3 x 3 row-major); r may alias v. */
-static inline void solver_mat_tvec(double r[3], const double R[9], const double v[3]) {
-  double x = R[0] * v[0] + R[3] * v[1] + R[6] * v[2], y = R[1] * v[0] + R[4] * v[1] + R[7] * v[2],
-         z = R[2] * v[0] + R[5] * v[1] + R[8] * v[2];
-  r[0] = x; r[1] = y; r[2] = z;
-}
-
-/* r = a b (3 x 3, row-major); r may not alias a or b. */
-static inline void solver_mat_mul(double r[9], const double a[9], const double b[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
-}
-
-/* r = a b^T; r may not alias a or b. */
-static inline void solver_mat_mul_t(double r[9], const double a[9], const double b[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      r[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
-}
-
-/* r = a^T b; r may not alias a or b. */
-static inline void solver_mat_tmul(double r[9], const double a[9], const double b[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) r[3 * i + j] = a[i] * b[j] + a[3 + i] * b[3 + j] + a[6 + i] * b[6 + j];
-}
-
 #endif

@@ -25,7 +25,7 @@ void solver_study_loads(const solver_model *m, const solver_kin *kin, const solv
     solver_load *o = &out[i];
     memset(o, 0, sizeof *o);
     o->body = b;
-    solver_mat_vec(o->point, R, l->point);
+    hexi_m3_vec(o->point, R, l->point);
     hexi_v3_add(o->point, o->point, kin->body_p + 3 * b);
     if (l->type == CADIN_LOAD_POINT_MASS) {
       double v[3], a[3];
@@ -36,8 +36,8 @@ void solver_study_loads(const solver_model *m, const solver_kin *kin, const solv
       hexi_v3_copy(o->force, l->force);
       hexi_v3_copy(o->torque, l->torque);
     } else {
-      solver_mat_vec(o->force, R, l->force);
-      solver_mat_vec(o->torque, R, l->torque);
+      hexi_m3_vec(o->force, R, l->force);
+      hexi_m3_vec(o->torque, R, l->torque);
     }
   }
 }

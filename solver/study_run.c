@@ -102,7 +102,7 @@ static hexi_status posture(solver_study *s, double *q0, int *fixed, hexi_error *
     q0[c] = rot ? v->value_rad : v->value_m;
     fixed[c] = 1;
     const double *r = m->coord_range + 2 * c;
-    double shown = rot ? 180.0 / CADIN_PI : 1.0;
+    double shown = rot ? 180.0 / HEXI_PI : 1.0;
     if (q0[c] < r[0] || q0[c] > r[1])
       hexi_warn("%s:%d: posture: %s = %.4g %s is outside its range %.4g .. %.4g %s in the model", sp->source, v->line,
                 v->name, q0[c] * shown, rot ? "deg" : "m", r[0] * shown, r[1] * shown, rot ? "deg" : "m");
@@ -112,17 +112,7 @@ static hexi_status posture(solver_study *s, double *q0, int *fixed, hexi_error *
 
 /* Value of column c of motion at time t: linear between rows, held beyond them. */
 static double motion_at(const cadin_motion *mo, int c, double t) {
-  size_t nc = (size_t)mo->ncol, n = (size_t)mo->nrow;
-  if (t <= mo->time[0]) return mo->value[(size_t)c];
-  if (t >= mo->time[n - 1]) return mo->value[(n - 1) * nc + (size_t)c];
-  size_t lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    size_t mid = (lo + hi) / 2;
-    if (mo->time[mid] <= t) lo = mid;
-    else hi = mid;
-  }
-  double w = (t - mo->time[lo]) / (mo->time[hi] - mo->time[lo]);
-  return (1.0 - w) * mo->value[lo * nc + (size_t)c] + w * mo->value[hi * nc + (size_t)c];
+  return hexi_interp_linear(mo->nrow, mo->time, mo->value + c, (size_t)mo->ncol, t);
 }
 
 /* The prescribed exoskeleton motion: read, every column an exoskeleton coordinate (xcol[c] its

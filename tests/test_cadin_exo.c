@@ -10,7 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define PI CADIN_PI
+#define PI HEXI_PI
 #define TOL 1e-12
 
 /* A tetrahedron as ASCII STL. */

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI CADIN_PI
+#define PI HEXI_PI
 
 static cadin_motion *read_ok(const char *path) {
   hexi_error err;

@@ -25,7 +25,13 @@
 #define MOTION HEXI_DATA_DIR "/examples/motion"
 #define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 
-#define RTOL 1e-9 /* relative, as above */
+#define RTOL 1e-9 /* relative, as above: inverse dynamics, kinematics, model data */
+/* Recruitment results (muscle forces, activations, reactions with muscles, objective): the
+ * solver stops at its convergence tolerance (scaled residual 1e-11), so a change in the last
+ * bit of any input moves the optimum it returns a little (seen: 6e-9 N of 3.49 N when a cable
+ * tension was interpolated in another order), and activations near zero, where sum a^3 has
+ * curvature 3 a^2, by up to ~2e-7 (an unloaded actuator pair trading 1.8e-7 between + and -). */
+#define RTOL_RECRUIT 1e-6
 
 /* ------------------------------------------------------------ comparing */
 
@@ -320,7 +326,9 @@ static void study(const char *cmd, const char *name, const char *const *files, d
   if (rc) fprintf(stderr, "hexi %s -> %d\n%s\n", args, rc, test_read_file(test_tmp("log.txt"), NULL));
   assert_int_equal(rc, 0);
   snprintf(golden, sizeof golden, "%s_%s", cmd, name);
-  for (int i = 0; files[i]; i++) compare(golden, files[i], out, rtol);
+  for (int i = 0; files[i]; i++)
+    compare(golden, files[i], out, strstr(files[i], "muscles") || strstr(files[i], "reactions") || strstr(files[i], "summary")
+                                       ? fmax(rtol, RTOL_RECRUIT) : rtol);
 }
 
 static void run_crouch(void **state) { study("run", "crouch", RUN_FILES, RTOL); }
