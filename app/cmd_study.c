@@ -1,11 +1,10 @@
 /* hexi run STUDY.yaml -o DIR and hexi id STUDY.yaml -o DIR: a study file (docs/study.md) run
  * frame by frame — inverse dynamics through the equations, and for run the muscle
  * recruitment — with the per-frame results written into DIR. Argument parsing only: the
- * runner is solver_study_* (solver/study_run.c), the writers report_study_write (reports/). */
+ * runner is study/ (study_create, study_run), the writers report_study_write (reports/). */
 #include "app/cli.h"
-#include "cad_in/cad_in.h"
 #include "reports/reports.h"
-#include "solver/solver.h"
+#include "study/study.h"
 
 #include <string.h>
 
@@ -25,7 +24,7 @@ static const char *const DESCRIPTION_RUN =
     "inverse_dynamics.sto, joint_moments.csv/.json, muscles.csv/.json, reactions.csv/.json,\n"
     "summary.json. Nothing is written when a frame fails.";
 
-static int study_command(const char *command, solver_study_mode mode, int argc, char **argv) {
+static int study_command(const char *command, study_mode mode, int argc, char **argv) {
   const char *out_dir = NULL;
   const cli_opt opts[] = {
       {"output", CLI_STRING, &out_dir, 0, "DIR", NULL, NULL, "folder for the results (required; created when missing)",
@@ -33,7 +32,7 @@ static int study_command(const char *command, solver_study_mode mode, int argc, 
       {0}};
   const char *pos[1];
   int npos;
-  int rc = cli_parse(command, "STUDY.yaml -o DIR", mode == SOLVER_STUDY_RUN ? DESCRIPTION_RUN : DESCRIPTION_ID, opts,
+  int rc = cli_parse(command, "STUDY.yaml -o DIR", mode == STUDY_RUN ? DESCRIPTION_RUN : DESCRIPTION_ID, opts,
                      argc, argv, pos, 1, 1, &npos);
   if (rc) return rc < 0 ? 0 : rc;
   if (!out_dir || !*out_dir) {
@@ -45,28 +44,28 @@ static int study_command(const char *command, solver_study_mode mode, int argc, 
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   cadin_study *spec = NULL;
-  solver_study *study = NULL;
+  study *study = NULL;
   hexi_status st = cadin_study_read(pos[0], &spec, &err);
-  if (!st) st = solver_study_create(spec, mode, default_model, &study, &err);
-  if (!st) st = solver_study_run(study, &err);
+  if (!st) st = study_create(spec, mode, default_model, &study, &err);
+  if (!st) st = study_run(study, &err);
   if (!st) st = report_study_write(study, out_dir, &err);
   if (!st && study->nfallback)
     hexi_note("%s: %d of %d frames solved by Ipopt after the fast path did not finish", pos[0], study->nfallback,
               study->nframe);
-  if (!st && study->eq && study->eq->warnings)
+  if (!st && study->degenerate_frames)
     hexi_warn("%s: in %d frames a joint's mobilities were degenerate (a coordinate whose axes do not move the joint "
-              "there); its actuator and coupler columns are zero in those frames", pos[0], study->eq->warnings);
+              "there); its actuator and coupler columns are zero in those frames", pos[0], study->degenerate_frames);
   if (!st && study->nnot_optimal)
     hexi_warn("%s: %d of %d frames were not solved to optimality (status in muscles.csv); the muscles, actuators "
               "and residuals could not balance them", pos[0], study->nnot_optimal, study->nframe);
-  solver_study_destroy(study);
+  study_destroy(study);
   cadin_study_free(spec);
   return st ? cli_report(command, &err) : 0;
 }
 
-int cmd_run(int argc, char **argv) { return study_command("run", SOLVER_STUDY_RUN, argc, argv); }
+int cmd_run(int argc, char **argv) { return study_command("run", STUDY_RUN, argc, argv); }
 
-int cmd_id_study(int argc, char **argv) { return study_command("id", SOLVER_STUDY_ID, argc, argv); }
+int cmd_id_study(int argc, char **argv) { return study_command("id", STUDY_ID, argc, argv); }
 
 int cli_study_form(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {

@@ -84,7 +84,7 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
 
 /* An OpenSim 4 model as read from its .osim file: a specification (plain data,
  * names as in the file, SI units, line numbers for messages), no physics. It is
- * compiled into an immutable model by solver_model_compile (solver.h), which
+ * compiled into an immutable model by body_model_compile (solver.h), which
  * resolves the names to ids. What is read and what is skipped: docs/model.md. */
 
 #define CADIN_OSIM_NAME 128 /* longest name kept, including the NUL */
@@ -105,17 +105,10 @@ struct cadin_osim_function {
   double slope, intercept;     /* LINEAR: coefficients (unit per unit of x; unit) */
   int npoint;                  /* SIMMSPLINE: number of knots, >= 2, x strictly increasing */
   double *x, *y;               /* SIMMSPLINE: knots and values (npoint) */
-  double *b, *c, *d;           /* SIMMSPLINE: FMM coefficients, f = y_k + b_k t + c_k t^2 + d_k t^3, t = x - x_k (npoint) */
   double scale;                /* MULTIPLIER: factor */
   cadin_osim_function *inner;  /* MULTIPLIER: the function multiplied (owned) */
 };
 
-/* f(x), f'(x), f''(x) into out[0..2]. Beyond the knots of a SimmSpline the value
- * continues linearly with the end slope (f'' = 0 there), as OpenSim's does. */
-void cadin_osim_function_eval(const cadin_osim_function *f, double x, double out[3]);
-/* Fit the FMM spline coefficients b, c, d of a SimmSpline from x, y (npoint >= 2).
- * Called by the reader; exposed for tests and for splines built in code. */
-void cadin_osim_spline_fit(int npoint, const double *x, const double *y, double *b, double *c, double *d);
 /* Deep copy of src into *dst (dst's old content is not freed). HEXI_ECOMPUTE when out of memory. */
 hexi_status cadin_osim_function_copy(cadin_osim_function *dst, const cadin_osim_function *src, hexi_error *err);
 /* Free what a function owns (not f itself). Accepts NULL. */
@@ -251,15 +244,6 @@ double cadin_osim_total_mass(const cadin_osim_model *model);
 
 #define CADIN_LABEL_MAX 128 /* longest name (segment, joint, force, frame) + 1 */
 
-/* Default low-pass cut-off for coordinates before differentiation, Hz. */
-#define CADIN_MOTION_LOWPASS_HZ 6.0
-/* Order of the Butterworth filter applied in each direction. */
-#define CADIN_MOTION_FILTER_ORDER 4
-/* Time steps that differ from their mean by more than this fraction make the
- * series non-uniform; it is then resampled linearly onto a uniform grid. Files
- * print times with 5-8 digits, so jitter of 1e-6 relative is normal. */
-#define CADIN_MOTION_UNIFORM_RTOL 1e-3
-
 /* A time series read from a .mot/.sto file. */
 typedef struct cadin_motion {
   char source[4096];   /* file it came from */
@@ -294,45 +278,6 @@ hexi_status cadin_motion_columns(const cadin_motion *motion, int nname, const ch
 /* When motion->in_degrees, multiply every column c with rotational[c] != 0 by
  * pi/180 and clear in_degrees; otherwise do nothing. rotational has ncol entries. */
 void cadin_motion_to_radians(cadin_motion *motion, const int *rotational);
-
-/* Coordinates at analysis frames, with velocities and accelerations. */
-typedef struct cadin_motion_frames {
-  int nframe;     /* number of frames */
-  int ncol;       /* columns, as in the motion */
-  double *time;   /* frame times, s (nframe) */
-  double *q;      /* filtered values (nframe x ncol), unit of the column */
-  double *qd;     /* first time derivative (nframe x ncol), unit/s */
-  double *qdd;    /* second time derivative (nframe x ncol), unit/s^2 */
-  double lowpass_hz;   /* cut-off used, Hz; 0 when not filtered */
-  double sample_hz;    /* sampling rate the filter ran at, Hz */
-  int resampled;       /* 1 when the file's times were not uniform and were resampled first */
-} cadin_motion_frames;
-
-/* Filter and differentiate a motion, then sample it at nframe given times
- * (strictly increasing, inside [first, last] time of the motion):
- * 1. if the time steps are not uniform (CADIN_MOTION_UNIFORM_RTOL), resample
- *    linearly onto nrow uniformly spaced times;
- * 2. when lowpass_hz > 0: zero-lag low-pass, a CADIN_MOTION_FILTER_ORDER-order
- *    Butterworth (bilinear transform, pre-warped at the cut-off, two biquads)
- *    run forward and backward (filtfilt), with odd-reflection padding and
- *    steady-state initial conditions at both ends (docs/motions.md);
- *    lowpass_hz = 0: no filtering;
- * 3. velocities and accelerations by second-order central differences on the
- *    uniform grid (second-order one-sided at the ends);
- * 4. values at the frame times by cubic Hermite interpolation (q with qd, qd
- *    with qdd), qdd linearly.
- * Errors (HEXI_EINPUT): cut-off not below the Nyquist frequency, negative,
- * frame times outside the motion or not increasing. out is overwritten; free it
- * with cadin_motion_frames_free. */
-hexi_status cadin_motion_frames_make(const cadin_motion *motion, const double *frame_time, int nframe,
-                                     double lowpass_hz, cadin_motion_frames *out, hexi_error *err);
-void cadin_motion_frames_free(cadin_motion_frames *frames); /* accepts NULL and zeroed */
-
-/* Zero-lag low-pass of one uniformly sampled signal x (n samples at sample_hz)
- * into y (n; may equal x), as in step 2 above. Errors: cut-off <= 0 or not below
- * Nyquist, n < 1. Exposed for tests and for force-plate data. */
-hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, double cutoff_hz, double *y,
-                                   hexi_error *err);
 
 /* ================================================================ external loads
  * OpenSim ExternalLoads .xml: ExternalForce elements that map columns of a
@@ -585,7 +530,7 @@ typedef struct cadin_study {
   int nposture; cadin_study_value *posture; /* coordinate values; over a motion they fix coordinates it lacks */
   char motion[4096];          /* .mot/.sto of the human coordinates, "" = static posture */
   char external_loads[4096];  /* ExternalLoads .xml, "" = none */
-  double lowpass_hz;          /* coordinate filter cut-off, Hz (default CADIN_MOTION_LOWPASS_HZ; 0 = none) */
+  double lowpass_hz;          /* coordinate filter cut-off, Hz (NAN: unset, the study applies the default; 0 = none) */
   double t_from, t_to;        /* analysed time window, s (-INFINITY / INFINITY = whole motion) */
   int nload; cadin_study_load *load; /* known loads on human bodies */
   /* exoskeleton */
@@ -594,19 +539,20 @@ typedef struct cadin_study {
   cadin_exo_placement placement;
   char exo_motion[4096];      /* PRESCRIBED: .mot/.sto whose columns are exoskeleton coordinate names */
   int nattach; cadin_exo_attach *attach; /* (nattach) */
-  /* recruitment */
-  char solver[16];            /* "fast" (default) or "ipopt" */
-  char criterion[32];         /* "poly:3" (default), "poly:P", "minmax" */
-  double actuator_strength;   /* N·m, joint-torque actuators (default 100) */
-  double residual_force;      /* N (default 10; 0 with residual_moment 0: none) */
-  double residual_moment;     /* N·m (default 10) */
+  /* recruitment: unset values ("" or NAN) take the defaults the study applies (docs/study.md) */
+  char solver[16];            /* as written ("fast", "ipopt"), "" = unset; parsed by the study */
+  char criterion[32];         /* as written ("poly:3", "poly:P", "minmax"), "" = unset; parsed by the study */
+  double actuator_strength;   /* N·m, joint-torque actuators, > 0; NAN = unset */
+  double residual_force;      /* N, >= 0 (0 with residual_moment 0: none); NAN = unset */
+  double residual_moment;     /* N·m, >= 0; NAN = unset */
   char residual_body[CADIN_LABEL_MAX]; /* "" = automatic (the pelvis) */
   /* lines of the file, for messages of later checks against the model (0 when absent) */
   int model_line;             /* model: */
   int motion_line;            /* motion: */
   int exo_line;               /* exoskeleton: */
   int recruitment_line;       /* recruitment: (residual body) */
-  int criterion_line;         /* recruitment: criterion: (its power is checked against the solver's range later) */
+  int solver_line;            /* recruitment: solver: */
+  int criterion_line;         /* recruitment: criterion: */
   double length_scale;        /* metres per length_unit of the file */
 } cadin_study;
 
@@ -619,6 +565,10 @@ typedef struct cadin_study {
  * (solver). On failure *study is NULL. */
 hexi_status cadin_study_read(const char *path, cadin_study **study, hexi_error *err);
 void cadin_study_free(cadin_study *study); /* accepts NULL (frees the exo too) */
+/* An empty study specification named after source (a file name or a description for
+ * messages): every value unset (strings "", numbers NAN, the time window the whole motion,
+ * placement attached), for callers that build a study without a file (hexi id --motion). */
+void cadin_study_init(cadin_study *study, const char *source);
 
 #ifdef __cplusplus
 }

@@ -209,11 +209,6 @@ static hexi_status parse_function(reader *r, const xmlNode *node, const char *ow
       if (!(f->x[i] > f->x[i - 1]))
         return fail_at(r, xn, "%s: SimmSpline x values must increase strictly (x[%d] = %g after %g)", owner, i,
                        f->x[i], f->x[i - 1]);
-    f->b = malloc((size_t)nx * sizeof(double));
-    f->c = malloc((size_t)nx * sizeof(double));
-    f->d = malloc((size_t)nx * sizeof(double));
-    if (!f->b || !f->c || !f->d) return hexi_fail(r->err, HEXI_ECOMPUTE, "out of memory");
-    cadin_osim_spline_fit(nx, f->x, f->y, f->b, f->c, f->d);
     return HEXI_OK;
   }
   if (!strcmp(type, "MultiplierFunction")) {

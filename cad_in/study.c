@@ -12,12 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (HEXI_PI / 180.0)
-/* Defaults of the recruitment section, the solver's (SOLVER_ACTUATOR_STRENGTH,
- * SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT in solver.h, which cad_in does not include). */
-#define DEFAULT_ACTUATOR_STRENGTH 100.0 /* N·m */
-#define DEFAULT_RESIDUAL_FORCE 10.0     /* N */
-#define DEFAULT_RESIDUAL_MOMENT 10.0    /* N·m */
+#define DEG HEXI_DEG
 #define DIR_NAMES {"tx", "ty", "tz", "rx", "ry", "rz"}
 
 /* A file named by key (node n): resolved against the study's folder, must exist. */
@@ -268,34 +263,31 @@ static hexi_status read_recruitment(cadin_yaml *c, struct fy_node *n, cadin_stud
   if (st) return st;
   s->recruitment_line = cadin_yaml_line(n);
   struct fy_node *sv = cadin_yaml_get(n, "solver"), *cr = cadin_yaml_get(n, "criterion"), *res = cadin_yaml_get(n, "residuals");
-  if (sv && ((st = cadin_yaml_string(c, sv, "solver", s->solver, sizeof s->solver)) ||
-             (strcmp(s->solver, "fast") && strcmp(s->solver, "ipopt"))))
-    return cadin_yaml_bad(c, sv, "recruitment solver must be fast or ipopt%s%s", "", "");
+  /* the solver and criterion are parsed by the study against the solver's own rules, with these lines */
+  if (sv) {
+    if ((st = cadin_yaml_string(c, sv, "solver", s->solver, sizeof s->solver))) return st;
+    s->solver_line = cadin_yaml_line(sv);
+  }
   if (cr) {
     if ((st = cadin_yaml_string(c, cr, "criterion", s->criterion, sizeof s->criterion))) return st;
     s->criterion_line = cadin_yaml_line(cr);
-    double p;
-    const char *colon = strchr(s->criterion, ':');
-    int ok = !strcmp(s->criterion, "minmax") || !strcmp(s->criterion, "poly") ||
-             (colon && (!strncmp(s->criterion, "poly:", 5) || !strncmp(s->criterion, "polynomial:", 11)) &&
-              cadin_parse_double(colon + 1, &p));
-    if (!ok) return cadin_yaml_bad(c, cr, "criterion '%s' is not poly:P (1 < P <= 5) or minmax%s", s->criterion, "");
   }
   struct fy_node *as = cadin_yaml_get(n, "actuator_strength");
   if ((st = opt_number(c, n, "actuator_strength", &s->actuator_strength))) return st;
-  if (!(s->actuator_strength > 0)) return cadin_yaml_bad(c, as, "actuator_strength must be positive (N m)%s%s", "", "");
+  if (as && !(s->actuator_strength > 0)) return cadin_yaml_bad(c, as, "actuator_strength must be positive (N m)%s%s", "", "");
   if (!res) return HEXI_OK;
   if ((st = cadin_yaml_keys(c, res, "residuals", rk)) || (st = opt_number(c, res, "force", &s->residual_force)) ||
       (st = opt_number(c, res, "moment", &s->residual_moment)))
     return st;
-  if (s->residual_force < 0 || s->residual_moment < 0)
+  if (!(isnan(s->residual_force) || s->residual_force >= 0) || !(isnan(s->residual_moment) || s->residual_moment >= 0))
     return cadin_yaml_bad(c, res, "residual strengths must be >= 0 (N, N m; both 0: no residuals)%s%s", "", "");
   if (cadin_yaml_get(res, "body"))
     return cadin_yaml_string(c, cadin_yaml_get(res, "body"), "body", s->residual_body, sizeof s->residual_body);
   return HEXI_OK;
 }
 
-static void defaults(cadin_study *s, const char *path) {
+void cadin_study_init(cadin_study *s, const char *path) {
+  memset(s, 0, sizeof *s);
   snprintf(s->source, sizeof s->source, "%s", path);
   const char *base = strrchr(path, '/');
   base = base ? base + 1 : path;
@@ -303,15 +295,13 @@ static void defaults(cadin_study *s, const char *path) {
   char *dot = strrchr(s->name, '.');
   if (dot && dot != s->name) *dot = '\0';
   s->fat_fraction = NAN;
-  s->lowpass_hz = CADIN_MOTION_LOWPASS_HZ;
+  s->lowpass_hz = NAN;
   s->t_from = -INFINITY;
   s->t_to = INFINITY;
   s->placement = CADIN_EXO_ATTACHED;
-  snprintf(s->solver, sizeof s->solver, "fast");
-  snprintf(s->criterion, sizeof s->criterion, "poly:3");
-  s->actuator_strength = DEFAULT_ACTUATOR_STRENGTH;
-  s->residual_force = DEFAULT_RESIDUAL_FORCE;
-  s->residual_moment = DEFAULT_RESIDUAL_MOMENT;
+  s->actuator_strength = NAN;
+  s->residual_force = NAN;
+  s->residual_moment = NAN;
   s->length_scale = 1.0;
 }
 
@@ -330,7 +320,7 @@ hexi_status cadin_study_read(const char *path, cadin_study **out, hexi_error *er
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory", path);
     goto done;
   }
-  defaults(s, path);
+  cadin_study_init(s, path);
   if (!root) {
     st = hexi_fail(err, HEXI_EINPUT, "%s: the study file is empty; see docs/study.md", path);
     goto done;

@@ -9,8 +9,11 @@
 
 #include <stdio.h>
 
-struct solver_model;
-struct solver_study;
+struct body_model;
+struct body_kin;
+struct body_subject;
+struct body_scale_report;
+struct study;
 
 #ifdef __cplusplus
 extern "C" {
@@ -88,24 +91,53 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
                                const report_export_options *opt, const char *path, hexi_error *err);
 
 
+/* ---------------------------------------------------------------- models */
+
+/* hexi model-info (docs/model.md): bodies, joints, coordinates, muscles with counts and total
+ * mass, lengths at the pose of kin (the default pose), as text or one JSON object (keys with
+ * units) to fp; scaling (not NULL) adds the subject, the factors and the segment lengths.
+ * path names the model file as given; nskipped counts the elements the reader skipped. */
+hexi_status report_model_info(FILE *fp, const char *path, const struct body_model *model, const struct body_kin *kin,
+                              int nskipped, const struct body_subject *subject,
+                              const struct body_scale_report *scaling, int json, hexi_error *err);
+
 /* ---------------------------------------------------------------- inverse dynamics and studies
  *
  * Writers of hexi id and hexi run (docs/inverse-dynamics.md, docs/study.md). They read the
- * model and the results of a solver_study (solver.h) and never call the solver back. */
+ * model and the results of a study (solver.h) and never call the solver back. */
 
 /* OpenSim's ID .sto header: "Inverse Dynamics Generalized Forces", nRows = nrow, inDegrees=no,
  * then the columns time, <coordinate>_moment (rotational, N·m) or <coordinate>_force
  * (translational, N) in the model's order, tab-separated. */
-void report_id_sto_header(FILE *fp, const struct solver_model *model, int nrow);
+void report_id_sto_header(FILE *fp, const struct body_model *model, int nrow);
 /* One row: time (s) then the ncoord generalized forces. */
 void report_id_sto_row(FILE *fp, double time, int ncoord, const double *tau);
 
-/* Write the outputs of a study that solver_study_run completed into the folder dir (created
+/* The files a completed study can be written as (docs/study.md, docs/inverse-dynamics.md). */
+typedef enum report_study_output {
+  REPORT_ID_STO = 0,          /* inverse_dynamics.sto: OpenSim's ID layout (report_id_sto_*) */
+  REPORT_JOINT_MOMENTS_CSV,   /* joint_moments.csv: net generalized forces and the equation residual */
+  REPORT_JOINT_MOMENTS_JSON,  /* joint_moments.json */
+  REPORT_MUSCLES_CSV,         /* muscles.csv: status, solver, KKT, every recruited unknown's force and activation (run) */
+  REPORT_MUSCLES_JSON,        /* muscles.json (run) */
+  REPORT_REACTIONS_CSV,       /* reactions.csv: joint reactions with muscles, tibia compression, attachments (run) */
+  REPORT_REACTIONS_JSON,      /* reactions.json (run) */
+  REPORT_SUMMARY_JSON,        /* summary.json: model, subject, frames, loads, solver statistics, exoskeleton fit */
+  REPORT_JOINT_LOADS_CSV,     /* every joint's net load (no muscles), parent on child, and tibia compression */
+  REPORT_BODIES_CSV           /* every body's origin and mass centre, the whole body's mass centre (ground, m) */
+} report_study_output;
+
+/* Write n outputs of a study that study_run completed, what[i] to path[i]. Every file goes
+ * through hexi_outfile and all are committed only when all were written: on any error none
+ * is left. HEXI_EINPUT for an output that needs the recruitment of an ID-only study. */
+hexi_status report_study_outputs(const struct study *study, int n, const report_study_output *what,
+                                 const char *const *path, hexi_error *err);
+
+/* Write the outputs of a study that study_run completed into the folder dir (created
  * with its parents when missing): for both modes inverse_dynamics.sto, joint_moments.csv,
- * joint_moments.json and summary.json; for SOLVER_STUDY_RUN also muscles.csv/.json and
- * reactions.csv/.json. Every file goes through hexi_outfile and all are committed only when
- * all were written: on any error none is left. The folder written is noted with hexi_note. */
-hexi_status report_study_write(const struct solver_study *study, const char *dir, hexi_error *err);
+ * joint_moments.json and summary.json; for STUDY_RUN also muscles.csv/.json and
+ * reactions.csv/.json (report_study_outputs). The folder written is noted with hexi_note. */
+hexi_status report_study_write(const struct study *study, const char *dir, hexi_error *err);
 
 #ifdef __cplusplus
 }

@@ -2,18 +2,18 @@
  * (joint moments, muscles, reactions) in CSV and JSON, plus its summary (docs/study.md).
  * Every number carries its unit: CSV column names end in _N, _Nm, _s; JSON has units. */
 #include "reports/reports.h"
-#include "solver/solver.h"
+#include "study/study.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-void report_id_sto_header(FILE *fp, const solver_model *m, int nrow) {
+void report_id_sto_header(FILE *fp, const body_model *m, int nrow) {
   fprintf(fp, "Inverse Dynamics Generalized Forces\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\ntime", nrow,
           m->ncoord + 1);
   for (int c = 0; c < m->ncoord; c++)
-    fprintf(fp, "\t%s_%s", m->coord_name[c], m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
+    fprintf(fp, "\t%s_%s", m->coord_name[c], m->coord_motion[c] == BODY_TRANSLATIONAL ? "force" : "moment");
   fprintf(fp, "\n");
 }
 
@@ -25,19 +25,19 @@ void report_id_sto_row(FILE *fp, double time, int ncoord, const double *tau) {
 
 #define RESIDUAL_UNIT "N for force rows, N m for moment rows (max |C f - d| over all rows)"
 
-static int translational(const solver_model *m, int c) { return m->coord_motion[c] == CADIN_OSIM_TRANSLATIONAL; }
+static int translational(const body_model *m, int c) { return m->coord_motion[c] == BODY_TRANSLATIONAL; }
 
 /* Unit of recruitment unknown i as a column suffix: "N" or "Nm". */
-static const char *unknown_unit(const solver_eq *eq, int i) {
+static const char *unknown_unit(const body_eq *eq, int i) {
   int ref = eq->col_ref[i];
   switch (eq->col_type[i]) {
-  case SOLVER_COL_ACTUATOR: return translational(eq->model, ref) ? "N" : "Nm";
-  case SOLVER_COL_RESIDUAL: return ref < 3 ? "N" : "Nm";
+  case BODY_COL_ACTUATOR: return translational(eq->model, ref) ? "N" : "Nm";
+  case BODY_COL_RESIDUAL: return ref < 3 ? "N" : "Nm";
   default: return "N";
   }
 }
 
-static const char *unknown_type(const solver_eq *eq, int i) {
+static const char *unknown_type(const body_eq *eq, int i) {
   static const char *names[] = {"muscle", "actuator", "residual", "coupler", "reaction", "extra"};
   return names[eq->col_type[i]];
 }
@@ -51,17 +51,17 @@ static int put_json(FILE *fp, cJSON *root) {
   return text ? 0 : -1;
 }
 
-static cJSON *json_head(const solver_study *s) {
+static cJSON *json_head(const study *s) {
   cJSON *o = cJSON_CreateObject();
-  cJSON_AddStringToObject(o, "study", s->spec->name);
+  cJSON_AddStringToObject(o, "study", s->in.name);
   cJSON_AddStringToObject(o, "model", s->model->name);
   return o;
 }
 
 /* ------------------------------------------------------------ joint moments */
 
-static int joint_moments_csv(FILE *fp, const solver_study *s) {
-  const solver_model *m = s->model;
+static int joint_moments_csv(FILE *fp, const study *s) {
+  const body_model *m = s->model;
   fprintf(fp, "time_s");
   for (int c = 0; c < m->ncoord; c++)
     fprintf(fp, ",%s_%s", m->coord_name[c], translational(m, c) ? "force_N" : "moment_Nm");
@@ -74,8 +74,8 @@ static int joint_moments_csv(FILE *fp, const solver_study *s) {
   return 0;
 }
 
-static int joint_moments_json(FILE *fp, const solver_study *s) {
-  const solver_model *m = s->model;
+static int joint_moments_json(FILE *fp, const study *s) {
+  const body_model *m = s->model;
   cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *coords = cJSON_AddArrayToObject(o, "coordinates"),
         *frames = cJSON_AddArrayToObject(o, "frames");
   cJSON_AddStringToObject(units, "time_s", "s");
@@ -102,21 +102,20 @@ static int joint_moments_json(FILE *fp, const solver_study *s) {
 
 /* ------------------------------------------------------------ muscles */
 
-static int is_recruited(const solver_eq *eq, int i) { return eq->prob->kind[i] == SOLVER_UNILATERAL; }
+static int is_recruited(const body_eq *eq, int i) { return eq->col_kind[i] == BODY_UNILATERAL; }
 
-static int muscles_csv(FILE *fp, const solver_study *s) {
-  const solver_eq *eq = s->eq;
-  const solver_problem *p = eq->prob;
+static int muscles_csv(FILE *fp, const study *s) {
+  const body_eq *eq = s->eq, *p = eq;
   fprintf(fp, "time_s,status,method,fallback,iterations,objective,kkt_primal,kkt_stationarity,kkt_complementarity,"
               "equation_residual_N_Nm");
   for (int i = 0; i < p->n; i++)
-    if (is_recruited(eq, i)) fprintf(fp, ",%s_%s", p->name[i], unknown_unit(eq, i));
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_%s", p->col_name[i], unknown_unit(eq, i));
   for (int i = 0; i < p->n; i++)
-    if (is_recruited(eq, i)) fprintf(fp, ",%s_activation", p->name[i]);
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_activation", p->col_name[i]);
   fprintf(fp, "\n");
   for (int f = 0; f < s->nframe; f++) {
-    const double *kkt = s->kkt + 3 * f, *force = s->force + (size_t)f * (size_t)s->n,
-                 *act = s->activation + (size_t)f * (size_t)s->n;
+    const double *kkt = s->kkt + 3 * f, *force = s->force + (size_t)f * (size_t)s->neq_unknown,
+                 *act = s->activation + (size_t)f * (size_t)s->neq_unknown;
     fprintf(fp, "%.8f,%s,%s,%d,%d,%.10g,%.3g,%.3g,%.3g,%.6g", s->time[f], solver_status_name(s->status[f]),
             solver_method_name(s->method[f]), s->fallback[f], s->iterations[f], s->objective[f], kkt[0], kkt[1], kkt[2],
             s->eq_residual[f]);
@@ -129,13 +128,12 @@ static int muscles_csv(FILE *fp, const solver_study *s) {
   return 0;
 }
 
-static int muscles_json(FILE *fp, const solver_study *s) {
-  const solver_eq *eq = s->eq;
-  const solver_problem *p = eq->prob;
+static int muscles_json(FILE *fp, const study *s) {
+  const body_eq *eq = s->eq, *p = eq;
   cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *unknowns = cJSON_AddArrayToObject(o, "unknowns"),
         *frames = cJSON_AddArrayToObject(o, "frames");
-  cJSON_AddStringToObject(o, "criterion", s->spec->criterion);
-  cJSON_AddStringToObject(o, "solver", s->spec->solver);
+  cJSON_AddStringToObject(o, "criterion", s->in.criterion);
+  cJSON_AddStringToObject(o, "solver", s->in.solver);
   cJSON_AddStringToObject(units, "time_s", "s");
   cJSON_AddStringToObject(units, "force", "per unknown: see unknowns[].unit");
   cJSON_AddStringToObject(units, "activation", "force / strength, dimensionless");
@@ -144,16 +142,16 @@ static int muscles_json(FILE *fp, const solver_study *s) {
   for (int i = 0; i < p->n; i++) {
     if (!is_recruited(eq, i)) continue;
     cJSON *e = cJSON_CreateObject();
-    cJSON_AddStringToObject(e, "name", p->name[i]);
+    cJSON_AddStringToObject(e, "name", p->col_name[i]);
     cJSON_AddStringToObject(e, "type", unknown_type(eq, i));
     cJSON_AddStringToObject(e, "unit", strcmp(unknown_unit(eq, i), "N") ? "N m" : "N");
-    cJSON_AddNumberToObject(e, "strength", p->strength[i]);
+    cJSON_AddNumberToObject(e, "strength", p->col_strength[i]);
     cJSON_AddItemToArray(unknowns, e);
     nrec++;
   }
   double *fv = malloc(((size_t)nrec + 1) * sizeof *fv), *av = malloc(((size_t)nrec + 1) * sizeof *av);
   for (int f = 0; f < s->nframe && fv && av; f++) {
-    const double *force = s->force + (size_t)f * (size_t)s->n, *act = s->activation + (size_t)f * (size_t)s->n;
+    const double *force = s->force + (size_t)f * (size_t)s->neq_unknown, *act = s->activation + (size_t)f * (size_t)s->neq_unknown;
     int k = 0;
     for (int i = 0; i < p->n; i++)
       if (is_recruited(eq, i)) {
@@ -183,16 +181,16 @@ static int muscles_json(FILE *fp, const solver_study *s) {
 
 /* ------------------------------------------------------------ reactions */
 
-static int has_reaction(const solver_study *s, int j) { return s->eq->joint_nmobile[j] < 6; }
+static int has_reaction(const study *s, int j) { return s->eq->joint_nmobile[j] < 6; }
 
-static int reactions_csv(FILE *fp, const solver_study *s) {
-  const solver_model *m = s->model;
+static int reactions_csv(FILE *fp, const study *s) {
+  const body_model *m = s->model;
   static const char *comp[] = {"fx_N", "fy_N", "fz_N", "mx_Nm", "my_Nm", "mz_Nm"};
   fprintf(fp, "time_s");
   for (int j = 0; j < m->njoint; j++) {
     if (!has_reaction(s, j)) continue;
     for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s", m->joint_name[j], comp[c]);
-    if (solver_joint_tibia(m, j) >= 0)
+    if (body_joint_tibia(m, j) >= 0)
       fprintf(fp, ",%s_tibia_compression_N,%s_net_tibia_compression_N", m->joint_name[j], m->joint_name[j]);
   }
   int na = s->exo ? s->exo->nattach : 0;
@@ -206,7 +204,7 @@ static int reactions_csv(FILE *fp, const solver_study *s) {
       if (!has_reaction(s, (int)j)) continue;
       const double *r = s->reaction + 6 * ((size_t)f * nj + j);
       for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", r[c]);
-      if (solver_joint_tibia(m, (int)j) >= 0)
+      if (body_joint_tibia(m, (int)j) >= 0)
         fprintf(fp, ",%.10g,%.10g", s->compression[(size_t)f * nj + j], s->net_compression[(size_t)f * nj + j]);
     }
     for (int k = 0; k < na; k++)
@@ -216,8 +214,8 @@ static int reactions_csv(FILE *fp, const solver_study *s) {
   return 0;
 }
 
-static int reactions_json(FILE *fp, const solver_study *s) {
-  const solver_model *m = s->model;
+static int reactions_json(FILE *fp, const study *s) {
+  const body_model *m = s->model;
   size_t nj = (size_t)m->njoint;
   cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *frames = cJSON_AddArrayToObject(o, "frames");
   cJSON_AddStringToObject(units, "time_s", "s");
@@ -236,7 +234,7 @@ static int reactions_json(FILE *fp, const solver_study *s) {
       cJSON *x = cJSON_AddObjectToObject(joints, m->joint_name[j]);
       cJSON_AddItemToObject(x, "force_N", cJSON_CreateDoubleArray(r, 3));
       cJSON_AddItemToObject(x, "moment_Nm", cJSON_CreateDoubleArray(r + 3, 3));
-      if (solver_joint_tibia(m, (int)j) >= 0) {
+      if (body_joint_tibia(m, (int)j) >= 0) {
         cJSON_AddNumberToObject(x, "tibia_compression_N", s->compression[(size_t)f * nj + j]);
         cJSON_AddNumberToObject(x, "net_tibia_compression_N", s->net_compression[(size_t)f * nj + j]);
       }
@@ -258,21 +256,21 @@ static int reactions_json(FILE *fp, const solver_study *s) {
 
 /* ------------------------------------------------------------ summary */
 
-static int summary_json(FILE *fp, const solver_study *s) {
-  const cadin_study *sp = s->spec;
-  const solver_model *m = s->model;
+static int summary_json(FILE *fp, const study *s) {
+  const study_inputs *sp = &s->in;
+  const body_model *m = s->model;
   cJSON *o = cJSON_CreateObject(), *st = cJSON_AddObjectToObject(o, "study"), *mo = cJSON_AddObjectToObject(o, "model");
   cJSON_AddStringToObject(st, "name", sp->name);
   cJSON_AddStringToObject(st, "file", sp->source);
-  cJSON_AddStringToObject(st, "mode", s->mode == SOLVER_STUDY_RUN ? "run" : "id");
-  cJSON_AddStringToObject(mo, "file", s->model_path);
+  cJSON_AddStringToObject(st, "mode", s->mode == STUDY_RUN ? "run" : "id");
+  cJSON_AddStringToObject(mo, "file", sp->model_path);
   cJSON_AddStringToObject(mo, "name", m->name);
   cJSON_AddNumberToObject(mo, "bodies", m->nbody - 1);
   cJSON_AddNumberToObject(mo, "coordinates", m->ncoord);
   cJSON_AddNumberToObject(mo, "muscles", m->nmuscle);
-  cJSON_AddNumberToObject(mo, "mass_kg", solver_model_total_mass(m)); /* with the exoskeleton's segments */
+  cJSON_AddNumberToObject(mo, "mass_kg", body_model_total_mass(m)); /* with the exoskeleton's segments */
   if (s->scaled) {
-    const solver_scale_report *r = &s->scale;
+    const body_scale_report *r = &s->scale;
     cJSON *sub = cJSON_AddObjectToObject(o, "subject"), *sc = cJSON_AddObjectToObject(sub, "scaling");
     cJSON_AddNumberToObject(sub, "height_m", sp->height_m);
     cJSON_AddNumberToObject(sub, "mass_kg", sp->mass_kg);
@@ -301,13 +299,13 @@ static int summary_json(FILE *fp, const solver_study *s) {
   cJSON *ld = cJSON_AddObjectToObject(o, "loads"), *list = cJSON_AddArrayToObject(ld, "study_loads");
   cJSON_AddStringToObject(ld, "external_loads", sp->external_loads);
   cJSON_AddNumberToObject(ld, "external_forces", s->external ? s->external->nforce : 0);
-  for (int i = 0; i < sp->nload; i++) {
-    const cadin_study_load *l = &sp->load[i];
+  for (int i = 0; i < s->nfixed; i++) {
+    const body_fixed_load *l = &s->fixed[i];
     cJSON *e = cJSON_CreateObject();
-    cJSON_AddStringToObject(e, "name", l->name);
-    cJSON_AddStringToObject(e, "body", l->body);
-    cJSON_AddStringToObject(e, "type", l->type == CADIN_LOAD_POINT_MASS ? "point_mass" : "force");
-    if (l->type == CADIN_LOAD_POINT_MASS) cJSON_AddNumberToObject(e, "mass_kg", l->mass);
+    cJSON_AddStringToObject(e, "name", s->fixed_info[i].name);
+    cJSON_AddStringToObject(e, "body", s->fixed_info[i].body);
+    cJSON_AddStringToObject(e, "type", l->point_mass ? "point_mass" : "force");
+    if (l->point_mass) cJSON_AddNumberToObject(e, "mass_kg", l->mass);
     else {
       cJSON_AddItemToObject(e, "force_N", cJSON_CreateDoubleArray(l->force, 3));
       cJSON_AddItemToObject(e, "torque_Nm", cJSON_CreateDoubleArray(l->torque, 3));
@@ -319,15 +317,15 @@ static int summary_json(FILE *fp, const solver_study *s) {
   cJSON *id = cJSON_AddObjectToObject(o, "inverse_dynamics");
   cJSON_AddNumberToObject(id, "worst_equation_residual", s->worst_net_residual);
   cJSON_AddStringToObject(id, "equation_residual_unit", RESIDUAL_UNIT);
-  if (s->mode == SOLVER_STUDY_RUN) {
+  if (s->mode == STUDY_RUN) {
     cJSON *rc = cJSON_AddObjectToObject(o, "recruitment"), *stat = cJSON_AddObjectToObject(rc, "statuses");
     cJSON_AddStringToObject(rc, "solver", sp->solver);
     cJSON_AddStringToObject(rc, "criterion", sp->criterion);
     cJSON_AddNumberToObject(rc, "actuator_strength_Nm", sp->actuator_strength);
     cJSON_AddNumberToObject(rc, "residual_force_N", sp->residual_force);
     cJSON_AddNumberToObject(rc, "residual_moment_Nm", sp->residual_moment);
-    cJSON_AddNumberToObject(rc, "unknowns", s->n);
-    cJSON_AddNumberToObject(rc, "equations", s->eq->prob->m);
+    cJSON_AddNumberToObject(rc, "unknowns", s->neq_unknown);
+    cJSON_AddNumberToObject(rc, "equations", s->eq->m);
     static const solver_status all[] = {SOLVER_OPTIMAL, SOLVER_INFEASIBLE, SOLVER_MAX_ITER, SOLVER_ERROR};
     for (int k = 0; k < 4; k++) {
       int count = 0;
@@ -351,8 +349,8 @@ static int summary_json(FILE *fp, const solver_study *s) {
   if (s->exo) {
     cJSON *x = cJSON_AddObjectToObject(o, "exoskeleton"), *att = cJSON_AddArrayToObject(x, "attachments");
     cJSON_AddStringToObject(x, "file", sp->exo_file);
-    cJSON_AddStringToObject(x, "name", sp->exo->name);
-    cJSON_AddStringToObject(x, "placement", sp->placement == CADIN_EXO_PRESCRIBED ? "prescribed" : "attached");
+    cJSON_AddStringToObject(x, "name", sp->exo_name);
+    cJSON_AddStringToObject(x, "placement", sp->exo_prescribed ? "prescribed" : "attached");
     cJSON_AddStringToObject(x, "motion", sp->exo_motion);
     cJSON_AddNumberToObject(x, "segments", s->exo->nsegment);
     double exo_mass = 0.0;
@@ -374,56 +372,138 @@ static int summary_json(FILE *fp, const solver_study *s) {
   return put_json(fp, o);
 }
 
-/* ------------------------------------------------------------ all files */
+/* ------------------------------------------------------------ net joint loads, body positions */
 
-typedef int (*study_writer)(FILE *fp, const solver_study *s);
+static int sto(FILE *fp, const study *s) {
+  report_id_sto_header(fp, s->model, s->nframe);
+  for (int f = 0; f < s->nframe; f++)
+    report_id_sto_row(fp, s->time[f], s->model->ncoord, s->tau + (size_t)f * (size_t)s->model->ncoord);
+  return 0;
+}
 
-hexi_status report_study_write(const solver_study *s, const char *dir, hexi_error *err) {
-  static const struct {
-    const char *name;
-    study_writer write;
-    int run_only;
-  } files[] = {
-      {"joint_moments.csv", joint_moments_csv, 0}, {"joint_moments.json", joint_moments_json, 0},
-      {"muscles.csv", muscles_csv, 1},             {"muscles.json", muscles_json, 1},
-      {"reactions.csv", reactions_csv, 1},         {"reactions.json", reactions_json, 1},
-      {"summary.json", summary_json, 0},
-  };
-  enum { NFILE = (int)(sizeof files / sizeof files[0]) };
-  hexi_outfile out[NFILE + 1];
-  int open[NFILE + 1];
-  memset(open, 0, sizeof open);
-  hexi_status st = hexi_mkdir_p(dir, err);
-  char path[4096];
-  /* the .sto first (slot NFILE), then the table */
-  if (!st) {
-    snprintf(path, sizeof path, "%s/inverse_dynamics.sto", dir);
-    if (!(st = hexi_outfile_open(&out[NFILE], path, err))) {
-      open[NFILE] = 1;
-      report_id_sto_header(out[NFILE].fp, s->model, s->nframe);
-      for (int f = 0; f < s->nframe; f++)
-        report_id_sto_row(out[NFILE].fp, s->time[f], s->model->ncoord, s->tau + (size_t)f * (size_t)s->model->ncoord);
-    }
+/* Every joint's net load (parent on child, ground axes, about the child-frame origin) and the
+ * tibia compression of it. */
+static int joint_loads_csv(FILE *fp, const study *s) {
+  const body_model *m = s->model;
+  static const char *comp[] = {"fx", "fy", "fz", "mx", "my", "mz"};
+  size_t nj = (size_t)m->njoint;
+  fprintf(fp, "time_s");
+  for (int j = 0; j < m->njoint; j++) {
+    for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s_%s", m->joint_name[j], comp[c], c < 3 ? "N" : "Nm");
+    if (body_joint_tibia(m, j) >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
   }
-  for (int i = 0; i < NFILE && !st; i++) {
-    if (files[i].run_only && s->mode != SOLVER_STUDY_RUN) continue;
-    snprintf(path, sizeof path, "%s/%s", dir, files[i].name);
-    if ((st = hexi_outfile_open(&out[i], path, err))) break;
-    open[i] = 1;
-    if (files[i].write(out[i].fp, s)) st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory writing it", path);
+  fprintf(fp, "\n");
+  for (int f = 0; f < s->nframe; f++) {
+    fprintf(fp, "%.8f", s->time[f]);
+    for (size_t j = 0; j < nj; j++) {
+      const double *W = s->net_joint_load + 6 * ((size_t)f * nj + j);
+      for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", W[c]);
+      if (body_joint_tibia(m, (int)j) >= 0) fprintf(fp, ",%.10g", s->net_compression[(size_t)f * nj + j]);
+    }
+    fprintf(fp, "\n");
+  }
+  return 0;
+}
+
+/* Every body's origin and mass centre, then the whole body's mass centre (ground axes, m). */
+static int bodies_csv(FILE *fp, const study *s) {
+  const body_model *m = s->model;
+  size_t nb = (size_t)m->nbody;
+  fprintf(fp, "time_s");
+  for (int b = 1; b < m->nbody; b++) {
+    const char *n = m->body_name[b];
+    fprintf(fp, ",%s_x_m,%s_y_m,%s_z_m,%s_com_x_m,%s_com_y_m,%s_com_z_m", n, n, n, n, n, n);
+  }
+  fprintf(fp, ",body_com_x_m,body_com_y_m,body_com_z_m\n");
+  for (int f = 0; f < s->nframe; f++) {
+    double mass = 0, com[3] = {0, 0, 0};
+    fprintf(fp, "%.8f", s->time[f]);
+    for (size_t b = 1; b < nb; b++) {
+      const double *o = s->body_origin + 3 * (nb * (size_t)f + b), *c = s->body_com + 3 * (nb * (size_t)f + b);
+      fprintf(fp, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", o[0], o[1], o[2], c[0], c[1], c[2]);
+      mass += m->body_mass[b];
+      for (int k = 0; k < 3; k++) com[k] += m->body_mass[b] * c[k];
+    }
+    for (int k = 0; k < 3; k++) fprintf(fp, ",%.10g", mass > 0 ? com[k] / mass : 0.0);
+    fprintf(fp, "\n");
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ files */
+
+typedef int (*study_writer)(FILE *fp, const study *s);
+
+static const struct {
+  const char *name; /* file name in a study's folder */
+  study_writer write;
+  int run_only;     /* needs the recruitment */
+} OUTPUTS[] = {
+    [REPORT_ID_STO] = {"inverse_dynamics.sto", sto, 0},
+    [REPORT_JOINT_MOMENTS_CSV] = {"joint_moments.csv", joint_moments_csv, 0},
+    [REPORT_JOINT_MOMENTS_JSON] = {"joint_moments.json", joint_moments_json, 0},
+    [REPORT_MUSCLES_CSV] = {"muscles.csv", muscles_csv, 1},
+    [REPORT_MUSCLES_JSON] = {"muscles.json", muscles_json, 1},
+    [REPORT_REACTIONS_CSV] = {"reactions.csv", reactions_csv, 1},
+    [REPORT_REACTIONS_JSON] = {"reactions.json", reactions_json, 1},
+    [REPORT_SUMMARY_JSON] = {"summary.json", summary_json, 0},
+    [REPORT_JOINT_LOADS_CSV] = {"joint_loads.csv", joint_loads_csv, 0},
+    [REPORT_BODIES_CSV] = {"bodies.csv", bodies_csv, 0},
+};
+enum { NOUTPUT = (int)(sizeof OUTPUTS / sizeof OUTPUTS[0]) };
+
+hexi_status report_study_outputs(const study *s, int n, const report_study_output *what, const char *const *path,
+                                 hexi_error *err) {
+  hexi_outfile out[NOUTPUT];
+  int open = 0;
+  hexi_status st = n > NOUTPUT ? hexi_fail(err, HEXI_EINPUT, "%d outputs asked; at most %d", n, NOUTPUT) : HEXI_OK;
+  for (int i = 0; i < n && !st; i++) {
+    if ((int)what[i] < 0 || (int)what[i] >= NOUTPUT)
+      st = hexi_fail(err, HEXI_EINPUT, "%s: no such study output (%d)", path[i], (int)what[i]);
+    else if (OUTPUTS[what[i]].run_only && s->mode != STUDY_RUN)
+      st = hexi_fail(err, HEXI_EINPUT, "%s: %s needs the recruitment (a run, or hexi id --muscles)", path[i],
+                     OUTPUTS[what[i]].name);
+  }
+  for (int i = 0; i < n && !st; i++) {
+    if ((st = hexi_outfile_open(&out[i], path[i], err))) break;
+    open++;
+    if (OUTPUTS[what[i]].write(out[i].fp, s)) st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory writing it", path[i]);
   }
   int committed = 0;
-  for (int i = 0; i <= NFILE; i++) {
-    if (!open[i]) continue;
+  for (int i = 0; i < open; i++) {
     if (st) {
       hexi_outfile_abort(&out[i]);
     } else if ((st = hexi_outfile_commit(&out[i], err)) && committed) {
-      hexi_warn("%s: %d output file%s had already been replaced when this one failed; the others in the folder "
-                "are from an earlier run", dir, committed, committed == 1 ? "" : "s");
+      hexi_warn("%d of the output files had already been replaced when %s failed; the others are from an earlier run",
+                committed, path[i]);
     } else {
       committed += !st;
     }
   }
-  if (!st) hexi_note("%s: %s of %d frame%s written", dir, s->mode == SOLVER_STUDY_RUN ? "inverse dynamics, muscles, reactions" : "inverse dynamics", s->nframe, s->nframe == 1 ? "" : "s");
+  return st;
+}
+
+hexi_status report_study_write(const study *s, const char *dir, hexi_error *err) {
+  static const report_study_output all[] = {REPORT_ID_STO,       REPORT_JOINT_MOMENTS_CSV, REPORT_JOINT_MOMENTS_JSON,
+                                            REPORT_MUSCLES_CSV,  REPORT_MUSCLES_JSON,      REPORT_REACTIONS_CSV,
+                                            REPORT_REACTIONS_JSON, REPORT_SUMMARY_JSON};
+  enum { NALL = (int)(sizeof all / sizeof all[0]) };
+  char paths[NALL][4096];
+  const char *path[NALL];
+  report_study_output what[NALL];
+  int n = 0;
+  hexi_status st = hexi_mkdir_p(dir, err);
+  for (int i = 0; i < NALL && !st; i++) {
+    if (OUTPUTS[all[i]].run_only && s->mode != STUDY_RUN) continue;
+    if (snprintf(paths[n], sizeof paths[n], "%s/%s", dir, OUTPUTS[all[i]].name) >= (int)sizeof paths[n])
+      st = hexi_fail(err, HEXI_EINPUT, "%s: the folder's path is too long", dir);
+    path[n] = paths[n];
+    what[n++] = all[i];
+  }
+  if (!st) st = report_study_outputs(s, n, what, path, err);
+  if (!st)
+    hexi_note("%s: %s of %d frame%s written", dir,
+              s->mode == STUDY_RUN ? "inverse dynamics, muscles, reactions" : "inverse dynamics", s->nframe,
+              s->nframe == 1 ? "" : "s");
   return st;
 }

@@ -161,13 +161,4 @@ hexi_status solver_lp_phase1(const solver_problem *prob, solver_workspace *ws, s
  * times max(1, |scaled d_j|). */
 #define SOLVER_INFEASIBLE_TOL 1e-7
 
-/* Net load of every body (dynamics.c): body_force = m a - m g - sum of known forces,
- * body_moment = I alpha + w x I w - known moments about the mass centre (solver_dyn). */
-void solver_body_loads(const solver_model *model, const solver_kin *kin, solver_dyn *dyn, int nload,
-                       const solver_load *load);
-
-/* d q_other / d q_coord (kinematics.c): 1 for coord itself, the coupler's slope for its
- * dependents, 0 otherwise (and for other < 0). */
-double solver_coord_rate(const solver_model *model, const solver_kin *kin, int other, int coord);
-
 #endif

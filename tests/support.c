@@ -1,7 +1,8 @@
 #include "support.h"
 
 #include "cad_in/cad_in.h"
-#include "solver/solver.h"
+#include "body/body_internal.h"
+#include "study/study.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -77,14 +78,14 @@ void test_write_text(const char *path, const char *text) {
   assert_int_equal(fclose(fp), 0);
 }
 
-struct solver_model *test_load_model(const char *path, const char *text) {
+struct body_model *test_load_model(const char *path, const char *text) {
   hexi_error err;
   hexi_error_clear(&err);
   cadin_osim_model *spec = NULL;
-  solver_model *model = NULL;
+  body_model *model = NULL;
   hexi_status st = text ? cadin_osim_read_memory(text, strlen(text), path, &spec, &err)
                         : cadin_osim_read(path, &spec, &err);
-  if (!st) st = solver_model_compile(spec, &model, &err);
+  if (!st) st = body_model_compile(spec, &model, &err);
   cadin_osim_free(spec);
   if (st) fail_msg("%s", err.msg);
   return model;
@@ -108,4 +109,59 @@ double test_csv_first(const char *path, const char *name) {
   }
   free(text);
   return v;
+}
+
+/* The recursion over the joint tree that hexi's inverse dynamics used before it went through
+ * the equations (kept here as an independent check of body_eq_net_forces): subtree sums of
+ * the net body loads, the moment moved to each joint's child-frame origin, then the
+ * projection on every coordinate's axes. */
+void test_tree_inverse_dynamics(const body_model *m, const body_kin *k, body_dyn *d, int nload, const body_load *load,
+                                double *tau, double *joint_force, double *joint_moment) {
+  body_net_loads(m, k, d, nload, load);
+  /* subtree sums, children before parents (reverse tree order): force, and moment about
+   * the ground origin accumulated in joint_moment first */
+  for (int j = 0; j < m->njoint; j++) {
+    int cb = m->joint_child[j];
+    double t[3];
+    hexi_v3_copy(joint_force + 3 * j, d->body_force + 3 * cb);
+    hexi_v3_cross(t, d->com_pos + 3 * cb, d->body_force + 3 * cb);
+    hexi_v3_add(joint_moment + 3 * j, d->body_moment + 3 * cb, t);
+  }
+  for (int j = m->njoint - 1; j >= 0; j--) {
+    int pj = m->body_joint[m->joint_parent[j]];
+    if (pj < 0) continue;
+    hexi_v3_add(joint_force + 3 * pj, joint_force + 3 * pj, joint_force + 3 * j);
+    hexi_v3_add(joint_moment + 3 * pj, joint_moment + 3 * pj, joint_moment + 3 * j);
+  }
+  for (int j = 0; j < m->njoint; j++) { /* moment about the joint origin: M_o = M_0 - o x F */
+    double t[3];
+    hexi_v3_cross(t, k->joint_origin + 3 * j, joint_force + 3 * j);
+    hexi_v3_sub(joint_moment + 3 * j, joint_moment + 3 * j, t);
+  }
+  for (int c = 0; c < m->ncoord; c++) {
+    double sum = 0.0;
+    for (int j = 0; j < m->njoint; j++)
+      for (int a = 0; a < 6; a++) {
+        double s = body_coord_rate(m, k, m->joint_axis_coord[6 * j + a], c);
+        if (s == 0.0) continue;
+        const double *u = k->joint_axis_g + 18 * j + 3 * a;
+        sum += s * k->joint_rate[6 * j + a] * hexi_v3_dot(u, a < 3 ? joint_moment + 3 * j : joint_force + 3 * j);
+      }
+    tau[c] = sum;
+  }
+}
+
+solver_result test_solve_eq(const body_eq *eq, solver_problem **prob, solver_workspace **ws) {
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_criterion crit = {SOLVER_POLYNOMIAL, SOLVER_POWER_DEFAULT};
+  if (!*prob) *prob = study_problem_create(eq, crit);
+  assert_non_null(*prob);
+  study_problem_update(eq, *prob);
+  if (!*ws) *ws = solver_workspace_create(*prob, &err);
+  assert_non_null(*ws);
+  solver_result res;
+  if (solver_solve(*prob, NULL, *ws, &res, &err)) fail_msg("%s", err.msg);
+  assert_int_equal(res.status, SOLVER_OPTIMAL);
+  return res;
 }

@@ -10,6 +10,13 @@
 #include <cmocka.h>
 
 #include "core/core.h"
+#include "solver/solver.h"
+
+struct body_model;
+struct body_kin;
+struct body_dyn;
+struct body_load;
+struct body_eq;
 
 /* Path of a scratch file in the build tree, unique per test executable:
  * HEXI_TEST_TMP/<prog>-<name>. Returns a static buffer (one of 8 rotating). */
@@ -24,13 +31,24 @@ int test_run_hexi_split(const char *args, const char *out_path, const char *err_
 char *test_read_file(const char *path, size_t *len);
 int test_file_exists(const char *path);
 /* An OpenSim model compiled from path, or from text (named path in messages) when text is
- * not NULL; fails the test on any error. Free with solver_model_destroy. */
-struct solver_model *test_load_model(const char *path, const char *text);
+ * not NULL; fails the test on any error. Free with body_model_destroy. */
+struct body_model *test_load_model(const char *path, const char *text);
 /* Write text to path (replacing it); fails the test when it cannot. */
 void test_write_text(const char *path, const char *text);
 /* Value in the first data row of a CSV file under column name (text columns skipped);
  * NAN when the column is absent; fails the test when the file cannot be read. */
 double test_csv_first(const char *path, const char *name);
+/* Inverse dynamics by the recursion over the joint tree (an independent check of the
+ * equations' net forces): tau (ncoord), the force each joint's parent exerts on its child
+ * (njoint x 3) and its moment about the child-frame origin (njoint x 3), ground axes; dyn's
+ * net body loads are filled on the way. kin and dyn hold the frame's kinematics and
+ * dynamics. */
+void test_tree_inverse_dynamics(const struct body_model *m, const struct body_kin *k, struct body_dyn *d, int nload,
+                                const struct body_load *load, double *tau, double *joint_force, double *joint_moment);
+/* Solve the recruitment of filled equations eq with the fast path (polynomial p = 3); the
+ * solver problem and workspace are made on first use (*prob, *ws NULL) and reused; fails the
+ * test unless optimal. The result's arrays belong to *ws. */
+solver_result test_solve_eq(const struct body_eq *eq, solver_problem **prob, solver_workspace **ws);
 /* Angle between two vectors, rad. */
 double test_angle(const double a[3], const double b[3]);
 

@@ -35,8 +35,26 @@
 
 /* ------------------------------------------------------------ comparing */
 
+/* Joints and attachments whose reactions the equations leave undetermined, set by a test
+ * (NULL-terminated): their reaction columns ("<name>_fx_N" .. "<name>_mz_Nm") and JSON
+ * objects ("<name>") are not compared (see MOVED_LOOP_REACTIONS). */
+static const char *const *undetermined;
+
+static int undetermined_column(const char *name) {
+  static const char *const comp[] = {"fx_N", "fy_N", "fz_N", "mx_Nm", "my_Nm", "mz_Nm"};
+  for (int i = 0; undetermined && undetermined[i]; i++) {
+    size_t n = strlen(undetermined[i]);
+    if (strcmp(name, undetermined[i]) == 0) return 1; /* a JSON object */
+    if (strncmp(name, undetermined[i], n) || name[n] != '_') continue;
+    for (int c = 0; c < 6; c++)
+      if (strcmp(name + n + 1, comp[c]) == 0) return 1;
+  }
+  return 0;
+}
+
 /* Fields that report how a solve went rather than what it found. */
 static int diagnostic(const char *name) {
+  if (undetermined_column(name)) return 1;
   return strstr(name, "kkt") || strstr(name, "residual") || strstr(name, "iterations") || strcmp(name, "primal") == 0 ||
          strcmp(name, "stationarity") == 0 || strcmp(name, "complementarity") == 0;
 }
@@ -334,11 +352,32 @@ static void study(const char *cmd, const char *name, const char *const *files, d
 static void run_crouch(void **state) { study("run", "crouch", RUN_FILES, RTOL); }
 static void run_crouch_knee_exo(void **state) { study("run", "crouch_knee_exo", RUN_FILES, RTOL); }
 static void run_squat(void **state) { study("run", "squat", RUN_FILES, RTOL); }
-static void run_squat_knee_exo(void **state) { study("run", "squat_knee_exo", RUN_FILES, RTOL); }
 static void id_crouch(void **state) { study("id", "crouch", ID_FILES, RTOL); }
 static void id_crouch_knee_exo(void **state) { study("id", "crouch_knee_exo", ID_FILES, RTOL); }
 static void id_squat(void **state) { study("id", "squat", ID_FILES, RTOL); }
-static void id_squat_knee_exo(void **state) { study("id", "squat_knee_exo", ID_FILES, RTOL); }
+
+/* Moved on purpose (docs/architecture.md, "What moved"): the exoskeleton on a motion is placed
+ * at every time frame on the filtered human coordinates, and its speeds and accelerations are
+ * the placement's (body_exo_place_motion); before, it was placed at the motion's raw rows and
+ * its fitted coordinates filtered with the human's, which met the attachments only to the
+ * accuracy of a linear filter of a nonlinear constraint (6.5e-7 rad). Measured against the
+ * previous version on the bundled squat with the knee exoskeleton: net moments and forces
+ * within 2.7e-3 of max(column's largest value, 1 N or N m) (pelvis_tx_force 2.65e-3 N, hip
+ * flexion 1.5e-3 of 54 N m), muscle forces within 4.1e-4 of their column's largest. */
+#define MOVED_EXO_PLACEMENT 5e-3
+/* Not comparable: the loop human knee - thigh strap - exoskeleton hinge - rail - shank strap
+ * is closed by rigid attachments whose reactions cost nothing, so the equations leave a
+ * lateral squeeze around it undetermined: the recruitment's reactions there are one of many
+ * (they jumped by up to 215 N between neighbouring frames before and after the move). The
+ * tibia compression columns are compared (they do not depend on it). */
+static const char *const MOVED_LOOP_REACTIONS[] = {"knee_r", "knee", "shank_rail", "thigh_strap", "shank_strap", NULL};
+
+static void run_squat_knee_exo(void **state) {
+  undetermined = MOVED_LOOP_REACTIONS;
+  study("run", "squat_knee_exo", RUN_FILES, MOVED_EXO_PLACEMENT);
+  undetermined = NULL;
+}
+static void id_squat_knee_exo(void **state) { study("id", "squat_knee_exo", ID_FILES, MOVED_EXO_PLACEMENT); }
 
 /* hexi id straight from OpenSim files, with the net joint loads and the body positions. */
 static void id_motion(void **state) {

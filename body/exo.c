@@ -1,18 +1,19 @@
-/* exo_model.c — the exoskeleton in the musculoskeletal model (solver.h, "exoskeleton in the
+/* exo.c — the exoskeleton in the musculoskeletal model (body.h, "exoskeleton in the
  * model"; docs/exoskeleton.md, "In the model: placement, attachments, cables"):
- *   solver_exo_add     the exoskeleton specification appended to the OpenSim specification
+ *   body_exo_add     the exoskeleton specification appended to the OpenSim specification
  *                      (bodies, a six-mobility root joint per root segment, its joints and
  *                      coordinates), before the model is compiled;
- *   solver_exo_create  attachments, cables and the fitted coordinates resolved to ids;
- *   solver_exo_place   the exoskeleton coordinates fitted to the attachments each frame
+ *   body_exo_create  attachments, cables and the fitted coordinates resolved to ids;
+ *   body_exo_place   the exoskeleton coordinates fitted to the attachments each frame
  *                      (Levenberg–Marquardt with an analytic Jacobian from the joint axes that
- *                      solver_kinematics leaves, through the derivative of the rotation
- *                      logarithm: one kinematics pass per trial step);
- *   solver_exo_fill    the attachment reactions as extra columns of C f = d;
- *   solver_exo_cable_loads, solver_exo_reaction.
+ *                      body_kinematics leaves, through the derivative of the rotation
+ *                      logarithm: one kinematics pass per trial step), and
+ *                      body_exo_place_motion, which also gives their rates;
+ *   body_exo_fill    the attachment reactions as extra columns of C f = d;
+ *   body_exo_cable_loads, body_exo_reaction.
  * The damped Gauss–Newton loop is a few lines over LAPACK's dposv; no library in Debian fits
  * poses of hexi's own joint tree. */
-#include "solver/solver_internal.h"
+#include "body/body_internal.h"
 
 #include <float.h>
 #include <stdlib.h>
@@ -36,23 +37,18 @@ void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const in
                                               symmetric part of R */
 #define EXO_COST_ZERO 1e-40                /* m^2: a weighted misfit this small is an exact fit */
 
-/* The compiled exoskeleton with the private arrays place needs. Callers see the first member. */
-typedef struct exo_full {
-  solver_exo pub;
-  int nroot;
-  int *root_joint;  /* model joint of each root segment (nroot) */
-  int *root_attach; /* first attachment on the root's subtree, -1 none (nroot) */
-  int *attach_root; /* root index of each attachment's exoskeleton body (nattach) */
-  int *coord_rot;   /* 1 when exoskeleton coordinate i is rotational (ncoord) */
+/* The state of one worker's placements (body.h). */
+struct body_exo_data {
+  int started;      /* 1 after the first placement (later ones start from the last) */
   int *fit;         /* exoskeleton coordinate index of each coordinate fitted in this placement (ncoord) */
-  char **extra_name;/* owned names of the extra columns (nextra) */
-  /* x->work, carved: */
   double *prev;     /* fitted values of the previous placement per exoskeleton coordinate (ncoord) */
   double *J;        /* Jacobian of the weighted residual, column-major (nextra x ncoord) */
   double *res, *res_try;            /* weighted residuals, m (nextra each) */
   double *A;        /* damped normal matrix (ncoord x ncoord) */
   double *g, *delta, *q_keep;       /* (ncoord each) */
-} exo_full;
+  double *q_side, *q_plus, *q_minus; /* coordinates along the path of body_exo_place_motion (model ncoord each) */
+  hexi_arena *arena;
+};
 
 /* ---------------------------------------------------------------- small geometry */
 
@@ -77,7 +73,7 @@ static void rot_log(const double R[9], double phi[3]) {
 }
 
 /* Pose (p, R) of a frame given in body b (local p, R) in ground, for kinematics kin. */
-static void frame_in_ground(const solver_kin *kin, int b, const double *local, double p[3], double R[9]) {
+static void frame_in_ground(const body_kin *kin, int b, const double *local, double p[3], double R[9]) {
   const double *Rb = kin->body_R + 9 * b;
   hexi_m3_vec(p, Rb, local);
   hexi_v3_add(p, p, kin->body_p + 3 * b);
@@ -86,7 +82,7 @@ static void frame_in_ground(const solver_kin *kin, int b, const double *local, d
 
 /* Misfit of attachment a: translation of E's origin from T in T's axes (m), then the rotation
  * log(R_T^T R_E) (rad). */
-static void attach_misfit(const solver_exo *x, const solver_kin *kin, int a, double e[6]) {
+static void attach_misfit(const body_exo *x, const body_kin *kin, int a, double e[6]) {
   double pE[3], RE[9], pT[3], RT[9], d[3], Rrel[9];
   frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
   frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
@@ -96,13 +92,13 @@ static void attach_misfit(const solver_exo *x, const solver_kin *kin, int a, dou
   rot_log(Rrel, e + 3);
 }
 
-/* Weighted residual (nextra): the constrained misfits, rotations times SOLVER_EXO_FIT_LENGTH_M. */
-static void residual(const solver_exo *x, const solver_kin *kin, double *r) {
+/* Weighted residual (nextra): the constrained misfits, rotations times BODY_EXO_FIT_LENGTH_M. */
+static void residual(const body_exo *x, const body_kin *kin, double *r) {
   for (int a = 0, i = 0; a < x->nattach; a++) {
     double e[6];
     attach_misfit(x, kin, a, e);
     for (int dir = 0; dir < 6; dir++)
-      if (x->attach_constrain[6 * a + dir]) r[i++] = dir < 3 ? e[dir] : SOLVER_EXO_FIT_LENGTH_M * e[dir];
+      if (x->attach_constrain[6 * a + dir]) r[i++] = dir < 3 ? e[dir] : BODY_EXO_FIT_LENGTH_M * e[dir];
   }
 }
 
@@ -112,7 +108,7 @@ static double sum_sq(const double *r, int n) {
   return s;
 }
 
-/* ---------------------------------------------------------------- solver_exo_add */
+/* ---------------------------------------------------------------- body_exo_add */
 
 static int is_root(const cadin_exo *exo, int s) {
   for (int j = 0; j < exo->njoint; j++)
@@ -303,7 +299,7 @@ static hexi_status add_joint(const name_check *c, cadin_osim_model *spec, cadin_
   return HEXI_OK;
 }
 
-hexi_status solver_exo_add(cadin_osim_model *spec, const cadin_exo *exo, hexi_error *err) {
+hexi_status body_exo_add(cadin_osim_model *spec, const cadin_exo *exo, hexi_error *err) {
   name_check c = {exo, err};
   int nroot = 0, njc = 0;
   for (int s = 0; s < exo->nsegment; s++) nroot += is_root(exo, s);
@@ -358,71 +354,34 @@ hexi_status solver_exo_add(cadin_osim_model *spec, const cadin_exo *exo, hexi_er
   return HEXI_OK;
 }
 
-/* ---------------------------------------------------------------- solver_exo_create */
+/* ---------------------------------------------------------------- body_exo_create */
 
-void solver_exo_destroy(solver_exo *x) {
-  if (!x) return;
-  exo_full *e = (exo_full *)x;
-  free(x->segment_body);
-  free(x->coord);
-  free(x->fitted);
-  if (x->attach_name)
-    for (int a = 0; a < x->nattach; a++) free(x->attach_name[a]);
-  free(x->attach_name);
-  free(x->attach_exo_body);
-  free(x->attach_human_body);
-  free(x->attach_E);
-  free(x->attach_T);
-  free(x->attach_constrain);
-  if (e->extra_name)
-    for (int k = 0; k < x->nextra; k++) free(e->extra_name[k]);
-  free(e->extra_name);
-  free(x->extra);
-  free(x->extra_attach);
-  free(x->extra_dir);
-  free(x->cable_point_body);
-  free(x->cable_point_start);
-  free(x->work);
-  free(e->root_joint);
-  free(e->root_attach);
-  free(e->attach_root);
-  free(e->coord_rot);
-  free(e->fit);
-  free(e);
-}
-
-void solver_exo_reset(solver_exo *x) { x->started = 0; }
-
-static char *dup_str(const char *s) {
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d) memcpy(d, s, n);
-  return d;
+void body_exo_destroy(body_exo *x) {
+  if (x) hexi_arena_destroy(x->arena);
 }
 
 static hexi_status oom(hexi_error *err) { return hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the exoskeleton"); }
 
-/* Root index (into e->root_joint) of model body b, an exoskeleton body; -1 when none. */
-static int root_of(const exo_full *e, int b) {
-  const solver_model *m = e->pub.model;
+/* Root index (into x->root_joint) of model body b, an exoskeleton body; -1 when none. */
+static int root_of(const body_exo *x, int b) {
+  const body_model *m = x->model;
   int j = m->body_joint[b];
-  while (j >= 0 && m->joint_parent[j] != SOLVER_GROUND) j = m->body_joint[m->joint_parent[j]];
-  for (int r = 0; r < e->nroot; r++)
-    if (e->root_joint[r] == j) return r;
+  while (j >= 0 && m->joint_parent[j] != BODY_GROUND) j = m->body_joint[m->joint_parent[j]];
+  for (int r = 0; r < x->nroot; r++)
+    if (x->root_joint[r] == j) return r;
   return -1;
 }
 
-static hexi_status resolve_attach(exo_full *e, const cadin_exo *exo, const cadin_exo_attach *at, int a,
+static hexi_status resolve_attach(body_exo *x, const cadin_exo *exo, const cadin_exo_attach *at, int a,
                                   const char *source, hexi_error *err) {
-  solver_exo *x = &e->pub;
-  const solver_model *m = x->model;
+  const body_model *m = x->model;
   int f = -1;
   for (int i = 0; i < exo->nframe && f < 0; i++)
     if (!strcmp(exo->frame[i].name, at->frame)) f = i;
   if (f < 0)
     return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' names exoskeleton frame '%s', which %s lacks; use one "
                      "of its frames", source, at->line, at->name, at->frame, exo->source);
-  int h = !strcmp(at->body, "ground") ? SOLVER_GROUND : solver_model_body(m, at->body);
+  int h = !strcmp(at->body, "ground") ? BODY_GROUND : body_model_body(m, at->body);
   if (h < 0)
     return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' names body '%s', which the model lacks", source,
                      at->line, at->name, at->body);
@@ -436,7 +395,7 @@ static hexi_status resolve_attach(exo_full *e, const cadin_exo *exo, const cadin
     return hexi_fail(err, HEXI_EINPUT, "%s:%d: attachment '%s' constrains no direction; constrain at least one of tx, "
                      "ty, tz, rx, ry, rz", source, at->line, at->name);
   const cadin_exo_frame *fr = &exo->frame[f];
-  if (!(x->attach_name[a] = dup_str(at->name))) return oom(err);
+  if (!(x->attach_name[a] = hexi_arena_strdup(x->arena, at->name))) return oom(err);
   x->attach_exo_body[a] = x->segment_body[fr->segment_id];
   x->attach_human_body[a] = h;
   double *E = x->attach_E + 12 * a, *T = x->attach_T + 12 * a;
@@ -450,162 +409,192 @@ static hexi_status resolve_attach(exo_full *e, const cadin_exo *exo, const cadin
   return HEXI_OK;
 }
 
-hexi_status solver_exo_create(const solver_model *m, const cadin_exo *exo, int nattach, const cadin_exo_attach *attach,
-                              const char *source, solver_exo **out, hexi_error *err) {
-  *out = NULL;
-  exo_full *e = calloc(1, sizeof *e);
-  if (!e) return oom(err);
-  solver_exo *x = &e->pub;
-  x->model = m;
-  hexi_status st = HEXI_OK;
-  x->nsegment = exo->nsegment;
-  x->segment_body = calloc((size_t)x->nsegment + 1, sizeof *x->segment_body);
-  x->fitted = calloc((size_t)m->ncoord + 1, sizeof *x->fitted);
-  int nroot = 0, ncoord = 0;
-  for (int s = 0; s < exo->nsegment; s++) nroot += is_root(exo, s);
-  for (int j = 0; j < exo->njoint; j++) ncoord += exo->joint[j].type != CADIN_JOINT_FIXED;
-  ncoord += 6 * nroot;
-  e->root_joint = calloc((size_t)nroot + 1, sizeof *e->root_joint);
-  e->root_attach = calloc((size_t)nroot + 1, sizeof *e->root_attach);
-  x->coord = calloc((size_t)ncoord + 1, sizeof *x->coord);
-  e->coord_rot = calloc((size_t)ncoord + 1, sizeof *e->coord_rot);
-  e->fit = calloc((size_t)ncoord + 1, sizeof *e->fit);
-  if (!x->segment_body || !x->fitted || !e->root_joint || !e->root_attach || !x->coord || !e->coord_rot || !e->fit) {
-    st = oom(err);
-    goto fail;
-  }
+/* Segments, root joints and coordinates of exo in the model (roots first: tx, ty, tz, rx, ry, rz). */
+static hexi_status resolve_coordinates(body_exo *x, const cadin_exo *exo, hexi_error *err) {
+  const body_model *m = x->model;
   for (int s = 0; s < exo->nsegment; s++) {
-    x->segment_body[s] = solver_model_body(m, exo->segment[s].name);
-    if (x->segment_body[s] < 0) {
-      st = hexi_fail(err, HEXI_EINPUT, "%s: exoskeleton segment '%s' is not in model '%s'; add the exoskeleton with "
-                     "solver_exo_add before compiling", exo->source, exo->segment[s].name, m->name);
-      goto fail;
-    }
+    x->segment_body[s] = body_model_body(m, exo->segment[s].name);
+    if (x->segment_body[s] < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: exoskeleton segment '%s' is not in model '%s'; add the exoskeleton with "
+                       "body_exo_add before compiling", exo->source, exo->segment[s].name, m->name);
   }
-  /* coordinates: roots first (tx, ty, tz, rx, ry, rz), then the joints' */
   for (int s = 0; s < exo->nsegment; s++) {
     if (!is_root(exo, s)) continue;
     char name[2 * CADIN_LABEL_MAX];
     snprintf(name, sizeof name, "%s%s", exo->segment[s].name, EXO_ROOT_SUFFIX);
-    int j = solver_model_joint(m, name);
-    if (j < 0) {
-      st = hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no root joint '%s'; add the exoskeleton with "
-                     "solver_exo_add", exo->source, m->name, name);
-      goto fail;
-    }
-    e->root_joint[e->nroot] = j;
-    e->root_attach[e->nroot++] = -1;
+    int j = body_model_joint(m, name);
+    if (j < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no root joint '%s'; add the exoskeleton with "
+                       "body_exo_add", exo->source, m->name, name);
+    x->root_joint[x->nroot] = j;
+    x->root_attach[x->nroot++] = -1;
     static const int order[6] = {3, 4, 5, 0, 1, 2};
     for (int i = 0; i < 6; i++) {
-      e->coord_rot[x->ncoord] = order[i] < 3;
+      x->coord_rot[x->ncoord] = order[i] < 3;
       x->coord[x->ncoord++] = m->joint_axis_coord[6 * j + order[i]];
     }
   }
   for (int j = 0; j < exo->njoint; j++) {
     if (exo->joint[j].type == CADIN_JOINT_FIXED) continue;
-    int c = solver_model_coord(m, exo->joint[j].name);
-    if (c < 0) {
-      st = hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no coordinate '%s'; add the exoskeleton with "
-                     "solver_exo_add", exo->source, m->name, exo->joint[j].name);
-      goto fail;
-    }
-    e->coord_rot[x->ncoord] = exo->joint[j].type != CADIN_JOINT_PRISMATIC;
+    int c = body_model_coord(m, exo->joint[j].name);
+    if (c < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: model '%s' has no coordinate '%s'; add the exoskeleton with "
+                       "body_exo_add", exo->source, m->name, exo->joint[j].name);
+    x->coord_rot[x->ncoord] = exo->joint[j].type != CADIN_JOINT_PRISMATIC;
     x->coord[x->ncoord++] = c;
   }
   for (int i = 0; i < x->ncoord; i++) x->fitted[x->coord[i]] = !m->coord_locked[x->coord[i]];
-  /* attachments */
-  x->nattach = nattach;
-  size_t na = (size_t)nattach + 1;
-  x->attach_name = calloc(na, sizeof *x->attach_name);
-  x->attach_exo_body = calloc(na, sizeof *x->attach_exo_body);
-  x->attach_human_body = calloc(na, sizeof *x->attach_human_body);
-  x->attach_E = calloc(12 * na, sizeof *x->attach_E);
-  x->attach_T = calloc(12 * na, sizeof *x->attach_T);
-  x->attach_constrain = calloc(6 * na, sizeof *x->attach_constrain);
-  e->attach_root = calloc(na, sizeof *e->attach_root);
-  if (!x->attach_name || !x->attach_exo_body || !x->attach_human_body || !x->attach_E || !x->attach_T ||
-      !x->attach_constrain || !e->attach_root) {
-    st = oom(err);
-    goto fail;
-  }
-  for (int a = 0; a < nattach && !st; a++) st = resolve_attach(e, exo, &attach[a], a, source, err);
-  if (st) goto fail;
-  for (int a = 0; a < nattach; a++) {
-    int r = e->attach_root[a] = root_of(e, x->attach_exo_body[a]);
-    if (r >= 0 && e->root_attach[r] < 0) e->root_attach[r] = a;
-    for (int d = 0; d < 6; d++) x->nextra += x->attach_constrain[6 * a + d];
-  }
-  /* extra columns: free, one per constrained direction */
+  return HEXI_OK;
+}
+
+/* The extra columns of the attachments: free, one per constrained direction. */
+static hexi_status extra_columns(body_exo *x, hexi_error *err) {
   static const char *const dir_name[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
-  size_t nx = (size_t)x->nextra + 1;
-  x->extra = calloc(nx, sizeof *x->extra);
-  x->extra_attach = calloc(nx, sizeof *x->extra_attach);
-  x->extra_dir = calloc(nx, sizeof *x->extra_dir);
-  e->extra_name = calloc(nx, sizeof *e->extra_name);
-  if (!x->extra || !x->extra_attach || !x->extra_dir || !e->extra_name) {
-    st = oom(err);
-    goto fail;
-  }
-  for (int a = 0, k = 0; a < nattach; a++)
+  for (int a = 0, k = 0; a < x->nattach; a++)
     for (int d = 0; d < 6; d++) {
       if (!x->attach_constrain[6 * a + d]) continue;
       size_t len = strlen(x->attach_name[a]) + 4;
-      if (!(e->extra_name[k] = malloc(len))) {
-        st = oom(err);
-        goto fail;
-      }
-      snprintf(e->extra_name[k], len, "%s_%s", x->attach_name[a], dir_name[d]);
-      solver_extra_column col = {e->extra_name[k], x->attach_exo_body[a], x->attach_human_body[a], SOLVER_FREE, 0.0,
-                                 INFINITY};
+      char *name = hexi_arena_alloc(x->arena, len, 1);
+      if (!name) return oom(err);
+      snprintf(name, len, "%s_%s", x->attach_name[a], dir_name[d]);
+      body_extra_column col = {name, x->attach_exo_body[a], x->attach_human_body[a], BODY_FREE, 0.0, INFINITY};
       x->extra[k] = col;
       x->extra_attach[k] = a;
       x->extra_dir[k++] = d;
     }
-  /* cables */
-  x->ncable = exo->ncable;
-  x->cable = exo->cable;
-  x->cable_point_start = calloc((size_t)x->ncable + 1, sizeof *x->cable_point_start);
-  if (!x->cable_point_start) {
-    st = oom(err);
-    goto fail;
-  }
-  for (int c = 0; c < x->ncable; c++) x->nload += exo->cable[c].npoint;
-  x->cable_point_body = calloc((size_t)x->nload + 1, sizeof *x->cable_point_body);
-  if (!x->cable_point_body) {
-    st = oom(err);
-    goto fail;
-  }
-  for (int c = 0, p = 0; c < x->ncable; c++) {
-    x->cable_point_start[c] = p;
-    for (int i = 0; i < exo->cable[c].npoint; i++) x->cable_point_body[p++] = x->segment_body[exo->cable[c].point_segment_id[i]];
-  }
-  x->cable_point_start[x->ncable] = x->nload;
-  /* fit workspace: prev, J, two residuals, A, g, delta, q_keep */
-  size_t nc = (size_t)x->ncoord, nr = (size_t)x->nextra;
-  x->work = calloc(nc + nr * nc + 2 * nr + nc * nc + 3 * nc + 1, sizeof *x->work);
-  if (!x->work) {
-    st = oom(err);
-    goto fail;
-  }
-  e->prev = x->work;
-  e->J = e->prev + nc;
-  e->res = e->J + nr * nc;
-  e->res_try = e->res + nr;
-  e->A = e->res_try + nr;
-  e->g = e->A + nc * nc;
-  e->delta = e->g + nc;
-  e->q_keep = e->delta + nc;
-  *out = x;
   return HEXI_OK;
-fail:
-  solver_exo_destroy(x);
-  return st;
 }
 
-/* ---------------------------------------------------------------- solver_exo_place */
+/* The cables, copied: points in their bodies' frames, constant tensions or series. */
+static void copy_cables(body_exo *x, const cadin_exo *exo) {
+  int p = 0, k = 0;
+  for (int c = 0; c < x->ncable; c++) {
+    const cadin_exo_cable *cb = &exo->cable[c];
+    x->cable_name[c] = hexi_arena_strdup(x->arena, cb->name);
+    x->cable_point_start[c] = p;
+    for (int i = 0; i < cb->npoint; i++, p++) {
+      x->cable_point_body[p] = x->segment_body[cb->point_segment_id[i]];
+      hexi_v3_copy(x->cable_point + 3 * p, cb->point + 3 * i);
+    }
+    x->cable_tension[c] = cb->nsample ? NAN : cb->tension;
+    x->cable_sample_start[c] = k;
+    for (int i = 0; i < cb->nsample; i++, k++) {
+      x->cable_time[k] = cb->time[i];
+      x->cable_force[k] = cb->force[i];
+    }
+  }
+  x->cable_point_start[x->ncable] = p;
+  x->cable_sample_start[x->ncable] = k;
+}
+
+hexi_status body_exo_create(const body_model *m, const cadin_exo *exo, int nattach, const cadin_exo_attach *attach,
+                            const char *source, body_exo **out, hexi_error *err) {
+  *out = NULL;
+  hexi_arena *ar = hexi_arena_create(0);
+  body_exo *x = hexi_arena_alloc(ar, 1, sizeof *x);
+  if (!x) {
+    hexi_arena_destroy(ar);
+    return oom(err);
+  }
+  x->arena = ar;
+  x->model = m;
+  int nroot = 0, ncoord = 0, nsample = 0;
+  for (int s = 0; s < exo->nsegment; s++) nroot += is_root(exo, s);
+  for (int j = 0; j < exo->njoint; j++) ncoord += exo->joint[j].type != CADIN_JOINT_FIXED;
+  ncoord += 6 * nroot;
+  x->nsegment = exo->nsegment;
+  x->nattach = nattach;
+  x->ncable = exo->ncable;
+  for (int c = 0; c < exo->ncable; c++) {
+    x->nload += exo->cable[c].npoint;
+    nsample += exo->cable[c].nsample;
+  }
+  size_t na = (size_t)nattach;
+  x->segment_body = hexi_arena_alloc(ar, (size_t)x->nsegment, sizeof *x->segment_body);
+  x->fitted = hexi_arena_alloc(ar, (size_t)m->ncoord, sizeof *x->fitted);
+  x->root_joint = hexi_arena_alloc(ar, (size_t)nroot, sizeof *x->root_joint);
+  x->root_attach = hexi_arena_alloc(ar, (size_t)nroot, sizeof *x->root_attach);
+  x->coord = hexi_arena_alloc(ar, (size_t)ncoord, sizeof *x->coord);
+  x->coord_rot = hexi_arena_alloc(ar, (size_t)ncoord, sizeof *x->coord_rot);
+  x->attach_name = hexi_arena_alloc(ar, na, sizeof *x->attach_name);
+  x->attach_exo_body = hexi_arena_alloc(ar, na, sizeof *x->attach_exo_body);
+  x->attach_human_body = hexi_arena_alloc(ar, na, sizeof *x->attach_human_body);
+  x->attach_E = hexi_arena_alloc(ar, 12 * na, sizeof *x->attach_E);
+  x->attach_T = hexi_arena_alloc(ar, 12 * na, sizeof *x->attach_T);
+  x->attach_constrain = hexi_arena_alloc(ar, 6 * na, sizeof *x->attach_constrain);
+  x->cable_name = hexi_arena_alloc(ar, (size_t)x->ncable, sizeof *x->cable_name);
+  x->cable_point_start = hexi_arena_alloc(ar, (size_t)x->ncable + 1, sizeof *x->cable_point_start);
+  x->cable_point_body = hexi_arena_alloc(ar, (size_t)x->nload, sizeof *x->cable_point_body);
+  x->cable_point = hexi_arena_alloc(ar, 3 * (size_t)x->nload, sizeof *x->cable_point);
+  x->cable_tension = hexi_arena_alloc(ar, (size_t)x->ncable, sizeof *x->cable_tension);
+  x->cable_sample_start = hexi_arena_alloc(ar, (size_t)x->ncable + 1, sizeof *x->cable_sample_start);
+  x->cable_time = hexi_arena_alloc(ar, (size_t)nsample, sizeof *x->cable_time);
+  x->cable_force = hexi_arena_alloc(ar, (size_t)nsample, sizeof *x->cable_force);
+  hexi_status st = hexi_arena_failed(ar) ? oom(err) : resolve_coordinates(x, exo, err);
+  for (int a = 0; a < nattach && !st; a++) st = resolve_attach(x, exo, &attach[a], a, source, err);
+  for (int a = 0; a < nattach && !st; a++) {
+    int r = root_of(x, x->attach_exo_body[a]);
+    if (r >= 0 && x->root_attach[r] < 0) x->root_attach[r] = a;
+    for (int d = 0; d < 6; d++) x->nextra += x->attach_constrain[6 * a + d];
+  }
+  if (!st) {
+    x->extra = hexi_arena_alloc(ar, (size_t)x->nextra, sizeof *x->extra);
+    x->extra_attach = hexi_arena_alloc(ar, (size_t)x->nextra, sizeof *x->extra_attach);
+    x->extra_dir = hexi_arena_alloc(ar, (size_t)x->nextra, sizeof *x->extra_dir);
+    st = hexi_arena_failed(ar) ? oom(err) : extra_columns(x, err);
+  }
+  if (!st) {
+    copy_cables(x, exo);
+    if (hexi_arena_failed(ar)) st = oom(err);
+  }
+  if (st) {
+    body_exo_destroy(x);
+    return st;
+  }
+  *out = x;
+  return HEXI_OK;
+}
+
+body_exo_data *body_exo_data_create(const body_exo *x) {
+  hexi_arena *ar = hexi_arena_create(0);
+  body_exo_data *w = hexi_arena_alloc(ar, 1, sizeof *w);
+  if (!w) {
+    hexi_arena_destroy(ar);
+    return NULL;
+  }
+  w->arena = ar;
+  size_t nc = (size_t)x->ncoord, nr = (size_t)x->nextra, nq = (size_t)x->model->ncoord;
+  w->fit = hexi_arena_alloc(ar, nc, sizeof *w->fit);
+  w->prev = hexi_arena_alloc(ar, nc, sizeof *w->prev);
+  w->J = hexi_arena_alloc(ar, nr * nc, sizeof *w->J);
+  w->res = hexi_arena_alloc(ar, nr, sizeof *w->res);
+  w->res_try = hexi_arena_alloc(ar, nr, sizeof *w->res_try);
+  w->A = hexi_arena_alloc(ar, nc * nc, sizeof *w->A);
+  w->g = hexi_arena_alloc(ar, nc, sizeof *w->g);
+  w->delta = hexi_arena_alloc(ar, nc, sizeof *w->delta);
+  w->q_keep = hexi_arena_alloc(ar, nc, sizeof *w->q_keep);
+  w->q_side = hexi_arena_alloc(ar, nq, sizeof *w->q_side);
+  w->q_plus = hexi_arena_alloc(ar, nq, sizeof *w->q_plus);
+  w->q_minus = hexi_arena_alloc(ar, nq, sizeof *w->q_minus);
+  if (hexi_arena_failed(ar)) {
+    hexi_arena_destroy(ar);
+    return NULL;
+  }
+  return w;
+}
+
+void body_exo_data_destroy(body_exo_data *w) {
+  if (w) hexi_arena_destroy(w->arena);
+}
+
+void body_exo_data_reset(body_exo_data *w) {
+  if (w) w->started = 0;
+}
+
+/* ---------------------------------------------------------------- body_exo_place */
 
 /* 1 when joint j is on the path from body b to the ground. */
-static int on_path(const solver_model *m, int b, int j) {
+static int on_path(const body_model *m, int b, int j) {
   for (int jj = m->body_joint[b]; jj >= 0; jj = m->body_joint[m->joint_parent[jj]])
     if (jj == j) return 1;
   return 0;
@@ -628,9 +617,8 @@ static void log_jacobian(const double phi[3], double Jinv[9]) {
  * translation axes) every body below its joint; E's origin moves with v, E turns with w;
  * translations give R_T^T v, rotations J_l^-1(phi) R_T^T w. Exoskeleton coordinates drive no
  * couplers and no human body. */
-static void jacobian(exo_full *e, const solver_kin *kin, int nfit) {
-  solver_exo *x = &e->pub;
-  const solver_model *m = x->model;
+static void jacobian(const body_exo *x, body_exo_data *e, const body_kin *kin, int nfit) {
+  const body_model *m = x->model;
   int nr = x->nextra;
   memset(e->J, 0, (size_t)nr * (size_t)nfit * sizeof *e->J);
   for (int a = 0, row = 0; a < x->nattach; a++) {
@@ -661,7 +649,7 @@ static void jacobian(exo_full *e, const solver_kin *kin, int nfit) {
       hexi_m3_vec(dT + 3, Jinv, t);
       double *col = e->J + (size_t)i * nr;
       for (int d = 0, k = row; d < 6; d++)
-        if (x->attach_constrain[6 * a + d]) col[k++] = d < 3 ? dT[d] : SOLVER_EXO_FIT_LENGTH_M * dT[d];
+        if (x->attach_constrain[6 * a + d]) col[k++] = d < 3 ? dT[d] : BODY_EXO_FIT_LENGTH_M * dT[d];
     }
     for (int d = 0; d < 6; d++) row += x->attach_constrain[6 * a + d];
   }
@@ -669,13 +657,12 @@ static void jacobian(exo_full *e, const solver_kin *kin, int nfit) {
 
 /* Closed-form first guess: each root segment turned and moved so that its first attachment's
  * E coincides with T, with the other coordinates as in q. kin holds kinematics of q. */
-static void first_guess(exo_full *e, const int *prescribed, double *q, const solver_kin *kin) {
-  solver_exo *x = &e->pub;
-  const solver_model *m = x->model;
-  for (int r = 0; r < e->nroot; r++) {
-    int a = e->root_attach[r];
+static void first_guess(const body_exo *x, const int *prescribed, double *q, const body_kin *kin) {
+  const body_model *m = x->model;
+  for (int r = 0; r < x->nroot; r++) {
+    int a = x->root_attach[r];
     if (a < 0) continue;
-    int j = e->root_joint[r], root = m->joint_child[j];
+    int j = x->root_joint[r], root = m->joint_child[j];
     double pE[3], RE[9], pT[3], RT[9], d[3], p_rE[3], R_rE[9], R_new[9], p_new[3], R_xyz[9];
     frame_in_ground(kin, x->attach_exo_body[a], x->attach_E + 12 * a, pE, RE);
     frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
@@ -700,14 +687,14 @@ static void first_guess(exo_full *e, const int *prescribed, double *q, const sol
   }
 }
 
-static double step_size(const exo_full *e, int nfit, const double *delta) {
+static double step_size(const body_exo *x, const body_exo_data *e, int nfit, const double *delta) {
   double worst = 0.0;
   for (int i = 0; i < nfit; i++)
-    worst = fmax(worst, fabs(delta[i]) * (e->coord_rot[e->fit[i]] ? SOLVER_EXO_FIT_LENGTH_M : 1.0));
+    worst = fmax(worst, fabs(delta[i]) * (x->coord_rot[e->fit[i]] ? BODY_EXO_FIT_LENGTH_M : 1.0));
   return worst;
 }
 
-static void report_fit(const solver_exo *x, const solver_kin *kin, int iterations, solver_exo_fit *fit) {
+static void report_fit(const body_exo *x, const body_kin *kin, int iterations, body_exo_fit *fit) {
   if (!fit) return;
   fit->iterations = iterations;
   fit->max_translation_m = fit->max_rotation_rad = 0.0;
@@ -720,7 +707,7 @@ static void report_fit(const solver_exo *x, const solver_kin *kin, int iteration
       if (!x->attach_constrain[6 * a + d]) continue;
       if (d < 3) fit->max_translation_m = fmax(fit->max_translation_m, fabs(e[d]));
       else fit->max_rotation_rad = fmax(fit->max_rotation_rad, fabs(e[d]));
-      double v = d < 3 ? e[d] : SOLVER_EXO_FIT_LENGTH_M * e[d];
+      double v = d < 3 ? e[d] : BODY_EXO_FIT_LENGTH_M * e[d];
       w += v * v;
     }
     if (w > worst) {
@@ -730,30 +717,29 @@ static void report_fit(const solver_exo *x, const solver_kin *kin, int iteration
   }
 }
 
-hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, solver_kin *kin, solver_exo_fit *fit,
-                             hexi_error *err) {
-  exo_full *e = (exo_full *)x;
-  const solver_model *m = x->model;
+hexi_status body_exo_place(const body_exo *x, body_exo_data *e, const int *prescribed, double *q, body_kin *kin,
+                           body_exo_fit *fit, hexi_error *err) {
+  const body_model *m = x->model;
   int nfit = 0, nr = x->nextra;
   for (int i = 0; i < x->ncoord; i++) {
     int c = x->coord[i];
     if (x->fitted[c] && !(prescribed && prescribed[c])) e->fit[nfit++] = i;
   }
   hexi_status st;
-  if (x->started)
+  if (e->started)
     for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->prev[e->fit[i]];
-  if ((st = solver_kinematics(m, q, kin, err))) return st;
-  if (!x->started) {
-    first_guess(e, prescribed, q, kin);
-    if ((st = solver_kinematics(m, q, kin, err))) return st;
+  if ((st = body_kinematics(m, q, kin, err))) return st;
+  if (!e->started) {
+    first_guess(x, prescribed, q, kin);
+    if ((st = body_kinematics(m, q, kin, err))) return st;
   }
   int iter = 0;
   if (nfit > 0 && nr > 0) {
     residual(x, kin, e->res);
     double cost = sum_sq(e->res, nr), lambda = EXO_LM_LAMBDA0;
-    while (iter < SOLVER_EXO_FIT_MAX_ITER && cost > EXO_COST_ZERO) {
+    while (iter < BODY_EXO_FIT_MAX_ITER && cost > EXO_COST_ZERO) {
       iter++;
-      jacobian(e, kin, nfit);
+      jacobian(x, e, kin, nfit);
       for (int i = 0; i < nfit; i++) {
         e->q_keep[i] = q[x->coord[e->fit[i]]];
         double gi = 0.0;
@@ -778,7 +764,7 @@ hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, so
         dposv_("L", &nfit, &one, e->A, &nfit, e->delta, &nfit, &info);
         if (info == 0) {
           for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->q_keep[i] + e->delta[i];
-          if ((st = solver_kinematics(m, q, kin, err))) return st;
+          if ((st = body_kinematics(m, q, kin, err))) return st;
           residual(x, kin, e->res_try);
           double cost_try = sum_sq(e->res_try, nr);
           if (isfinite(cost_try) && cost_try < cost) {
@@ -786,12 +772,12 @@ hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, so
             cost = cost_try;
             memcpy(e->res, e->res_try, (size_t)nr * sizeof *e->res);
             lambda = fmax(lambda * EXO_LM_DOWN, EXO_LM_LAMBDA_MIN);
-            if (step_size(e, nfit, e->delta) < SOLVER_EXO_FIT_TOL) done = 1;
+            if (step_size(x, e, nfit, e->delta) < BODY_EXO_FIT_TOL) done = 1;
             break;
           }
         }
         for (int i = 0; i < nfit; i++) q[x->coord[e->fit[i]]] = e->q_keep[i];
-        if (step_size(e, nfit, e->delta) < SOLVER_EXO_FIT_TOL && info == 0) done = 1;
+        if (step_size(x, e, nfit, e->delta) < BODY_EXO_FIT_TOL && info == 0) done = 1;
         lambda *= EXO_LM_UP;
         if (lambda > EXO_LM_LAMBDA_MAX) done = 1;
       }
@@ -800,21 +786,56 @@ hexi_status solver_exo_place(solver_exo *x, const int *prescribed, double *q, so
                          "(misfit not finite); check the attachments and the human posture");
       if (done) break;
     }
-    if ((st = solver_kinematics(m, q, kin, err))) return st;
+    if ((st = body_kinematics(m, q, kin, err))) return st;
   }
   for (int i = 0; i < nfit; i++) e->prev[e->fit[i]] = q[x->coord[e->fit[i]]];
   for (int i = 0; i < nfit; i++)
     if (!isfinite(q[x->coord[e->fit[i]]]))
       return hexi_fail(err, HEXI_ECOMPUTE, "placing the exoskeleton: coordinate '%s' diverged",
                        m->coord_name[x->coord[e->fit[i]]]);
-  x->started = 1;
+  e->started = 1;
   report_fit(x, kin, iter, fit);
   return HEXI_OK;
 }
 
+/* q + t qd + t^2/2 qdd for the coordinates the placement does not fit, into out; the fitted
+ * ones from start (the placement at t = 0, a close first guess). */
+static void along_path(const body_exo *x, const int *prescribed, const double *q, const double *qd,
+                       const double *qdd, double t, const double *start, double *out) {
+  const body_model *m = x->model;
+  for (int c = 0; c < m->ncoord; c++) {
+    int fitted = x->fitted[c] && !(prescribed && prescribed[c]);
+    out[c] = fitted ? start[c] : q[c] + t * qd[c] + 0.5 * t * t * qdd[c];
+  }
+}
+
+hexi_status body_exo_place_motion(const body_exo *x, body_exo_data *e, const int *prescribed, double *q, double *qd,
+                                  double *qdd, body_kin *kin, body_exo_fit *fit, hexi_error *err) {
+  const body_model *m = x->model;
+  hexi_status st = body_exo_place(x, e, prescribed, q, kin, fit, err);
+  if (st) return st;
+  const double h = BODY_EXO_RATE_STEP_S;
+  size_t bytes = (size_t)m->ncoord * sizeof *q;
+  memcpy(e->q_side, q, bytes);
+  /* both side placements start from the placement at q (e->prev) */
+  along_path(x, prescribed, q, qd, qdd, h, e->q_side, e->q_plus);
+  if ((st = body_exo_place(x, e, prescribed, e->q_plus, kin, NULL, err))) return st;
+  for (int i = 0; i < x->ncoord; i++) e->prev[i] = e->q_side[x->coord[i]];
+  along_path(x, prescribed, q, qd, qdd, -h, e->q_side, e->q_minus);
+  if ((st = body_exo_place(x, e, prescribed, e->q_minus, kin, NULL, err))) return st;
+  for (int i = 0; i < x->ncoord; i++) {
+    int c = x->coord[i];
+    e->prev[i] = e->q_side[c]; /* the next frame starts from this frame's placement */
+    if (!x->fitted[c] || (prescribed && prescribed[c])) continue;
+    qd[c] = (e->q_plus[c] - e->q_minus[c]) / (2.0 * h);
+    qdd[c] = (e->q_plus[c] - 2.0 * q[c] + e->q_minus[c]) / (h * h);
+  }
+  return body_kinematics(m, q, kin, err);
+}
+
 /* ---------------------------------------------------------------- equilibrium */
 
-void solver_exo_fill(const solver_exo *x, solver_eq *eq, const solver_kin *kin, const solver_dyn *dyn,
+void body_exo_fill(const body_exo *x, body_eq *eq, const body_kin *kin, const body_dyn *dyn,
                      int first_extra) {
   static const double zero[3] = {0, 0, 0};
   for (int k = 0; k < x->nextra; k++) {
@@ -824,16 +845,16 @@ void solver_exo_fill(const solver_exo *x, solver_eq *eq, const solver_kin *kin, 
     frame_in_ground(kin, x->attach_human_body[a], x->attach_T + 12 * a, pT, RT);
     int ax = d % 3;
     hexi_v3_set(u, RT[ax], RT[3 + ax], RT[6 + ax]); /* T's axis in ground */
-    solver_eq_set_extra(eq, dyn, first_extra + k, d < 3 ? u : zero, pE, d < 3 ? zero : u);
+    body_eq_set_extra(eq, dyn, first_extra + k, d < 3 ? u : zero, pE, d < 3 ? zero : u);
   }
 }
 
-void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double *f, int first_extra, int k,
+void body_exo_reaction(const body_exo *x, const body_eq *eq, const double *f, int first_extra, int k,
                          double force[3], double moment[3]) {
   /* A force column along u at E's origin puts (u, (E - com) x u) on the exoskeleton body's
    * block, a moment column (0, u): the forces sum to the reaction force, and the moment
    * about E's origin is the sum of the moment columns' entries alone. */
-  const solver_problem *p = eq->prob;
+  const body_eq *p = eq;
   hexi_v3_set(force, 0, 0, 0);
   hexi_v3_set(moment, 0, 0, 0);
   int body = x->attach_exo_body[k];
@@ -849,28 +870,28 @@ void solver_exo_reaction(const solver_exo *x, const solver_eq *eq, const double 
 }
 
 /* Tension of cable c at time t, N: constant, or linear between samples and held beyond. */
-static double cable_tension(const cadin_exo_cable *c, double t) {
-  if (c->nsample == 0) return c->tension;
-  return hexi_interp_linear(c->nsample, c->time, c->force, 1, t);
+static double cable_tension(const body_exo *x, int c, double t) {
+  if (!isnan(x->cable_tension[c])) return x->cable_tension[c];
+  int k = x->cable_sample_start[c];
+  return hexi_interp_linear(x->cable_sample_start[c + 1] - k, x->cable_time + k, x->cable_force + k, 1, t);
 }
 
-void solver_exo_cable_loads(const solver_exo *x, const solver_kin *kin, double t, solver_load *out) {
+void body_exo_cable_loads(const body_exo *x, const body_kin *kin, double t, body_load *out) {
   for (int c = 0; c < x->ncable; c++) {
-    const cadin_exo_cable *cb = &x->cable[c];
-    double tension = cable_tension(cb, t);
-    int start = x->cable_point_start[c];
-    for (int i = 0; i < cb->npoint; i++) {
-      solver_load *ld = &out[start + i];
+    double tension = cable_tension(x, c, t);
+    int start = x->cable_point_start[c], npoint = x->cable_point_start[c + 1] - start;
+    for (int i = 0; i < npoint; i++) {
+      body_load *ld = &out[start + i];
       ld->body = x->cable_point_body[start + i];
       const double *Rb = kin->body_R + 9 * ld->body;
-      hexi_m3_vec(ld->point, Rb, cb->point + 3 * i);
+      hexi_m3_vec(ld->point, Rb, x->cable_point + 3 * (start + i));
       hexi_v3_add(ld->point, ld->point, kin->body_p + 3 * ld->body);
       hexi_v3_set(ld->force, 0, 0, 0);
       hexi_v3_set(ld->torque, 0, 0, 0);
     }
     /* each straight piece pulls both its ends towards each other */
-    for (int i = 0; i + 1 < cb->npoint; i++) {
-      solver_load *a = &out[start + i], *b = &out[start + i + 1];
+    for (int i = 0; i + 1 < npoint; i++) {
+      body_load *a = &out[start + i], *b = &out[start + i + 1];
       double u[3];
       hexi_v3_sub(u, b->point, a->point);
       if (hexi_v3_normalize(u) == 0.0) continue;

@@ -1,9 +1,10 @@
 /* model.c — compile an OpenSim model specification (cad_in) into the immutable
- * solver_model: the ground as body 0, the joint tree in order, names resolved to ids,
- * functions copied. Everything that can be wrong with the names and the tree is found
- * here, once, with the file and line it came from.
+ * body_model: the ground as body 0, the joint tree in order, names resolved to ids,
+ * functions compiled (function.c). Everything that can be wrong with the names and the
+ * tree is found here, once, with the file and line it came from. Every array lives in the
+ * model's arena.
  */
-#include "solver/solver.h"
+#include "body/body_internal.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -17,9 +18,8 @@
 
 typedef struct compiler {
   const cadin_osim_model *spec;
-  solver_model *m;
+  body_model *m;
   hexi_error *err;
-  int cap_func;
 } compiler;
 
 static hexi_status fail_line(compiler *c, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -38,120 +38,72 @@ static int find_name(char **names, int n, const char *name) {
   return -1;
 }
 
-int solver_model_body(const solver_model *m, const char *name) { return find_name(m->body_name, m->nbody, name); }
-int solver_model_joint(const solver_model *m, const char *name) { return find_name(m->joint_name, m->njoint, name); }
-int solver_model_coord(const solver_model *m, const char *name) { return find_name(m->coord_name, m->ncoord, name); }
-int solver_model_muscle(const solver_model *m, const char *name) { return find_name(m->muscle_name, m->nmuscle, name); }
+int body_model_body(const body_model *m, const char *name) { return find_name(m->body_name, m->nbody, name); }
+int body_model_joint(const body_model *m, const char *name) { return find_name(m->joint_name, m->njoint, name); }
+int body_model_coord(const body_model *m, const char *name) { return find_name(m->coord_name, m->ncoord, name); }
+int body_model_muscle(const body_model *m, const char *name) { return find_name(m->muscle_name, m->nmuscle, name); }
 
-double solver_model_total_mass(const solver_model *m) {
+double body_model_total_mass(const body_model *m) {
   double total = 0;
   for (int b = 0; b < m->nbody; b++) total += m->body_mass[b];
   return total;
 }
 
-void solver_model_default_q(const solver_model *m, double *q) {
+void body_model_default_q(const body_model *m, double *q) {
   memcpy(q, m->coord_default, (size_t)m->ncoord * sizeof *q);
 }
 
-static void free_names(char **names, int n) {
-  if (!names) return;
-  for (int i = 0; i < n; i++) free(names[i]);
-  free(names);
+void body_model_destroy(body_model *m) {
+  if (m) hexi_arena_destroy(m->arena);
 }
 
-void solver_model_destroy(solver_model *m) {
-  if (!m) return;
-  free_names(m->body_name, m->nbody);
-  free(m->body_mass);
-  free(m->body_com);
-  free(m->body_inertia);
-  free(m->body_joint);
-  free_names(m->joint_name, m->njoint);
-  free_names(m->joint_type, m->njoint);
-  free(m->joint_parent);
-  free(m->joint_child);
-  free(m->joint_parent_p);
-  free(m->joint_parent_R);
-  free(m->joint_child_p);
-  free(m->joint_child_R);
-  free(m->joint_axis);
-  free(m->joint_axis_coord);
-  free(m->joint_axis_func);
-  free_names(m->coord_name, m->ncoord);
-  free(m->coord_joint);
-  free(m->coord_motion);
-  free(m->coord_default);
-  free(m->coord_range);
-  free(m->coord_locked);
-  free(m->coord_clamped);
-  free(m->coord_coupler);
-  free_names(m->coupler_name, m->ncoupler);
-  free(m->coupler_indep);
-  free(m->coupler_dep);
-  free(m->coupler_func);
-  free_names(m->muscle_name, m->nmuscle);
-  free(m->muscle_type);
-  free(m->muscle_max_isometric_force);
-  free(m->muscle_optimal_fiber_length);
-  free(m->muscle_tendon_slack_length);
-  free(m->muscle_pennation);
-  free(m->muscle_point_start);
-  free_names(m->point_name, m->npoint);
-  free(m->point_muscle);
-  free(m->point_type);
-  free(m->point_body);
-  free(m->point_location);
-  free(m->point_coord);
-  free(m->point_range);
-  free(m->point_func);
-  for (int f = 0; f < m->nfunc; f++) cadin_osim_function_clear(&m->func[f]);
-  free(m->func);
-  free(m);
-}
-
-/* Add a copy of f to the model's functions; its id in *id. */
+/* Compile function f of the specification into the model's next function slot; its id in *id. */
 static hexi_status add_func(compiler *c, const cadin_osim_function *f, int *id) {
-  solver_model *m = c->m;
-  if (m->nfunc == c->cap_func) {
-    int cap = c->cap_func ? 2 * c->cap_func : 64;
-    cadin_osim_function *p = realloc(m->func, (size_t)cap * sizeof *p);
-    if (!p) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
-    m->func = p;
-    c->cap_func = cap;
-  }
-  hexi_status st = cadin_osim_function_copy(&m->func[m->nfunc], f, c->err);
-  if (st) return st;
+  body_model *m = c->m;
+  body_func_compile(m, m->nfunc, f);
   *id = m->nfunc++;
   return HEXI_OK;
 }
 
-static char *dup_name(const char *s) {
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d) memcpy(d, s, n);
-  return d;
+static char *dup_name(compiler *c, const char *s) { return hexi_arena_strdup(c->m->arena, s); }
+
+/* Functions of the specification and the numbers they need: six per joint, one per coupler,
+ * three per moving path point. */
+static void count_funcs(const cadin_osim_model *s, int *nfunc, int *ndata) {
+  *nfunc = *ndata = 0;
+  for (int j = 0; j < s->njoint; j++)
+    for (int a = 0; a < 6; a++, ++*nfunc) *ndata += body_func_data_size(&s->joint[j].axis[a].function);
+  for (int i = 0; i < s->ncoupler; i++, ++*nfunc) *ndata += body_func_data_size(&s->coupler[i].function);
+  for (int i = 0; i < s->nmuscle; i++)
+    for (int p = 0; p < s->muscle[i].npoint; p++)
+      if (s->muscle[i].point[p].type == CADIN_OSIM_MOVING)
+        for (int k = 0; k < 3; k++, ++*nfunc) *ndata += body_func_data_size(&s->muscle[i].point[p].function[k]);
 }
 
-#define ALLOC(ptr, count) (((ptr) = calloc((size_t)(count) + 1, sizeof *(ptr))) == NULL) /* +1: never calloc(0) */
+#define ALLOC(ptr, count) ((ptr) = hexi_arena_alloc(a, (size_t)(count), sizeof *(ptr)))
 
-static hexi_status alloc_arrays(solver_model *m, hexi_error *err) {
-  int nb = m->nbody, nj = m->njoint, nc = m->ncoord, nk = m->ncoupler, nm = m->nmuscle, np = m->npoint;
-  if (ALLOC(m->body_name, nb) || ALLOC(m->body_mass, nb) || ALLOC(m->body_com, 3 * nb) ||
-      ALLOC(m->body_inertia, 9 * nb) || ALLOC(m->body_joint, nb) || ALLOC(m->joint_name, nj) ||
-      ALLOC(m->joint_type, nj) || ALLOC(m->joint_parent, nj) || ALLOC(m->joint_child, nj) ||
-      ALLOC(m->joint_parent_p, 3 * nj) || ALLOC(m->joint_parent_R, 9 * nj) || ALLOC(m->joint_child_p, 3 * nj) ||
-      ALLOC(m->joint_child_R, 9 * nj) || ALLOC(m->joint_axis, 18 * nj) || ALLOC(m->joint_axis_coord, 6 * nj) ||
-      ALLOC(m->joint_axis_func, 6 * nj) || ALLOC(m->coord_name, nc) || ALLOC(m->coord_joint, nc) ||
-      ALLOC(m->coord_motion, nc) || ALLOC(m->coord_default, nc) || ALLOC(m->coord_range, 2 * nc) ||
-      ALLOC(m->coord_locked, nc) || ALLOC(m->coord_clamped, nc) || ALLOC(m->coord_coupler, nc) ||
-      ALLOC(m->coupler_name, nk) || ALLOC(m->coupler_indep, nk) || ALLOC(m->coupler_dep, nk) ||
-      ALLOC(m->coupler_func, nk) || ALLOC(m->muscle_name, nm) || ALLOC(m->muscle_type, nm) ||
-      ALLOC(m->muscle_max_isometric_force, nm) || ALLOC(m->muscle_optimal_fiber_length, nm) ||
-      ALLOC(m->muscle_tendon_slack_length, nm) || ALLOC(m->muscle_pennation, nm) ||
-      ALLOC(m->muscle_point_start, nm + 1) || ALLOC(m->point_name, np) || ALLOC(m->point_muscle, np) ||
-      ALLOC(m->point_type, np) || ALLOC(m->point_body, np) || ALLOC(m->point_location, 3 * np) ||
-      ALLOC(m->point_coord, 3 * np) || ALLOC(m->point_range, 2 * np) || ALLOC(m->point_func, 3 * np))
-    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the model");
+static hexi_status alloc_arrays(body_model *m, const cadin_osim_model *spec, hexi_error *err) {
+  int nb = m->nbody, nj = m->njoint, nc = m->ncoord, nk = m->ncoupler, nm = m->nmuscle, np = m->npoint, nf, nd;
+  hexi_arena *a = m->arena;
+  count_funcs(spec, &nf, &nd);
+  ALLOC(m->body_name, nb); ALLOC(m->body_mass, nb); ALLOC(m->body_com, 3 * nb); ALLOC(m->body_inertia, 9 * nb);
+  ALLOC(m->body_joint, nb);
+  ALLOC(m->joint_name, nj); ALLOC(m->joint_type, nj); ALLOC(m->joint_parent, nj); ALLOC(m->joint_child, nj);
+  ALLOC(m->joint_parent_p, 3 * nj); ALLOC(m->joint_parent_R, 9 * nj); ALLOC(m->joint_child_p, 3 * nj);
+  ALLOC(m->joint_child_R, 9 * nj); ALLOC(m->joint_axis, 18 * nj); ALLOC(m->joint_axis_coord, 6 * nj);
+  ALLOC(m->joint_axis_func, 6 * nj);
+  ALLOC(m->coord_name, nc); ALLOC(m->coord_joint, nc); ALLOC(m->coord_motion, nc); ALLOC(m->coord_default, nc);
+  ALLOC(m->coord_range, 2 * nc); ALLOC(m->coord_locked, nc); ALLOC(m->coord_clamped, nc); ALLOC(m->coord_coupler, nc);
+  ALLOC(m->coupler_name, nk); ALLOC(m->coupler_indep, nk); ALLOC(m->coupler_dep, nk); ALLOC(m->coupler_func, nk);
+  ALLOC(m->muscle_name, nm); ALLOC(m->muscle_type, nm); ALLOC(m->muscle_max_isometric_force, nm);
+  ALLOC(m->muscle_optimal_fiber_length, nm); ALLOC(m->muscle_tendon_slack_length, nm); ALLOC(m->muscle_pennation, nm);
+  ALLOC(m->muscle_point_start, nm + 1);
+  ALLOC(m->point_name, np); ALLOC(m->point_muscle, np); ALLOC(m->point_type, np); ALLOC(m->point_body, np);
+  ALLOC(m->point_location, 3 * np); ALLOC(m->point_coord, 3 * np); ALLOC(m->point_range, 2 * np);
+  ALLOC(m->point_func, 3 * np);
+  ALLOC(m->func_type, nf); ALLOC(m->func_scale, nf); ALLOC(m->func_npoint, nf); ALLOC(m->func_start, nf + 1);
+  ALLOC(m->func_data, nd);
+  if (hexi_arena_failed(a)) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the model");
   return HEXI_OK;
 }
 
@@ -174,14 +126,14 @@ static int inertia_matrix(const double in[6], double I[9]) {
 
 static hexi_status compile_bodies(compiler *c) {
   const cadin_osim_model *s = c->spec;
-  solver_model *m = c->m;
-  if (!(m->body_name[0] = dup_name("ground"))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+  body_model *m = c->m;
+  if (!(m->body_name[0] = dup_name(c, "ground"))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
   m->body_joint[0] = -1;
   for (int b = 0; b < s->nbody; b++) {
     const cadin_osim_body *sb = &s->body[b];
     if (!strcmp(sb->name, "ground") || find_name(m->body_name, b + 1, sb->name) >= 0)
       return fail_line(c, sb->line, "body name '%s' is used twice; give every body its own name", sb->name);
-    if (!(m->body_name[b + 1] = dup_name(sb->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+    if (!(m->body_name[b + 1] = dup_name(c, sb->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
     m->body_mass[b + 1] = sb->mass;
     hexi_v3_copy(m->body_com + 3 * (b + 1), sb->mass_center);
     if (!inertia_matrix(sb->inertia, m->body_inertia + 9 * (b + 1)))
@@ -195,13 +147,15 @@ static hexi_status compile_bodies(compiler *c) {
 
 static hexi_status compile_coordinates(compiler *c) {
   const cadin_osim_model *s = c->spec;
-  solver_model *m = c->m;
+  body_model *m = c->m;
   for (int i = 0; i < s->ncoordinate; i++) {
     const cadin_osim_coordinate *k = &s->coordinate[i];
     if (find_name(m->coord_name, i, k->name) >= 0)
       return fail_line(c, k->line, "coordinate name '%s' is used twice", k->name);
-    if (!(m->coord_name[i] = dup_name(k->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
-    m->coord_motion[i] = (int)k->motion;
+    if (!(m->coord_name[i] = dup_name(c, k->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+    m->coord_motion[i] = k->motion == CADIN_OSIM_TRANSLATIONAL ? BODY_TRANSLATIONAL
+                         : k->motion == CADIN_OSIM_COUPLED     ? BODY_COUPLED
+                                                               : BODY_ROTATIONAL;
     m->coord_default[i] = k->default_value;
     m->coord_range[2 * i] = k->range[0];
     m->coord_range[2 * i + 1] = k->range[1];
@@ -214,10 +168,10 @@ static hexi_status compile_coordinates(compiler *c) {
 }
 
 /* Resolve a body name of the specification (ground included) to an id. */
-static int body_id(const solver_model *m, const char *name) { return find_name(m->body_name, m->nbody, name); }
+static int body_id(const body_model *m, const char *name) { return find_name(m->body_name, m->nbody, name); }
 
 static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j) {
-  solver_model *m = c->m;
+  body_model *m = c->m;
   int parent = body_id(m, sj->parent.body), child = body_id(m, sj->child.body);
   if (parent < 0)
     return fail_line(c, sj->parent.line, "joint '%s': parent frame refers to body '%s', which the model lacks",
@@ -225,13 +179,13 @@ static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j)
   if (child < 0)
     return fail_line(c, sj->child.line, "joint '%s': child frame refers to body '%s', which the model lacks", sj->name,
                      sj->child.body);
-  if (child == SOLVER_GROUND || child == parent)
+  if (child == BODY_GROUND || child == parent)
     return fail_line(c, sj->line, "joint '%s': the child body '%s' cannot be the ground or the parent", sj->name,
                      sj->child.body);
   if (m->body_joint[child] >= 0)
     return fail_line(c, sj->line, "joint '%s': body '%s' is already the child of joint '%s'; loops are not supported",
                      sj->name, sj->child.body, m->joint_name[m->body_joint[child]]);
-  if (!(m->joint_name[j] = dup_name(sj->name)) || !(m->joint_type[j] = dup_name(sj->type_name)))
+  if (!(m->joint_name[j] = dup_name(c, sj->name)) || !(m->joint_type[j] = dup_name(c, sj->type_name)))
     return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
   m->joint_parent[j] = parent;
   m->joint_child[j] = child;
@@ -248,7 +202,7 @@ static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j)
       return fail_line(c, ax->function.line, "joint '%s': axis %d is zero; give it a direction", sj->name, a + 1);
     int coord = -1;
     if (ax->coordinate[0]) {
-      coord = solver_model_coord(m, ax->coordinate);
+      coord = body_model_coord(m, ax->coordinate);
       if (coord < 0)
         return fail_line(c, ax->function.line, "joint '%s': axis %d is driven by coordinate '%s', which the model lacks",
                          sj->name, a + 1, ax->coordinate);
@@ -265,12 +219,12 @@ static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j)
 /* Joints in tree order: repeatedly take the first joint whose parent is placed. */
 static hexi_status compile_joints(compiler *c) {
   const cadin_osim_model *s = c->spec;
-  solver_model *m = c->m;
+  body_model *m = c->m;
   int *done = calloc((size_t)(s->njoint ? s->njoint : 1), sizeof *done);
   char *placed = calloc((size_t)m->nbody, 1);
   hexi_status st = HEXI_OK;
   if (!done || !placed) st = hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
-  else placed[SOLVER_GROUND] = 1;
+  else placed[BODY_GROUND] = 1;
   for (int j = 0; j < s->njoint && !st; j++) {
     int pick = -1;
     for (int i = 0; i < s->njoint && pick < 0; i++) {
@@ -294,7 +248,7 @@ static hexi_status compile_joints(compiler *c) {
       st = fail_line(c, s->body[b - 1].line, "body '%s' is the child of no joint; connect it with a joint (WeldJoint "
                                             "to fix it)", m->body_name[b]);
   for (int i = 0; i < s->ncoordinate && !st; i++) {
-    m->coord_joint[i] = solver_model_joint(m, s->coordinate[i].joint);
+    m->coord_joint[i] = body_model_joint(m, s->coordinate[i].joint);
   }
   free(done);
   free(placed);
@@ -303,17 +257,17 @@ static hexi_status compile_joints(compiler *c) {
 
 static hexi_status compile_couplers(compiler *c) {
   const cadin_osim_model *s = c->spec;
-  solver_model *m = c->m;
+  body_model *m = c->m;
   for (int i = 0; i < s->ncoupler; i++) {
     const cadin_osim_coupler *k = &s->coupler[i];
-    int ind = solver_model_coord(m, k->independent), dep = solver_model_coord(m, k->dependent);
+    int ind = body_model_coord(m, k->independent), dep = body_model_coord(m, k->dependent);
     if (ind < 0 || dep < 0)
       return fail_line(c, k->line, "CoordinateCouplerConstraint '%s' names coordinate '%s', which the model lacks",
                        k->name, ind < 0 ? k->independent : k->dependent);
     if (ind == dep || m->coord_coupler[dep] >= 0 || m->coord_coupler[ind] >= 0)
       return fail_line(c, k->line, "CoordinateCouplerConstraint '%s': coordinate '%s' is coupled twice or to itself; "
                                    "chains of couplers are not supported", k->name, m->coord_name[dep]);
-    if (!(m->coupler_name[i] = dup_name(k->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+    if (!(m->coupler_name[i] = dup_name(c, k->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
     m->coupler_indep[i] = ind;
     m->coupler_dep[i] = dep;
     m->coord_coupler[dep] = i;
@@ -325,10 +279,12 @@ static hexi_status compile_couplers(compiler *c) {
 
 static hexi_status compile_point(compiler *c, const cadin_osim_muscle *mu, const cadin_osim_path_point *sp, int i,
                                  int p) {
-  solver_model *m = c->m;
-  if (!(m->point_name[p] = dup_name(sp->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+  body_model *m = c->m;
+  if (!(m->point_name[p] = dup_name(c, sp->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
   m->point_muscle[p] = i;
-  m->point_type[p] = (int)sp->type;
+  m->point_type[p] = sp->type == CADIN_OSIM_MOVING        ? BODY_POINT_MOVING
+                     : sp->type == CADIN_OSIM_CONDITIONAL ? BODY_POINT_CONDITIONAL
+                                                          : BODY_POINT_FIXED;
   m->point_body[p] = body_id(m, sp->body);
   if (m->point_body[p] < 0)
     return fail_line(c, sp->line, "muscle '%s' point '%s' is fixed in body '%s', which the model lacks", mu->name,
@@ -341,7 +297,7 @@ static hexi_status compile_point(compiler *c, const cadin_osim_muscle *mu, const
     m->point_func[3 * p + k] = -1;
     int uses = (sp->type == CADIN_OSIM_CONDITIONAL && k == 0) || sp->type == CADIN_OSIM_MOVING;
     if (uses && sp->coordinate[k][0]) {
-      m->point_coord[3 * p + k] = solver_model_coord(m, sp->coordinate[k]);
+      m->point_coord[3 * p + k] = body_model_coord(m, sp->coordinate[k]);
       if (m->point_coord[3 * p + k] < 0)
         return fail_line(c, sp->line, "muscle '%s' point '%s' depends on coordinate '%s', which the model lacks",
                          mu->name, sp->name, sp->coordinate[k]);
@@ -356,13 +312,13 @@ static hexi_status compile_point(compiler *c, const cadin_osim_muscle *mu, const
 
 static hexi_status compile_muscles(compiler *c) {
   const cadin_osim_model *s = c->spec;
-  solver_model *m = c->m;
+  body_model *m = c->m;
   int p = 0;
   for (int i = 0; i < s->nmuscle; i++) {
     const cadin_osim_muscle *mu = &s->muscle[i];
     if (find_name(m->muscle_name, i, mu->name) >= 0)
       return fail_line(c, mu->line, "muscle name '%s' is used twice", mu->name);
-    if (!(m->muscle_name[i] = dup_name(mu->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
+    if (!(m->muscle_name[i] = dup_name(c, mu->name))) return hexi_fail(c->err, HEXI_ECOMPUTE, "out of memory");
     m->muscle_type[i] = (int)mu->type;
     m->muscle_max_isometric_force[i] = mu->max_isometric_force;
     m->muscle_optimal_fiber_length[i] = mu->optimal_fiber_length;
@@ -378,11 +334,16 @@ static hexi_status compile_muscles(compiler *c) {
   return HEXI_OK;
 }
 
-hexi_status solver_model_compile(const cadin_osim_model *spec, solver_model **model, hexi_error *err) {
+hexi_status body_model_compile(const cadin_osim_model *spec, body_model **model, hexi_error *err) {
   *model = NULL;
-  solver_model *m = calloc(1, sizeof *m);
-  if (!m) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
-  compiler c = {spec, m, err, 0};
+  hexi_arena *arena = hexi_arena_create(0);
+  body_model *m = hexi_arena_alloc(arena, 1, sizeof *m);
+  if (!m) {
+    hexi_arena_destroy(arena);
+    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
+  }
+  m->arena = arena;
+  compiler c = {spec, m, err};
   snprintf(m->source, sizeof m->source, "%s", spec->source);
   snprintf(m->name, sizeof m->name, "%s", spec->name);
   hexi_v3_copy(m->gravity, spec->gravity);
@@ -392,16 +353,14 @@ hexi_status solver_model_compile(const cadin_osim_model *spec, solver_model **mo
   m->ncoupler = spec->ncoupler;
   m->nmuscle = spec->nmuscle;
   for (int i = 0; i < spec->nmuscle; i++) m->npoint += spec->muscle[i].npoint;
-  hexi_status st = alloc_arrays(m, err);
+  hexi_status st = alloc_arrays(m, spec, err);
   if (!st) st = compile_bodies(&c);
   if (!st) st = compile_coordinates(&c);
   if (!st) st = compile_joints(&c);
   if (!st) st = compile_couplers(&c);
   if (!st) st = compile_muscles(&c);
   if (st) {
-    /* Counts of names allocated so far may be smaller than the sizes: names are
-     * calloc'd, so the NULLs left are freed harmlessly. */
-    solver_model_destroy(m);
+    body_model_destroy(m);
     return st;
   }
   *model = m;

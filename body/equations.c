@@ -1,8 +1,8 @@
-/* equilibrium.c — the Newton–Euler equations C f = d of every segment (thesis eq. 6–8) in
- * the recruitment solver's problem format: structure compiled once (solver_eq_create),
- * numbers refilled per frame (solver_eq_fill). Columns and rows as documented in solver.h
+/* equations.c — the Newton–Euler equations C f = d of every segment (thesis eq. 6–8), by
+ * columns as the recruitment solver takes them: structure compiled once (body_eq_create),
+ * numbers refilled per frame (body_eq_fill). Columns and rows as documented in body.h
  * and docs/inverse-dynamics.md. */
-#include "solver/solver_internal.h"
+#include "body/body_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -15,31 +15,17 @@ void dgelsy_(const int *m, const int *n, const int *nrhs, double *a, const int *
 #define MOBILITY_RTOL 1e-10 /* a joint's mobility vectors are dependent below this relative pivot */
 #define MAX_COLUMN_BODIES 64 /* bodies one column may touch (a muscle's path) */
 
-solver_eq_options solver_eq_options_default(void) {
-  solver_eq_options o = {SOLVER_ACTUATOR_STRENGTH, SOLVER_RESIDUAL_FORCE, SOLVER_RESIDUAL_MOMENT, -1, 0, NULL, NULL, 0};
+body_eq_options body_eq_options_default(void) {
+  body_eq_options o = {BODY_ACTUATOR_STRENGTH, BODY_RESIDUAL_FORCE, BODY_RESIDUAL_MOMENT, -1, 0, NULL, NULL, 0};
   return o;
 }
 
-void solver_eq_destroy(solver_eq *eq) {
-  if (!eq) return;
-  solver_problem_destroy(eq->prob);
-  free(eq->col_type);
-  free(eq->col_ref);
-  free(eq->col_sign);
-  free(eq->block_body);
-  free(eq->joint_nmobile);
-  free(eq->joint_mobile);
-  free(eq->joint_dual);
-  free(eq->joint_reaction);
-  free(eq->extra_body);
-  free(eq->row_work);
-  free(eq->net_work);
-  free(eq->net_jpvt);
-  free(eq);
+void body_eq_destroy(body_eq *eq) {
+  if (eq) hexi_arena_destroy(eq->arena);
 }
 
 /* 1 when body b lies in the subtree of joint j (below its child). */
-static int in_subtree(const solver_model *m, int b, int j) {
+static int in_subtree(const body_model *m, int b, int j) {
   for (int jj = m->body_joint[b]; jj >= 0; jj = m->body_joint[m->joint_parent[jj]])
     if (jj == j) return 1;
   return 0;
@@ -47,21 +33,21 @@ static int in_subtree(const solver_model *m, int b, int j) {
 
 /* Add body b to the list (nb entries) unless it is the ground or there already. */
 static void add_body(int *list, int *nb, int b) {
-  if (b <= SOLVER_GROUND) return;
+  if (b <= BODY_GROUND) return;
   for (int i = 0; i < *nb; i++)
     if (list[i] == b) return;
   if (*nb < MAX_COLUMN_BODIES) list[(*nb)++] = b;
 }
 
 /* Bodies touched by column i of the layout being built. */
-static int column_bodies(const solver_model *m, const solver_eq *eq, const solver_extra_column *extra, int type,
+static int column_bodies(const body_model *m, const body_eq *eq, const body_extra_column *extra, int type,
                          int ref, int *list) {
   int nb = 0;
   switch (type) {
-  case SOLVER_COL_MUSCLE:
+  case BODY_COL_MUSCLE:
     for (int p = m->muscle_point_start[ref]; p < m->muscle_point_start[ref + 1]; p++) {
       add_body(list, &nb, m->point_body[p]);
-      for (int k = 0; m->point_type[p] == CADIN_OSIM_MOVING && k < 3; k++) {
+      for (int k = 0; m->point_type[p] == BODY_POINT_MOVING && k < 3; k++) {
         int c = m->point_coord[3 * p + k];
         if (c < 0) continue;
         add_body(list, &nb, m->joint_child[m->coord_joint[c]]);
@@ -69,20 +55,20 @@ static int column_bodies(const solver_model *m, const solver_eq *eq, const solve
       }
     }
     break;
-  case SOLVER_COL_ACTUATOR: {
+  case BODY_COL_ACTUATOR: {
     int j = m->coord_joint[ref];
     add_body(list, &nb, m->joint_child[j]);
     add_body(list, &nb, m->joint_parent[j]);
   } break;
-  case SOLVER_COL_RESIDUAL: add_body(list, &nb, eq->residual_body); break;
-  case SOLVER_COL_COUPLER: {
+  case BODY_COL_RESIDUAL: add_body(list, &nb, eq->residual_body); break;
+  case BODY_COL_COUPLER: {
     int jd = m->coord_joint[m->coupler_dep[ref]], ji = m->coord_joint[m->coupler_indep[ref]];
     add_body(list, &nb, m->joint_child[jd]);
     add_body(list, &nb, m->joint_parent[jd]);
     add_body(list, &nb, m->joint_child[ji]);
     add_body(list, &nb, m->joint_parent[ji]);
   } break;
-  case SOLVER_COL_REACTION:
+  case BODY_COL_REACTION:
     add_body(list, &nb, m->joint_child[ref]);
     add_body(list, &nb, m->joint_parent[ref]);
     break;
@@ -93,15 +79,15 @@ static int column_bodies(const solver_model *m, const solver_eq *eq, const solve
   return nb;
 }
 
-static char *name_of(const char *fmt, const char *a, const char *b) {
+static char *name_of(hexi_arena *arena, const char *fmt, const char *a, const char *b) {
   size_t len = strlen(fmt) + strlen(a) + strlen(b) + 1;
-  char *s = malloc(len);
+  char *s = hexi_arena_alloc(arena, len, 1);
   if (s) snprintf(s, len, fmt, a, b);
   return s;
 }
 
 /* Mobile (unlocked) coordinates of each joint: the coordinates of its axes. */
-static void joint_mobilities(const solver_model *m, solver_eq *eq) {
+static void joint_mobilities(const body_model *m, body_eq *eq) {
   for (int j = 0; j < m->njoint; j++) {
     int *mob = eq->joint_mobile + 6 * j, n = 0;
     for (int a = 0; a < 6; a++) {
@@ -117,14 +103,14 @@ static void joint_mobilities(const solver_model *m, solver_eq *eq) {
 /* Coordinates that get joint-torque actuators: independent, unlocked, not passive, not spanned
  * by any muscle, and not of a joint from the ground with six mobilities (balanced by
  * residuals). With net_forces: every independent, unlocked, non-passive mobile coordinate. */
-static int needs_actuator(const solver_model *m, const solver_eq *eq, const solver_eq_options *opt, int c) {
+static int needs_actuator(const body_model *m, const body_eq *eq, const body_eq_options *opt, int c) {
   int j = m->coord_joint[c];
   if (m->coord_locked[c] || m->coord_coupler[c] >= 0 || (opt->passive && opt->passive[c])) return 0;
   int mobile = 0;
   for (int i = 0; i < eq->joint_nmobile[j]; i++) mobile |= eq->joint_mobile[6 * j + i] == c;
   if (!mobile) return 0;
   if (opt->net_forces) return 1;
-  if (m->joint_parent[j] == SOLVER_GROUND && eq->joint_nmobile[j] == 6) return 0;
+  if (m->joint_parent[j] == BODY_GROUND && eq->joint_nmobile[j] == 6) return 0;
   for (int i = 0; i < m->nmuscle; i++) {
     int inside = 0, outside = 0;
     for (int p = m->muscle_point_start[i]; p < m->muscle_point_start[i + 1]; p++) {
@@ -136,31 +122,37 @@ static int needs_actuator(const solver_model *m, const solver_eq *eq, const solv
   return 1;
 }
 
-static int auto_residual_body(const solver_model *m, const solver_eq *eq) {
+static int auto_residual_body(const body_model *m, const body_eq *eq) {
   for (int j = 0; j < m->njoint; j++)
-    if (m->joint_parent[j] == SOLVER_GROUND && eq->joint_nmobile[j] > 0) return m->joint_child[j];
+    if (m->joint_parent[j] == BODY_GROUND && eq->joint_nmobile[j] > 0) return m->joint_child[j];
   return -1;
 }
 
-solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_in, hexi_error *err) {
-  solver_eq_options opt = opt_in ? *opt_in : solver_eq_options_default();
+body_eq *body_eq_create(const body_model *m, const body_eq_options *opt_in, hexi_error *err) {
+  body_eq_options opt = opt_in ? *opt_in : body_eq_options_default();
   for (int i = 0; i < opt.nextra; i++) {
-    const solver_extra_column *x = &opt.extra[i];
+    const body_extra_column *x = &opt.extra[i];
     if (x->body_a < 0 || x->body_a >= m->nbody || x->body_b < -1 || x->body_b >= m->nbody) {
       hexi_fail(err, HEXI_EINPUT, "extra column %d ('%s') names body %d or %d; bodies are 0..%d", i,
                 x->name ? x->name : "", x->body_a, x->body_b, m->nbody - 1);
       return NULL;
     }
   }
-  solver_eq *eq = calloc(1, sizeof *eq);
-  if (!eq) goto oom;
+  hexi_arena *arena = hexi_arena_create(0);
+  body_eq *eq = hexi_arena_alloc(arena, 1, sizeof *eq);
+  if (!eq) {
+    hexi_arena_destroy(arena);
+    hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the equilibrium equations of model '%s'", m->name);
+    return NULL;
+  }
+  eq->arena = arena;
   eq->model = m;
-  size_t nj = (size_t)m->njoint + 1;
-  eq->joint_nmobile = calloc(nj, sizeof *eq->joint_nmobile);
-  eq->joint_mobile = calloc(6 * nj, sizeof *eq->joint_mobile);
-  eq->joint_dual = calloc(36 * nj, sizeof *eq->joint_dual);
-  eq->joint_reaction = calloc(36 * nj, sizeof *eq->joint_reaction);
-  if (!eq->joint_nmobile || !eq->joint_mobile || !eq->joint_dual || !eq->joint_reaction) goto oom;
+  size_t nj = (size_t)m->njoint;
+  eq->joint_nmobile = hexi_arena_alloc(arena, nj, sizeof *eq->joint_nmobile);
+  eq->joint_mobile = hexi_arena_alloc(arena, 6 * nj, sizeof *eq->joint_mobile);
+  eq->joint_dual = hexi_arena_alloc(arena, 36 * nj, sizeof *eq->joint_dual);
+  eq->joint_reaction = hexi_arena_alloc(arena, 36 * nj, sizeof *eq->joint_reaction);
+  if (hexi_arena_failed(arena)) goto oom;
   joint_mobilities(m, eq);
   eq->net_forces = opt.net_forces != 0;
   eq->residual_body = !eq->net_forces && (opt.residual_force > 0 || opt.residual_moment > 0)
@@ -183,53 +175,68 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
   eq->col_reaction = eq->col_coupler + m->ncoupler;
   eq->col_extra = eq->col_reaction + eq->nreaction;
   int n = eq->col_extra + eq->nextra;
-  eq->col_type = calloc((size_t)n + 1, sizeof *eq->col_type);
-  eq->col_ref = calloc((size_t)n + 1, sizeof *eq->col_ref);
-  eq->col_sign = calloc((size_t)n + 1, sizeof *eq->col_sign);
-  eq->extra_body = calloc(2 * (size_t)eq->nextra + 1, sizeof *eq->extra_body);
-  if (!eq->col_type || !eq->col_ref || !eq->col_sign || !eq->extra_body) goto oom;
+  eq->col_type = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_type);
+  eq->col_ref = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_ref);
+  eq->col_sign = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_sign);
+  eq->extra_body = hexi_arena_alloc(arena, 2 * (size_t)eq->nextra, sizeof *eq->extra_body);
+  if (hexi_arena_failed(arena)) goto oom;
   for (int x = 0; x < eq->nextra; x++) {
     eq->extra_body[2 * x] = opt.extra[x].body_a;
     eq->extra_body[2 * x + 1] = opt.extra[x].body_b;
   }
   int i = 0;
   for (int mu = 0; mu < eq->nmuscle; mu++, i++) {
-    eq->col_type[i] = SOLVER_COL_MUSCLE;
+    eq->col_type[i] = BODY_COL_MUSCLE;
     eq->col_ref[i] = mu;
   }
   for (int c = 0; c < m->ncoord; c++)
     if (needs_actuator(m, eq, &opt, c))
       for (int s = 1; s >= (eq->net_forces ? 1 : -1); s -= 2, i++) {
-        eq->col_type[i] = SOLVER_COL_ACTUATOR;
+        eq->col_type[i] = BODY_COL_ACTUATOR;
         eq->col_ref[i] = c;
         eq->col_sign[i] = s;
       }
   for (int r = 0; r < eq->nresidual; r++, i++) {
-    eq->col_type[i] = SOLVER_COL_RESIDUAL;
+    eq->col_type[i] = BODY_COL_RESIDUAL;
     eq->col_ref[i] = r / 2 + (opt.residual_force > 0 ? 0 : 3); /* direction 0..5: forces, then moments */
     eq->col_sign[i] = r % 2 ? -1 : 1;
   }
   for (int c = 0; c < m->ncoupler; c++, i++) {
-    eq->col_type[i] = SOLVER_COL_COUPLER;
+    eq->col_type[i] = BODY_COL_COUPLER;
     eq->col_ref[i] = c;
   }
   for (int j = 0; j < m->njoint; j++)
     for (int r = 0; r < 6 - eq->joint_nmobile[j]; r++, i++) {
-      eq->col_type[i] = SOLVER_COL_REACTION;
+      eq->col_type[i] = BODY_COL_REACTION;
       eq->col_ref[i] = j;
       eq->col_sign[i] = r;
     }
   for (int x = 0; x < eq->nextra; x++, i++) {
-    eq->col_type[i] = SOLVER_COL_EXTRA;
+    eq->col_type[i] = BODY_COL_EXTRA;
     eq->col_ref[i] = x;
   }
   /* pattern: six rows per touched body, bodies in list order */
   int list[MAX_COLUMN_BODIES], nblock = 0;
   for (i = 0; i < n; i++) nblock += column_bodies(m, eq, opt.extra, eq->col_type[i], eq->col_ref[i], list);
-  eq->prob = solver_problem_create(6 * (m->nbody - 1), n, 6 * nblock);
-  eq->block_body = calloc((size_t)nblock + 1, sizeof *eq->block_body);
-  if (!eq->prob || !eq->block_body) goto oom;
-  solver_problem *p = eq->prob;
+  eq->m = 6 * (m->nbody - 1);
+  eq->n = n;
+  eq->nnz = 6 * nblock;
+  eq->col_start = hexi_arena_alloc(arena, (size_t)n + 1, sizeof *eq->col_start);
+  eq->row = hexi_arena_alloc(arena, (size_t)eq->nnz, sizeof *eq->row);
+  eq->val = hexi_arena_alloc(arena, (size_t)eq->nnz, sizeof *eq->val);
+  eq->d = hexi_arena_alloc(arena, (size_t)eq->m, sizeof *eq->d);
+  eq->col_kind = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_kind);
+  eq->col_strength = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_strength);
+  eq->col_upper = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_upper);
+  eq->col_name = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_name);
+  eq->block_body = hexi_arena_alloc(arena, (size_t)nblock, sizeof *eq->block_body);
+  if (hexi_arena_failed(arena)) goto oom;
+  body_eq *p = eq;
+  for (i = 0; i < n; i++) {
+    eq->col_kind[i] = BODY_UNILATERAL;
+    eq->col_strength[i] = 1.0;
+    eq->col_upper[i] = INFINITY;
+  }
   int blk = 0;
   for (i = 0; i < n; i++) {
     p->col_start[i] = 6 * blk;
@@ -242,73 +249,73 @@ solver_eq *solver_eq_create(const solver_model *m, const solver_eq_options *opt_
     static const char *axis_name[] = {"FX", "FY", "FZ", "MX", "MY", "MZ"};
     char buf[32];
     switch (type) {
-    case SOLVER_COL_MUSCLE:
-      p->strength[i] = m->muscle_max_isometric_force[ref];
-      p->name[i] = name_of("%s%s", m->muscle_name[ref], "");
+    case BODY_COL_MUSCLE:
+      p->col_strength[i] = m->muscle_max_isometric_force[ref];
+      p->col_name[i] = name_of(eq->arena, "%s%s", m->muscle_name[ref], "");
       break;
-    case SOLVER_COL_ACTUATOR:
+    case BODY_COL_ACTUATOR:
       if (eq->net_forces) {
-        p->kind[i] = SOLVER_FREE;
-        p->name[i] = name_of("%s_%s", m->coord_name[ref],
-                             m->coord_motion[ref] == CADIN_OSIM_TRANSLATIONAL ? "force" : "moment");
+        p->col_kind[i] = BODY_FREE;
+        p->col_name[i] = name_of(eq->arena, "%s_%s", m->coord_name[ref],
+                             m->coord_motion[ref] == BODY_TRANSLATIONAL ? "force" : "moment");
         break;
       }
-      p->strength[i] = opt.actuator_strength;
-      p->name[i] = name_of("%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
+      p->col_strength[i] = opt.actuator_strength;
+      p->col_name[i] = name_of(eq->arena, "%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
       break;
-    case SOLVER_COL_RESIDUAL:
-      p->strength[i] = ref < 3 ? opt.residual_force : opt.residual_moment;
+    case BODY_COL_RESIDUAL:
+      p->col_strength[i] = ref < 3 ? opt.residual_force : opt.residual_moment;
       snprintf(buf, sizeof buf, "%s%s", axis_name[ref], sign > 0 ? "+" : "-");
-      p->name[i] = name_of("residual_%s_%s", m->body_name[eq->residual_body], buf);
+      p->col_name[i] = name_of(eq->arena, "residual_%s_%s", m->body_name[eq->residual_body], buf);
       break;
-    case SOLVER_COL_COUPLER:
-      p->kind[i] = SOLVER_FREE;
-      p->name[i] = name_of("coupler_%s%s", m->coupler_name[ref], "");
+    case BODY_COL_COUPLER:
+      p->col_kind[i] = BODY_FREE;
+      p->col_name[i] = name_of(eq->arena, "coupler_%s%s", m->coupler_name[ref], "");
       break;
-    case SOLVER_COL_REACTION:
-      p->kind[i] = SOLVER_FREE;
+    case BODY_COL_REACTION:
+      p->col_kind[i] = BODY_FREE;
       snprintf(buf, sizeof buf, "%d", sign);
-      p->name[i] = name_of("reaction_%s_%s", m->joint_name[ref], buf);
+      p->col_name[i] = name_of(eq->arena, "reaction_%s_%s", m->joint_name[ref], buf);
       break;
     default: {
-      const solver_extra_column *x = &opt.extra[ref];
-      p->kind[i] = x->kind;
-      p->strength[i] = x->strength;
-      p->upper[i] = x->upper;
-      p->name[i] = name_of("%s%s", x->name ? x->name : "extra", "");
+      const body_extra_column *x = &opt.extra[ref];
+      p->col_kind[i] = x->kind;
+      p->col_strength[i] = x->strength;
+      p->col_upper[i] = x->upper;
+      p->col_name[i] = name_of(eq->arena, "%s%s", x->name ? x->name : "extra", "");
     }
     }
-    if (!p->name[i]) goto oom;
+    if (!p->col_name[i]) goto oom;
   }
   p->col_start[n] = 6 * blk;
-  eq->row_work = calloc((size_t)p->m + 1, sizeof *eq->row_work);
-  if (!eq->row_work) goto oom;
+  eq->row_work = hexi_arena_alloc(arena, (size_t)p->m, sizeof *eq->row_work);
+  if (hexi_arena_failed(arena)) goto oom;
   if (eq->net_forces) {
     /* dense C, the right-hand side and dgelsy's work, sized once by a workspace query */
     int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
         info = 0, query = -1;
     ldb = ldb > 1 ? ldb : 1;
     double size = 0.0, rcond = NET_RCOND;
-    eq->net_jpvt = calloc((size_t)cols + 1, sizeof *eq->net_jpvt);
-    if (!eq->net_jpvt) goto oom;
+    eq->net_jpvt = hexi_arena_alloc(arena, (size_t)cols, sizeof *eq->net_jpvt);
+    if (hexi_arena_failed(arena)) goto oom;
     dgelsy_(&rows, &cols, &nrhs, NULL, &lda, NULL, &ldb, eq->net_jpvt, &rcond, &rank, &size, &query, &info);
     eq->net_lwork = info == 0 && size >= 1 ? (int)size : 1;
     size_t dense = (size_t)rows * (size_t)cols + (size_t)ldb;
-    eq->net_work = malloc((dense + (size_t)eq->net_lwork) * sizeof *eq->net_work);
-    if (!eq->net_work) goto oom;
+    eq->net_work = hexi_arena_alloc(arena, dense + (size_t)eq->net_lwork, sizeof *eq->net_work);
+    if (hexi_arena_failed(arena)) goto oom;
   }
   return eq;
 oom:
-  solver_eq_destroy(eq);
+  body_eq_destroy(eq);
   hexi_fail(err, HEXI_ECOMPUTE, "out of memory compiling the equilibrium equations of model '%s'", m->name);
   return NULL;
 }
 
 /* Add to column col the load force F at point x plus moment M on body b (ground skipped). */
-static void add_load(solver_eq *eq, const solver_dyn *d, int col, int b, const double F[3], const double x[3],
+static void add_load(body_eq *eq, const body_dyn *d, int col, int b, const double F[3], const double x[3],
                      const double M[3]) {
-  if (b <= SOLVER_GROUND) return;
-  solver_problem *p = eq->prob;
+  if (b <= BODY_GROUND) return;
+  body_eq *p = eq;
   for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
     if (eq->block_body[e / 6] != b) continue;
     double r[3], t[3];
@@ -324,9 +331,9 @@ static void add_load(solver_eq *eq, const solver_dyn *d, int col, int b, const d
 
 /* Wrench W = (F, M at the origin of joint j's child frame), times s, on the child and its
  * opposite on the parent. */
-static void add_joint_wrench(solver_eq *eq, const solver_kin *k, const solver_dyn *d, int col, int j,
+static void add_joint_wrench(body_eq *eq, const body_kin *k, const body_dyn *d, int col, int j,
                              const double W[6], double s) {
-  const solver_model *m = eq->model;
+  const body_model *m = eq->model;
   double F[3], M[3], Fn[3], Mn[3];
   hexi_v3_scale(F, W, s);
   hexi_v3_scale(M, W + 3, s);
@@ -373,8 +380,8 @@ static int small_inverse(int n, double *G, double *inv) {
  * mobile coordinate; their dual wrenches (W_c . S_l = delta_cl), and an orthonormal basis
  * of the wrenches that do no work on any S_c (the reactions). Returns 0 when the
  * mobilities were degenerate at this pose. */
-static int joint_frames(solver_eq *eq, const solver_kin *k, int j) {
-  const solver_model *m = eq->model;
+static int joint_frames(body_eq *eq, const body_kin *k, int j) {
+  const body_model *m = eq->model;
   int nmob = eq->joint_nmobile[j], ok = 1;
   double S[36] = {0}, G[36], Ginv[36], Q[36];
   for (int i = 0; i < nmob; i++) {
@@ -448,7 +455,7 @@ static int joint_frames(solver_eq *eq, const solver_kin *k, int j) {
 }
 
 /* Position of coordinate c among the mobilities of its joint, -1 when not mobile. */
-static int mobile_index(const solver_eq *eq, int j, int c) {
+static int mobile_index(const body_eq *eq, int j, int c) {
   for (int i = 0; i < eq->joint_nmobile[j]; i++)
     if (eq->joint_mobile[6 * j + i] == c) return i;
   return -1;
@@ -459,8 +466,8 @@ static int mobile_index(const solver_eq *eq, int j, int c) {
  * slides in its body as its coordinates change: the tension then does work on those
  * coordinates, tension . R (d location / d q_c), put in as that generalized force through
  * the dual wrench of q_c at its joint (as OpenSim's GeometryPath does). */
-static void fill_muscle(solver_eq *eq, const solver_kin *k, const solver_dyn *d, int col, int mu) {
-  const solver_model *m = eq->model;
+static void fill_muscle(body_eq *eq, const body_kin *k, const body_dyn *d, int col, int mu) {
+  const body_model *m = eq->model;
   static const double zero[3] = {0, 0, 0};
   int prev = -1;
   for (int q = m->muscle_point_start[mu]; q < m->muscle_point_start[mu + 1]; q++) {
@@ -481,7 +488,7 @@ static void fill_muscle(solver_eq *eq, const solver_kin *k, const solver_dyn *d,
   prev = -1;
   for (int q = m->muscle_point_start[mu]; q < m->muscle_point_start[mu + 1]; q++) {
     if (!k->point_active[q]) continue;
-    if (m->point_type[q] == CADIN_OSIM_MOVING) {
+    if (m->point_type[q] == BODY_POINT_MOVING) {
       double F[3] = {0, 0, 0}, e[3];
       if (prev >= 0) {
         hexi_v3_sub(e, k->point_pos + 3 * prev, k->point_pos + 3 * q);
@@ -500,7 +507,7 @@ static void fill_muscle(solver_eq *eq, const solver_kin *k, const solver_dyn *d,
         int j = m->coord_joint[c], at = mobile_index(eq, j, c);
         if (at < 0) continue;
         double v[3];
-        cadin_osim_function_eval(&m->func[m->point_func[3 * q + c3]], k->q[c], v);
+        body_func_eval(m, m->point_func[3 * q + c3], k->q[c], v);
         double gen = v[1] * (F[0] * R[c3] + F[1] * R[3 + c3] + F[2] * R[6 + c3]);
         add_joint_wrench(eq, k, d, col, j, eq->joint_dual + 36 * j + 6 * at, gen);
       }
@@ -509,10 +516,10 @@ static void fill_muscle(solver_eq *eq, const solver_kin *k, const solver_dyn *d,
   }
 }
 
-void solver_eq_fill(solver_eq *eq, const solver_kin *k, solver_dyn *d, int nload, const solver_load *load) {
-  const solver_model *m = eq->model;
-  solver_problem *p = eq->prob;
-  solver_body_loads(m, k, d, nload, load);
+void body_eq_fill(body_eq *eq, const body_kin *k, body_dyn *d, int nload, const body_load *load) {
+  const body_model *m = eq->model;
+  body_eq *p = eq;
+  body_net_loads(m, k, d, nload, load);
   for (int b = 1; b < m->nbody; b++)
     for (int r = 0; r < 3; r++) {
       p->d[6 * (b - 1) + r] = d->body_force[3 * b + r];
@@ -526,33 +533,33 @@ void solver_eq_fill(solver_eq *eq, const solver_kin *k, solver_dyn *d, int nload
   for (int i = 0; i < eq->col_extra; i++) {
     int ref = eq->col_ref[i], sign = eq->col_sign[i];
     switch (eq->col_type[i]) {
-    case SOLVER_COL_MUSCLE: fill_muscle(eq, k, d, i, ref); break;
-    case SOLVER_COL_ACTUATOR: {
+    case BODY_COL_MUSCLE: fill_muscle(eq, k, d, i, ref); break;
+    case BODY_COL_ACTUATOR: {
       int j = m->coord_joint[ref];
       add_joint_wrench(eq, k, d, i, j, eq->joint_dual + 36 * j + 6 * mobile_index(eq, j, ref), sign);
     } break;
-    case SOLVER_COL_RESIDUAL: {
+    case BODY_COL_RESIDUAL: {
       double v[3] = {0, 0, 0};
       v[ref % 3] = sign;
       int b = eq->residual_body;
       add_load(eq, d, i, b, ref < 3 ? v : zero, d->com_pos + 3 * b, ref < 3 ? zero : v);
     } break;
-    case SOLVER_COL_COUPLER: {
+    case BODY_COL_COUPLER: {
       int dep = m->coupler_dep[ref], ind = m->coupler_indep[ref];
       int jd = m->coord_joint[dep], ji = m->coord_joint[ind], id = mobile_index(eq, jd, dep),
           ii = mobile_index(eq, ji, ind);
       if (id >= 0) add_joint_wrench(eq, k, d, i, jd, eq->joint_dual + 36 * jd + 6 * id, 1.0);
       if (ii >= 0) add_joint_wrench(eq, k, d, i, ji, eq->joint_dual + 36 * ji + 6 * ii, -k->coupler_rate[ref]);
     } break;
-    default: /* SOLVER_COL_REACTION */
+    default: /* BODY_COL_REACTION */
       add_joint_wrench(eq, k, d, i, ref, eq->joint_reaction + 36 * ref + 6 * sign, 1.0);
     }
   }
 }
 
-void solver_eq_set_extra(solver_eq *eq, const solver_dyn *d, int x, const double force[3], const double point[3],
+void body_eq_set_extra(body_eq *eq, const body_dyn *d, int x, const double force[3], const double point[3],
                          const double moment[3]) {
-  solver_problem *p = eq->prob;
+  body_eq *p = eq;
   int col = eq->col_extra + x;
   memset(p->val + p->col_start[col], 0, (size_t)(p->col_start[col + 1] - p->col_start[col]) * sizeof *p->val);
   double Fn[3], Mn[3];
@@ -562,7 +569,7 @@ void solver_eq_set_extra(solver_eq *eq, const solver_dyn *d, int x, const double
   if (eq->extra_body[2 * x + 1] >= 0) add_load(eq, d, col, eq->extra_body[2 * x + 1], Fn, point, Mn);
 }
 
-void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, double force[3], double moment[3]) {
+void body_eq_joint_reaction(const body_eq *eq, const double *f, int joint, double force[3], double moment[3]) {
   hexi_v3_set(force, 0, 0, 0);
   hexi_v3_set(moment, 0, 0, 0);
   for (int i = eq->col_reaction; i < eq->col_extra; i++) {
@@ -573,8 +580,8 @@ void solver_eq_joint_reaction(const solver_eq *eq, const double *f, int joint, d
   }
 }
 
-double solver_eq_residual(const solver_eq *eq, const double *f) {
-  const solver_problem *p = eq->prob;
+double body_eq_residual(const body_eq *eq, const double *f) {
+  const body_eq *p = eq;
   double *r = eq->row_work, worst = 0.0;
   for (int j = 0; j < p->m; j++) r[j] = -p->d[j];
   for (int i = 0; i < p->n; i++)
@@ -583,16 +590,16 @@ double solver_eq_residual(const solver_eq *eq, const double *f) {
   return worst;
 }
 
-hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
-  const solver_problem *p = eq->prob;
-  const solver_model *m = eq->model;
+hexi_status body_eq_net_forces(const body_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
+  const body_eq *p = eq;
+  const body_model *m = eq->model;
   if (!eq->net_forces)
-    return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: the equations of model '%s' were not created with "
+    return hexi_fail(err, HEXI_EINPUT, "body_eq_net_forces: the equations of model '%s' were not created with "
                      "net_forces = 1", m->name);
   for (int i = 0; i < p->n; i++)
-    if (p->kind[i] != SOLVER_FREE)
-      return hexi_fail(err, HEXI_EINPUT, "solver_eq_net_forces: unknown %d ('%s') is not free; inverse dynamics "
-                       "through the equations takes free unknowns only", i, p->name[i] ? p->name[i] : "");
+    if (p->col_kind[i] != BODY_FREE)
+      return hexi_fail(err, HEXI_EINPUT, "body_eq_net_forces: unknown %d ('%s') is not free; inverse dynamics "
+                       "through the equations takes free unknowns only", i, p->col_name[i] ? p->col_name[i] : "");
   int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
       info = 0;
   ldb = ldb > 1 ? ldb : 1;
@@ -613,6 +620,36 @@ hexi_status solver_eq_net_forces(const solver_eq *eq, double *f, double *tau, do
     memset(tau, 0, (size_t)m->ncoord * sizeof *tau);
     for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++) tau[eq->col_ref[i]] = f[i];
   }
-  if (residual) *residual = solver_eq_residual(eq, f);
+  if (residual) *residual = body_eq_residual(eq, f);
   return HEXI_OK;
+}
+
+static void add_wrench(double W[6], double s, const double *V) {
+  for (int e = 0; e < 6; e++) W[e] += s * V[e];
+}
+
+void body_eq_joint_load(const body_eq *eq, const body_kin *kin, const double *f, int j, double W[6]) {
+  const body_model *m = eq->model;
+  body_eq_joint_reaction(eq, f, j, W, W + 3);
+  const double *dual = eq->joint_dual + 36 * j;
+  for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++) {
+    int c = eq->col_ref[i], k = m->coord_joint[c] == j ? mobile_index(eq, j, c) : -1;
+    if (k >= 0) add_wrench(W, f[i] * eq->col_sign[i], dual + 6 * k);
+  }
+  for (int i = eq->col_coupler; i < eq->col_coupler + m->ncoupler; i++) {
+    int cp = eq->col_ref[i], dep = m->coupler_dep[cp], ind = m->coupler_indep[cp];
+    int kd = m->coord_joint[dep] == j ? mobile_index(eq, j, dep) : -1;
+    int ki = m->coord_joint[ind] == j ? mobile_index(eq, j, ind) : -1;
+    if (kd >= 0) add_wrench(W, f[i], dual + 6 * kd);
+    if (ki >= 0) add_wrench(W, -f[i] * kin->coupler_rate[cp], dual + 6 * ki);
+  }
+}
+
+double body_joint_load_project(const body_model *m, const body_kin *kin, int c, const double W[6]) {
+  int j = m->coord_joint[c];
+  double tau = 0.0;
+  for (int a = 0; a < 6; a++)
+    if (m->joint_axis_coord[6 * j + a] == c)
+      tau += kin->joint_rate[6 * j + a] * hexi_v3_dot(kin->joint_axis_g + 18 * j + 3 * a, a < 3 ? W + 3 : W);
+  return tau;
 }

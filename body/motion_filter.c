@@ -4,12 +4,12 @@
  * thing is two biquads and a few loops. Matches scipy.signal.sosfiltfilt with
  * butter(4, fc, fs=fs, output='sos'), padtype='odd', except for a longer pad
  * (docs/motions.md). */
-#include "cad_in/cad_in.h"
+#include "body/body_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#define NSECTION (CADIN_MOTION_FILTER_ORDER / 2)
+#define NSECTION (BODY_MOTION_FILTER_ORDER / 2)
 /* Shortest odd-reflection pad, samples (scipy's default for a 4th-order sos). */
 #define PAD_MIN 15
 /* Pad length in time constants of the slowest pole of the filter, so the start-up
@@ -27,7 +27,7 @@ typedef struct biquad {
 static void design(double sample_hz, double cutoff_hz, biquad *sec) {
   double w = tan(HEXI_PI * cutoff_hz / sample_hz);
   for (int k = 0; k < NSECTION; k++) {
-    double two_zeta = 2.0 * sin(HEXI_PI * (2 * k + 1) / (2.0 * CADIN_MOTION_FILTER_ORDER));
+    double two_zeta = 2.0 * sin(HEXI_PI * (2 * k + 1) / (2.0 * BODY_MOTION_FILTER_ORDER));
     double a0 = 1.0 + two_zeta * w + w * w;
     sec[k].b0 = w * w / a0;
     sec[k].b1 = 2.0 * w * w / a0;
@@ -69,7 +69,7 @@ static void reverse(double *x, size_t n) {
   }
 }
 
-hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, double cutoff_hz, double *y,
+hexi_status body_lowpass_filtfilt(const double *x, int n, double sample_hz, double cutoff_hz, double *y,
                                    hexi_error *err) {
   if (n < 1 || !(sample_hz > 0)) return hexi_fail(err, HEXI_EINPUT, "low-pass: no samples or sampling rate %g Hz", sample_hz);
   if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * sample_hz))
@@ -79,7 +79,7 @@ hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, dou
   biquad sec[NSECTION];
   design(sample_hz, cutoff_hz, sec);
   /* Slowest pole: the section with the smallest damping, sin(pi/(2N)). */
-  double tau = sample_hz / (2.0 * HEXI_PI * cutoff_hz * sin(HEXI_PI / (2.0 * CADIN_MOTION_FILTER_ORDER)));
+  double tau = sample_hz / (2.0 * HEXI_PI * cutoff_hz * sin(HEXI_PI / (2.0 * BODY_MOTION_FILTER_ORDER)));
   int pad = (int)ceil(PAD_TIME_CONSTANTS * tau);
   if (pad < PAD_MIN) pad = PAD_MIN;
   if (pad > n - 1) pad = n - 1;
@@ -104,7 +104,7 @@ hexi_status cadin_lowpass_filtfilt(const double *x, int n, double sample_hz, dou
   return HEXI_OK;
 }
 
-void cadin_motion_frames_free(cadin_motion_frames *f) {
+void body_motion_frames_free(body_motion_frames *f) {
   if (!f) return;
   free(f->time);
   free(f->q);
@@ -141,8 +141,8 @@ static double hermite(double s, double h, double y0, double y1, double d0, doubl
   return (2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * h * d0 + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * h * d1;
 }
 
-hexi_status cadin_motion_frames_make(const cadin_motion *m, const double *frame_time, int nframe, double lowpass_hz,
-                                     cadin_motion_frames *out, hexi_error *err) {
+hexi_status body_motion_frames_make(const cadin_motion *m, const double *frame_time, int nframe, double lowpass_hz,
+                                     body_motion_frames *out, hexi_error *err) {
   memset(out, 0, sizeof *out);
   if (m->nrow < 2) return hexi_fail(err, HEXI_EINPUT, "%s: %d rows; a motion needs at least 2", m->source, m->nrow);
   int n = m->nrow, nc = m->ncol;
@@ -164,7 +164,7 @@ hexi_status cadin_motion_frames_make(const cadin_motion *m, const double *frame_
   }
   int uniform = 1;
   for (int i = 1; i < n && uniform; i++)
-    if (fabs(m->time[i] - m->time[i - 1] - h) > CADIN_MOTION_UNIFORM_RTOL * h) uniform = 0;
+    if (fabs(m->time[i] - m->time[i - 1] - h) > BODY_MOTION_UNIFORM_RTOL * h) uniform = 0;
   size_t nq = (size_t)n * 3;
   double *work = malloc(nq * sizeof *work);
   out->time = malloc((size_t)nframe * sizeof *out->time);
@@ -195,7 +195,7 @@ hexi_status cadin_motion_frames_make(const cadin_motion *m, const double *frame_
       double s = (t - m->time[j]) / (m->time[j + 1] - m->time[j]);
       q[i] = (1 - s) * m->value[(size_t)j * nc + c] + s * m->value[(size_t)(j + 1) * nc + c];
     }
-    if (lowpass_hz > 0 && (st = cadin_lowpass_filtfilt(q, n, 1.0 / h, lowpass_hz, q, err))) goto done;
+    if (lowpass_hz > 0 && (st = body_lowpass_filtfilt(q, n, 1.0 / h, lowpass_hz, q, err))) goto done;
     differentiate(q, n, h, qd, qdd);
     for (int f = 0; f < nframe; f++) {
       double u = (frame_time[f] - t0) / h;
@@ -213,6 +213,6 @@ hexi_status cadin_motion_frames_make(const cadin_motion *m, const double *frame_
   }
 done:
   free(work);
-  if (st) cadin_motion_frames_free(out);
+  if (st) body_motion_frames_free(out);
   return st;
 }

@@ -1,4 +1,4 @@
-/* The exoskeleton in the model (solver_exo_*): bodies, root joints and coordinates added to an
+/* The exoskeleton in the model (body_exo_*): bodies, root joints and coordinates added to an
  * OpenSim specification; a weld attachment fitted exactly; the bundled knee exoskeleton on
  * gait2392 following knee flexion; a misalignment offset moving the exoskeleton by exactly the
  * offset; inverse dynamics of a standing human carrying the exoskeleton (vertical load = total
@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "cad_in/cad_in.h"
-#include "solver/solver.h"
+#include "body/body.h"
 
 #define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 #define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
@@ -136,20 +136,21 @@ static cadin_osim_model *read_spec(const char *path, const char *text) {
 /* Human model plus exoskeleton, compiled. */
 typedef struct rig {
   cadin_exo *exo;
-  solver_model *m;
-  solver_exo *x;
-  solver_kin *kin;
-  solver_dyn *dyn;
+  body_model *m;
+  body_exo *x;
+  body_exo_data *data;  /* the placement's state */
+  body_kin *kin;
+  body_dyn *dyn;
   double *q;
 } rig;
 
-static solver_model *combined(const char *path, const char *text, const cadin_exo *exo) {
+static body_model *combined(const char *path, const char *text, const cadin_exo *exo) {
   cadin_osim_model *spec = read_spec(path, text);
   hexi_error err;
   hexi_error_clear(&err);
-  solver_model *m = NULL;
-  hexi_status st = solver_exo_add(spec, exo, &err);
-  if (!st) st = solver_model_compile(spec, &m, &err);
+  body_model *m = NULL;
+  hexi_status st = body_exo_add(spec, exo, &err);
+  if (!st) st = body_model_compile(spec, &m, &err);
   cadin_osim_free(spec);
   if (st) fail_msg("%s", err.msg);
   return m;
@@ -162,27 +163,29 @@ static void rig_open(rig *r, const char *path, const char *text, cadin_exo *exo,
   r->m = combined(path, text, exo);
   hexi_error err;
   hexi_error_clear(&err);
-  if (solver_exo_create(r->m, exo, nattach, attach, "study.yaml", &r->x, &err)) fail_msg("%s", err.msg);
-  r->kin = solver_kin_create(r->m);
-  r->dyn = solver_dyn_create(r->m);
+  if (body_exo_create(r->m, exo, nattach, attach, "study.yaml", &r->x, &err)) fail_msg("%s", err.msg);
+  r->data = body_exo_data_create(r->x);
+  r->kin = body_kin_create(r->m);
+  r->dyn = body_dyn_create(r->m);
   r->q = calloc((size_t)r->m->ncoord, sizeof *r->q);
-  assert_true(r->kin && r->dyn && r->q);
-  solver_model_default_q(r->m, r->q);
+  assert_true(r->data && r->kin && r->dyn && r->q);
+  body_model_default_q(r->m, r->q);
 }
 
 static void rig_close(rig *r) {
   free(r->q);
-  solver_dyn_destroy(r->dyn);
-  solver_kin_destroy(r->kin);
-  solver_exo_destroy(r->x);
-  solver_model_destroy(r->m);
+  body_dyn_destroy(r->dyn);
+  body_kin_destroy(r->kin);
+  body_exo_data_destroy(r->data);
+  body_exo_destroy(r->x);
+  body_model_destroy(r->m);
   cadin_exo_free(r->exo);
 }
 
-static void place(rig *r, solver_exo_fit *fit) {
+static void place(rig *r, body_exo_fit *fit) {
   hexi_error err;
   hexi_error_clear(&err);
-  if (solver_exo_place(r->x, NULL, r->q, r->kin, fit, &err)) fail_msg("%s", err.msg);
+  if (body_exo_place(r->x, r->data, NULL, r->q, r->kin, fit, &err)) fail_msg("%s", err.msg);
 }
 
 /* A weld attachment of exoskeleton frame to body at pose (p, R). */
@@ -201,14 +204,14 @@ static cadin_exo_attach weld(const char *name, const char *frame, const char *bo
   return a;
 }
 
-static int coord_id(const solver_model *m, const char *name) {
-  int c = solver_model_coord(m, name);
+static int coord_id(const body_model *m, const char *name) {
+  int c = body_model_coord(m, name);
   if (c < 0) fail_msg("no coordinate '%s'", name);
   return c;
 }
 
 /* Frame f (p, R local to body b) in ground. */
-static void frame_ground(const solver_kin *k, int b, const double p[3], const double R[9], double pg[3], double Rg[9]) {
+static void frame_ground(const body_kin *k, int b, const double p[3], const double R[9], double pg[3], double Rg[9]) {
   const double *Rb = k->body_R + 9 * b;
   for (int i = 0; i < 3; i++) {
     pg[i] = k->body_p[3 * b + i];
@@ -230,20 +233,20 @@ static void adds_bodies_joints_coordinates(void **state) {
   cadin_exo *exo = test_exo("cuff", "hinge");
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_exo_add(spec, exo, &err), HEXI_OK);
+  assert_int_equal(body_exo_add(spec, exo, &err), HEXI_OK);
   assert_int_equal(spec->nbody, nb0 + 5);
   assert_int_equal(spec->njoint, nj0 + 5);       /* cuff_root, belt_root, hinge, rail, strap_fix */
   assert_int_equal(spec->ncoordinate, nc0 + 14); /* six per root, hinge, rail; none for the fixed strap */
-  solver_model *m = NULL;
-  assert_int_equal(solver_model_compile(spec, &m, &err), HEXI_OK);
+  body_model *m = NULL;
+  assert_int_equal(body_model_compile(spec, &m, &err), HEXI_OK);
   cadin_osim_free(spec);
   static const char *const names[] = {"cuff_tx", "cuff_ty", "cuff_tz", "cuff_rx", "cuff_ry", "cuff_rz", "belt_tx",
                                       "belt_ty", "belt_tz", "belt_rx", "belt_ry", "belt_rz", "hinge", "rail"};
-  for (int i = 0; i < 14; i++) assert_true(solver_model_coord(m, names[i]) >= 0);
-  assert_int_equal(m->joint_parent[solver_model_joint(m, "cuff_root")], SOLVER_GROUND);
-  assert_int_equal(m->joint_parent[solver_model_joint(m, "belt_root")], SOLVER_GROUND);
-  assert_int_equal(m->joint_child[solver_model_joint(m, "strap_fix")], solver_model_body(m, "strap"));
-  assert_int_equal(solver_model_coord(m, "strap_fix"), -1);
+  for (int i = 0; i < 14; i++) assert_true(body_model_coord(m, names[i]) >= 0);
+  assert_int_equal(m->joint_parent[body_model_joint(m, "cuff_root")], BODY_GROUND);
+  assert_int_equal(m->joint_parent[body_model_joint(m, "belt_root")], BODY_GROUND);
+  assert_int_equal(m->joint_child[body_model_joint(m, "strap_fix")], body_model_body(m, "strap"));
+  assert_int_equal(body_model_coord(m, "strap_fix"), -1);
   int rail = coord_id(m, "rail"), hinge = coord_id(m, "hinge");
   assert_int_equal(m->coord_locked[rail], 1);
   assert_close(m->coord_default[rail], 0.02, 1e-15);
@@ -251,17 +254,17 @@ static void adds_bodies_joints_coordinates(void **state) {
   assert_int_equal(m->coord_motion[hinge], CADIN_OSIM_ROTATIONAL);
   assert_close(m->coord_range[2 * hinge], -10 * DEG, 1e-12);
   assert_close(m->coord_range[2 * hinge + 1], 120 * DEG, 1e-12);
-  assert_close(solver_model_total_mass(m), 2.0 + 0.8 + 0.5 + 0.3 + 0.1 + 0.7, 1e-12);
+  assert_close(body_model_total_mass(m), 2.0 + 0.8 + 0.5 + 0.3 + 0.1 + 0.7, 1e-12);
   /* mass properties: the segment's inertia tensor about its mass centre, as given */
-  int cuff = solver_model_body(m, "cuff");
+  int cuff = body_model_body(m, "cuff");
   for (int i = 0; i < 9; i++) assert_close(m->body_inertia[9 * cuff + i], exo->segment[0].inertia[i], 1e-15);
   for (int i = 0; i < 3; i++) assert_close(m->body_com[3 * cuff + i], exo->segment[0].com[i], 1e-15);
   /* at zero root coordinates each segment sits at its pose0 and the joints at their values */
-  solver_kin *k = solver_kin_create(m);
+  body_kin *k = body_kin_create(m);
   double *q = calloc((size_t)m->ncoord, sizeof *q);
-  solver_model_default_q(m, q);
-  assert_int_equal(solver_kinematics(m, q, k, &err), HEXI_OK);
-  int belt = solver_model_body(m, "belt");
+  body_model_default_q(m, q);
+  assert_int_equal(body_kinematics(m, q, k, &err), HEXI_OK);
+  int belt = body_model_body(m, "belt");
   for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * cuff + i], exo->segment[0].pose0.p[i], 1e-12);
   for (int i = 0; i < 9; i++) assert_close(k->body_R[9 * cuff + i], exo->segment[0].pose0.R[i], 1e-12);
   for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * belt + i], exo->segment[4].pose0.p[i], 1e-12);
@@ -271,7 +274,7 @@ static void adds_bodies_joints_coordinates(void **state) {
   double x[3] = {0, 0, -0.1 - 0.02}, y[3], z[3];
   for (int i = 0; i < 3; i++) y[i] = H->p[i] + H->R[3 * i] * x[0] + H->R[3 * i + 1] * x[1] + H->R[3 * i + 2] * x[2];
   for (int i = 0; i < 3; i++) z[i] = P->p[i] + P->R[3 * i] * y[0] + P->R[3 * i + 1] * y[1] + P->R[3 * i + 2] * y[2];
-  int pad = solver_model_body(m, "pad");
+  int pad = body_model_body(m, "pad");
   for (int i = 0; i < 3; i++) assert_close(k->body_p[3 * pad + i], z[i], 1e-12);
   /* the strap's orientation (its fixed joint turned 90 deg about y: Euler angles at gimbal lock) */
   const double *S = exo->joint[2].origin.R;
@@ -286,12 +289,12 @@ static void adds_bodies_joints_coordinates(void **state) {
       PHS[3 * i + j] = 0;
       for (int l = 0; l < 3; l++) PHS[3 * i + j] += PH[3 * i + l] * S[3 * l + j];
     }
-  int strap = solver_model_body(m, "strap");
+  int strap = body_model_body(m, "strap");
   for (int i = 0; i < 9; i++) assert_close(k->body_R[9 * strap + i], PHS[i], 1e-12);
   /* the compiled exoskeleton: roots first, fitted = unlocked */
   cadin_exo_attach a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0.2, 0.05, 0}, IDENTITY);
-  solver_exo *xo = NULL;
-  assert_int_equal(solver_exo_create(m, exo, 1, &a, "study.yaml", &xo, &err), HEXI_OK);
+  body_exo *xo = NULL;
+  assert_int_equal(body_exo_create(m, exo, 1, &a, "study.yaml", &xo, &err), HEXI_OK);
   assert_int_equal(xo->ncoord, 14);
   assert_int_equal(xo->coord[0], coord_id(m, "cuff_tx"));
   assert_int_equal(xo->coord[5], coord_id(m, "cuff_rz"));
@@ -306,12 +309,12 @@ static void adds_bodies_joints_coordinates(void **state) {
   assert_string_equal(xo->extra[0].name, "cuff_on_link_tx");
   assert_string_equal(xo->extra[5].name, "cuff_on_link_rz");
   assert_int_equal(xo->extra[0].body_a, cuff);
-  assert_int_equal(xo->extra[0].body_b, solver_model_body(m, "link1"));
+  assert_int_equal(xo->extra[0].body_b, body_model_body(m, "link1"));
   assert_int_equal(xo->nload, 5);
   free(q);
-  solver_kin_destroy(k);
-  solver_exo_destroy(xo);
-  solver_model_destroy(m);
+  body_kin_destroy(k);
+  body_exo_destroy(xo);
+  body_model_destroy(m);
   cadin_exo_free(exo);
 }
 
@@ -328,8 +331,8 @@ static void axis_rot(const double u[3], double angle, double R[9]) {
 static void attach_poses(const rig *r, const cadin_exo_attach *a, int f, double pE[3], double RE[9], double pT[3],
                          double RT[9]) {
   const cadin_exo_frame *fr = &r->exo->frame[f];
-  frame_ground(r->kin, solver_model_body(r->m, fr->segment), fr->pose.p, fr->pose.R, pE, RE);
-  int h = strcmp(a->body, "ground") ? solver_model_body(r->m, a->body) : SOLVER_GROUND;
+  frame_ground(r->kin, body_model_body(r->m, fr->segment), fr->pose.p, fr->pose.R, pE, RE);
+  int h = strcmp(a->body, "ground") ? body_model_body(r->m, a->body) : BODY_GROUND;
   frame_ground(r->kin, h, a->pose.p, a->pose.R, pT, RT);
 }
 
@@ -346,7 +349,7 @@ static void weld_fits_exactly(void **state) {
   rig_open(&r, "link.osim", LINK, test_exo("cuff", "hinge"), 2, a);
   for (int frame = 0; frame < 3; frame++) {
     r.q[coord_id(r.m, "q1")] = 0.4 + 0.3 * frame;
-    solver_exo_fit fit;
+    body_exo_fit fit;
     place(&r, &fit);
     assert_true(fit.max_translation_m < EXACT_M);
     assert_true(fit.max_rotation_rad < EXACT_RAD);
@@ -363,7 +366,7 @@ static void weld_fits_exactly(void **state) {
   /* a jump of the human by 1.5 rad from the last frame: Gauss–Newton from the previous values
    * through large rotation misfits, converging fast to the exact fit */
   {
-    solver_exo_fit jump;
+    body_exo_fit jump;
     r.q[coord_id(r.m, "q1")] += 1.5;
     place(&r, &jump);
     fprintf(stderr, "jump of 1.5 rad: %d iterations, misfit %.3g m %.3g rad\n", jump.iterations,
@@ -373,7 +376,7 @@ static void weld_fits_exactly(void **state) {
     assert_true(jump.max_rotation_rad < EXACT_RAD);
   }
   /* a later frame starts from the previous one: nothing left to do even when q forgot it */
-  solver_exo_fit fit;
+  body_exo_fit fit;
   int tx = coord_id(r.m, "cuff_tx");
   double kept = r.q[tx];
   r.q[tx] = 0.0;
@@ -387,7 +390,7 @@ static void weld_fits_exactly(void **state) {
   r.q[tx] = kept + 0.01;
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_exo_place(r.x, prescribed, r.q, r.kin, &fit, &err), HEXI_OK);
+  assert_int_equal(body_exo_place(r.x, r.data, prescribed, r.q, r.kin, &fit, &err), HEXI_OK);
   assert_close(r.q[tx], kept + 0.01, 0);
   assert_int_equal(fit.worst_attach, 0);
   assert_true(fit.max_rotation_rad < EXACT_RAD);
@@ -405,21 +408,21 @@ static const double ALIGN[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
 
 /* The tibia origin (knee centre) in the femur frame at gait2392's default posture. */
 static void knee_centre(double knee[3]) {
-  solver_model *m = test_load_model(GAIT2392, NULL);
-  solver_kin *k = solver_kin_create(m);
+  body_model *m = test_load_model(GAIT2392, NULL);
+  body_kin *k = body_kin_create(m);
   double *q = calloc((size_t)m->ncoord, sizeof *q);
-  solver_model_default_q(m, q);
-  q[solver_model_coord(m, "knee_angle_r")] = 0.0;
+  body_model_default_q(m, q);
+  q[body_model_coord(m, "knee_angle_r")] = 0.0;
   hexi_error err;
-  assert_int_equal(solver_kinematics(m, q, k, &err), HEXI_OK);
-  int f = solver_model_body(m, "femur_r"), t = solver_model_body(m, "tibia_r");
+  assert_int_equal(body_kinematics(m, q, k, &err), HEXI_OK);
+  int f = body_model_body(m, "femur_r"), t = body_model_body(m, "tibia_r");
   double d[3];
   hexi_v3_sub(d, k->body_p + 3 * t, k->body_p + 3 * f);
   const double *R = k->body_R + 9 * f;
   for (int i = 0; i < 3; i++) knee[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
   free(q);
-  solver_kin_destroy(k);
-  solver_model_destroy(m);
+  body_kin_destroy(k);
+  body_model_destroy(m);
 }
 
 static cadin_exo *knee_exo(void) {
@@ -446,7 +449,7 @@ static void knee_attachments(cadin_exo_attach att[2]) {
  * the poses: sum of |p_E - p_T|^2 + (L theta)^2, theta the angle between E and T. */
 static double weld_cost(rig *r, const double *q, int nattach, const cadin_exo_attach *att, const int *f) {
   hexi_error err;
-  assert_int_equal(solver_kinematics(r->m, q, r->kin, &err), HEXI_OK);
+  assert_int_equal(body_kinematics(r->m, q, r->kin, &err), HEXI_OK);
   double cost = 0.0;
   for (int k = 0; k < nattach; k++) {
     double pE[3], RE[9], pT[3], RT[9], d[3], tr = 0.0;
@@ -455,7 +458,7 @@ static double weld_cost(rig *r, const double *q, int nattach, const cadin_exo_at
     for (int i = 0; i < 3; i++)
       for (int j = 0; j < 3; j++) tr += RT[3 * j + i] * RE[3 * j + i];
     double theta = acos(fmax(-1.0, fmin(1.0, 0.5 * (tr - 1.0))));
-    cost += hexi_v3_dot(d, d) + pow(SOLVER_EXO_FIT_LENGTH_M * theta, 2);
+    cost += hexi_v3_dot(d, d) + pow(BODY_EXO_FIT_LENGTH_M * theta, 2);
   }
   return cost;
 }
@@ -471,7 +474,7 @@ static void knee_exo_follows_flexion(void **state) {
   for (int step = 0; step <= 6; step++) {
     double angle = -15.0 * step * DEG; /* gait2392 flexes with negative knee angles */
     r.q[human_knee] = angle;
-    solver_exo_fit fit;
+    body_exo_fit fit;
     place(&r, &fit);
     double exo_angle = r.q[exo_knee];
     fprintf(stderr, "knee %6.1f deg: exo knee %8.4f deg, misfit %.3g m %.3g rad, %d iterations\n", angle / DEG,
@@ -508,11 +511,11 @@ static void knee_exo_follows_flexion(void **state) {
   assert_true(r.x->ncoord <= 16);
   for (int i = 0; i < r.x->ncoord; i++) kept[i] = r.q[r.x->coord[i]], r.q[r.x->coord[i]] = 0.0;
   r.q[coord_id(r.m, "shank_rail")] = 0.025;
-  solver_exo_fit fit;
+  body_exo_fit fit;
   place(&r, &fit);
   assert_true(fit.iterations <= 1);
   for (int i = 0; i < r.x->ncoord; i++) assert_close(r.q[r.x->coord[i]], kept[i], EXACT_M);
-  solver_exo_reset(r.x);
+  body_exo_data_reset(r.data);
   place(&r, &fit);
   assert_true(fit.iterations > 1);
   for (int i = 0; i < r.x->ncoord; i++) assert_close(r.q[r.x->coord[i]], kept[i], 1e-7);
@@ -529,13 +532,13 @@ static void misalignment_offset_moves_the_exoskeleton(void **state) {
   rig_open(&offset, GAIT2392, NULL, knee_exo(), 1, att);
   double hip = 25 * DEG;
   aligned.q[coord_id(aligned.m, "hip_flexion_r")] = offset.q[coord_id(offset.m, "hip_flexion_r")] = hip;
-  solver_exo_fit fit;
+  body_exo_fit fit;
   place(&aligned, &fit);
   assert_true(fit.max_translation_m < EXACT_M);
   place(&offset, &fit);
   assert_true(fit.max_translation_m < EXACT_M);
   /* the offset along T's x, in ground: the femur's x axis (ALIGN keeps x) */
-  int femur = solver_model_body(aligned.m, "femur_r");
+  int femur = body_model_body(aligned.m, "femur_r");
   const double *Rf = aligned.kin->body_R + 9 * femur;
   double shift[3] = {0.02 * Rf[0], 0.02 * Rf[3], 0.02 * Rf[6]};
   for (int s = 0; s < aligned.x->nsegment; s++) {
@@ -563,22 +566,22 @@ static void standing_with_exoskeleton_net_forces(void **state) {
   int *passive = calloc((size_t)nc, sizeof *passive);
   double *zero = calloc((size_t)nc, sizeof *zero), *tau = calloc((size_t)nc, sizeof *tau);
   for (int i = 0; i < r.x->ncoord; i++) passive[r.x->coord[i]] = 1;
-  solver_eq_options opt = solver_eq_options_default();
+  body_eq_options opt = body_eq_options_default();
   opt.net_forces = 1;
   opt.passive = passive;
   opt.nextra = r.x->nextra;
   opt.extra = r.x->extra;
-  solver_eq *eq = solver_eq_create(r.m, &opt, &err);
+  body_eq *eq = body_eq_create(r.m, &opt, &err);
   assert_non_null(eq);
-  assert_int_equal(solver_dynamics(r.m, r.kin, zero, zero, r.dyn, &err), HEXI_OK);
-  solver_eq_fill(eq, r.kin, r.dyn, 0, NULL);
-  solver_exo_fill(r.x, eq, r.kin, r.dyn, 0);
-  double *f = calloc((size_t)eq->prob->n, sizeof *f), residual = -1;
-  assert_int_equal(solver_eq_net_forces(eq, f, tau, &residual, &err), HEXI_OK);
+  assert_int_equal(body_dynamics(r.m, r.kin, zero, zero, r.dyn, &err), HEXI_OK);
+  body_eq_fill(eq, r.kin, r.dyn, 0, NULL);
+  body_exo_fill(r.x, eq, r.kin, r.dyn, 0);
+  double *f = calloc((size_t)eq->n, sizeof *f), residual = -1;
+  assert_int_equal(body_eq_net_forces(eq, f, tau, &residual, &err), HEXI_OK);
   assert_true(residual < NE_TOL);
   /* no net generalized force on an exoskeleton coordinate */
   for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++) assert_int_equal(passive[eq->col_ref[i]], 0);
-  double g = -r.m->gravity[1], total = solver_model_total_mass(r.m), exo_mass = 0;
+  double g = -r.m->gravity[1], total = body_model_total_mass(r.m), exo_mass = 0;
   for (int s = 0; s < r.exo->nsegment; s++) exo_mass += r.exo->segment[s].mass;
   assert_close(exo_mass, 1.9, 1e-12);
   double ty = tau[coord_id(r.m, "pelvis_ty")];
@@ -587,7 +590,7 @@ static void standing_with_exoskeleton_net_forces(void **state) {
   double sum[3] = {0, 0, 0}, moment[3] = {0, 0, 0}, t[3];
   for (int a = 0; a < r.x->nattach; a++) {
     double F[3], M[3], pE[3], RE[9], pT[3], RT[9];
-    solver_exo_reaction(r.x, eq, f, 0, a, F, M);
+    body_exo_reaction(r.x, eq, f, 0, a, F, M);
     hexi_v3_add(sum, sum, F);
     attach_poses(&r, &att[a], a, pE, RE, pT, RT); /* frames 0, 1: the cuff centres */
     hexi_v3_cross(t, pE, F);
@@ -607,13 +610,13 @@ static void standing_with_exoskeleton_net_forces(void **state) {
   assert_close(sum[1] / (exo_mass * g), 1.0, MG_RTOL);
   assert_close(sum[2], 0.0, MG_RTOL * exo_mass * g);
   /* the columns are named after the attachments */
-  assert_string_equal(eq->prob->name[eq->col_extra], "thigh_cuff_tx");
-  assert_string_equal(eq->prob->name[eq->col_extra + 11], "shank_cuff_rz");
+  assert_string_equal(eq->col_name[eq->col_extra], "thigh_cuff_tx");
+  assert_string_equal(eq->col_name[eq->col_extra + 11], "shank_cuff_rz");
   free(f);
   free(tau);
   free(zero);
   free(passive);
-  solver_eq_destroy(eq);
+  body_eq_destroy(eq);
   rig_close(&r);
 }
 
@@ -625,11 +628,11 @@ static void cable_loads_are_internal_and_follow_the_series(void **state) {
   r.q[coord_id(r.m, "hinge")] = 40 * DEG;
   place(&r, NULL);
   assert_int_equal(r.x->ncable, 2);
-  solver_load *load = calloc((size_t)r.x->nload, sizeof *load);
+  body_load *load = calloc((size_t)r.x->nload, sizeof *load);
   static const double times[] = {-1.0, 0.0, 0.1, 0.3, 0.5, 0.7, 2.0};
   static const double tension[] = {0.0, 0.0, 10.0, 40.0, 60.0, 60.0, 60.0};
   for (int t = 0; t < 7; t++) {
-    solver_exo_cable_loads(r.x, r.kin, times[t], load);
+    body_exo_cable_loads(r.x, r.kin, times[t], load);
     for (int c = 0; c < r.x->ncable; c++) {
       int s = r.x->cable_point_start[c], e = r.x->cable_point_start[c + 1];
       double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
@@ -671,7 +674,7 @@ static void bad_input(void **state) {
   cadin_osim_model *spec = read_spec("link.osim", LINK);
   cadin_exo *exo = test_exo("link1", "hinge");
   hexi_error_clear(&err);
-  expect_error(solver_exo_add(spec, exo, &err), &err, "exo.yaml", "link1");
+  expect_error(body_exo_add(spec, exo, &err), &err, "exo.yaml", "link1");
   assert_int_equal(spec->nbody, 1);
   assert_int_equal(spec->njoint, 1);
   assert_int_equal(spec->ncoordinate, 1);
@@ -679,49 +682,51 @@ static void bad_input(void **state) {
   /* a joint named like a human joint, a coordinate like a human coordinate */
   exo = test_exo("cuff", "shoulder");
   hexi_error_clear(&err);
-  expect_error(solver_exo_add(spec, exo, &err), &err, "exo.yaml", "shoulder");
+  expect_error(body_exo_add(spec, exo, &err), &err, "exo.yaml", "shoulder");
   cadin_exo_free(exo);
   exo = test_exo("cuff", "q1");
   hexi_error_clear(&err);
-  expect_error(solver_exo_add(spec, exo, &err), &err, "exo.yaml", "'q1'");
+  expect_error(body_exo_add(spec, exo, &err), &err, "exo.yaml", "'q1'");
   cadin_exo_free(exo);
   assert_int_equal(spec->ncoordinate, 1);
   cadin_osim_free(spec);
   /* attachments: a frame the exoskeleton lacks, a body the model lacks, nothing constrained,
    * the exoskeleton's own segment */
   exo = test_exo("cuff", "hinge");
-  solver_model *m = combined("link.osim", LINK, exo);
-  solver_exo *x = (solver_exo *)&err;
+  body_model *m = combined("link.osim", LINK, exo);
+  body_exo *x = (body_exo *)&err;
   cadin_exo_attach a = weld("cuff_on_link", "no_such_frame", "link1", (double[3]){0, 0, 0}, IDENTITY);
   hexi_error_clear(&err);
-  expect_error(solver_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "study.yaml:7", "no_such_frame");
+  expect_error(body_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "study.yaml:7", "no_such_frame");
   assert_null(x);
   a = weld("cuff_on_link", "cuff_frame", "femur_r", (double[3]){0, 0, 0}, IDENTITY);
   hexi_error_clear(&err);
-  expect_error(solver_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "study.yaml:7", "femur_r");
+  expect_error(body_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "study.yaml:7", "femur_r");
   assert_null(x);
   a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0, 0, 0}, IDENTITY);
   memset(a.constrain, 0, sizeof a.constrain);
   hexi_error_clear(&err);
-  expect_error(solver_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "cuff_on_link", "constrains no");
+  expect_error(body_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "cuff_on_link", "constrains no");
   a = weld("pad_on_brace", "pad_frame", "brace", (double[3]){0, 0, 0}, IDENTITY);
   hexi_error_clear(&err);
-  expect_error(solver_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "pad_on_brace", "brace");
+  expect_error(body_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), &err, "pad_on_brace", "brace");
   /* a non-finite posture */
   a = weld("cuff_on_link", "cuff_frame", "link1", (double[3]){0, 0, 0}, IDENTITY);
   hexi_error_clear(&err);
-  assert_int_equal(solver_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), HEXI_OK);
-  solver_kin *k = solver_kin_create(m);
+  assert_int_equal(body_exo_create(m, exo, 1, &a, "study.yaml", &x, &err), HEXI_OK);
+  body_kin *k = body_kin_create(m);
+  body_exo_data *data = body_exo_data_create(x);
   double *q = calloc((size_t)m->ncoord, sizeof *q);
-  q[solver_model_coord(m, "q1")] = NAN;
+  q[body_model_coord(m, "q1")] = NAN;
   hexi_error_clear(&err);
-  expect_error(solver_exo_place(x, NULL, q, k, NULL, &err), &err, "q1", NULL);
+  expect_error(body_exo_place(x, data, NULL, q, k, NULL, &err), &err, "q1", NULL);
   free(q);
-  solver_kin_destroy(k);
-  solver_exo_destroy(x);
-  solver_model_destroy(m);
+  body_exo_data_destroy(data);
+  body_kin_destroy(k);
+  body_exo_destroy(x);
+  body_model_destroy(m);
   cadin_exo_free(exo);
-  solver_exo_destroy(NULL);
+  body_exo_destroy(NULL);
 }
 
 int main(void) {

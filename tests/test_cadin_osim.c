@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "body/body.h"
 #include "cad_in/cad_in.h"
-#include "solver/solver.h"
 
 #define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 #define FIXTURE HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
@@ -127,23 +127,22 @@ static void fixture_read(void **state) {
  * make it the one cubic through them, p(x) = 2/3 x^3 - 3 x^2 + 10/3 x (by hand). */
 static void spline_hand(void **state) {
   double x[4] = {0, 1, 2, 3}, y[4] = {0, 1, 0, 1}, b[4], c[4], d[4];
-  cadin_osim_function f = {.type = CADIN_OSIM_SIMMSPLINE, .npoint = 4, .x = x, .y = y, .b = b, .c = c, .d = d};
-  cadin_osim_spline_fit(4, x, y, b, c, d);
+  body_spline_fit(4, x, y, b, c, d);
   double v[3];
-  cadin_osim_function_eval(&f, 0.5, v);
+  body_spline_eval(4, x, y, b, c, d, 0.5, v);
   assert_close(v[0], 1.0, 1e-12);        /* 2/3/8 - 3/4 + 5/3 */
   assert_close(v[1], 0.5 + 10.0 / 3 - 3, 1e-12); /* 2 x^2 - 6 x + 10/3 at 0.5 */
   assert_close(v[2], 2.0 - 6, 1e-12);    /* 4 x - 6 */
-  cadin_osim_function_eval(&f, 1.5, v);
+  body_spline_eval(4, x, y, b, c, d, 1.5, v);
   assert_close(v[0], 0.5, 1e-12);
-  cadin_osim_function_eval(&f, 3.0, v);
+  body_spline_eval(4, x, y, b, c, d, 3.0, v);
   assert_close(v[0], 1.0, 1e-12);
   /* Linear beyond the ends with the end slopes p'(0) = 10/3, p'(3) = 10/3. */
-  cadin_osim_function_eval(&f, -1.0, v);
+  body_spline_eval(4, x, y, b, c, d, -1.0, v);
   assert_close(v[0], -10.0 / 3, 1e-12);
   assert_close(v[1], 10.0 / 3, 1e-12);
   assert_close(v[2], 0.0, 0);
-  cadin_osim_function_eval(&f, 4.0, v);
+  body_spline_eval(4, x, y, b, c, d, 4.0, v);
   assert_close(v[0], 1.0 + 10.0 / 3, 1e-12);
 }
 
@@ -152,31 +151,23 @@ static void spline_hand(void **state) {
 static void spline_reproduces(void **state) {
   double x[7] = {-2.0, -1.3, -0.2, 0.1, 0.9, 1.7, 3.0}, y[7], b[7], c[7], d[7];
   for (int i = 0; i < 7; i++) y[i] = 0.3 * x[i] * x[i] * x[i] - x[i] * x[i] + 0.5 * x[i] - 2;
-  cadin_osim_spline_fit(7, x, y, b, c, d);
-  cadin_osim_function f = {.type = CADIN_OSIM_SIMMSPLINE, .npoint = 7, .x = x, .y = y, .b = b, .c = c, .d = d};
+  body_spline_fit(7, x, y, b, c, d);
   for (double t = -2.0; t <= 3.0; t += 0.123) {
     double v[3];
-    cadin_osim_function_eval(&f, t, v);
+    body_spline_eval(7, x, y, b, c, d, t, v);
     assert_close(v[0], 0.3 * t * t * t - t * t + 0.5 * t - 2, 1e-12);
     assert_close(v[1], 0.9 * t * t - 2 * t + 0.5, 1e-11);
     assert_close(v[2], 1.8 * t - 2, 1e-10);
   }
   double x3[3] = {0, 0.5, 2}, y3[3], b3[3], c3[3], d3[3], v[3];
   for (int i = 0; i < 3; i++) y3[i] = 1 - 2 * x3[i] + 3 * x3[i] * x3[i];
-  cadin_osim_spline_fit(3, x3, y3, b3, c3, d3);
-  cadin_osim_function g = {.type = CADIN_OSIM_SIMMSPLINE, .npoint = 3, .x = x3, .y = y3, .b = b3, .c = c3, .d = d3};
-  cadin_osim_function_eval(&g, 1.2, v);
+  body_spline_fit(3, x3, y3, b3, c3, d3);
+  body_spline_eval(3, x3, y3, b3, c3, d3, 1.2, v);
   assert_close(v[0], 1 - 2.4 + 3 * 1.44, 1e-12);
   double x2[2] = {-1, 1}, y2[2] = {2, 3}, b2[2], c2[2], d2[2];
-  cadin_osim_spline_fit(2, x2, y2, b2, c2, d2);
-  cadin_osim_function h = {.type = CADIN_OSIM_SIMMSPLINE, .npoint = 2, .x = x2, .y = y2, .b = b2, .c = c2, .d = d2};
-  cadin_osim_function_eval(&h, 5.0, v);
+  body_spline_fit(2, x2, y2, b2, c2, d2);
+  body_spline_eval(2, x2, y2, b2, c2, d2, 5.0, v);
   assert_close(v[0], 3 + 4 * 0.5, 1e-12);
-  /* MultiplierFunction scales value and derivatives. */
-  cadin_osim_function mul = {.type = CADIN_OSIM_MULTIPLIER, .scale = -2.0, .inner = &h};
-  cadin_osim_function_eval(&mul, 0.0, v);
-  assert_close(v[0], -5.0, 1e-12);
-  assert_close(v[1], -1.0, 1e-12);
 }
 
 /* A small model; JOINT goes on line 9 and FORCE on line 11. */
@@ -201,11 +192,11 @@ static hexi_status read_variant(const char *joint, const char *force, hexi_error
   snprintf(text, sizeof text, TEMPLATE, joint, force);
   hexi_error_clear(err);
   cadin_osim_model *spec = NULL;
-  solver_model *model = NULL;
+  body_model *model = NULL;
   hexi_status st = cadin_osim_read_memory(text, strlen(text), "bad.osim", &spec, err);
   if (st) assert_null(spec);
-  else st = solver_model_compile(spec, &model, err);
-  solver_model_destroy(model);
+  else st = body_model_compile(spec, &model, err);
+  body_model_destroy(model);
   cadin_osim_free(spec);
   return st;
 }

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "cad_in/cad_in.h"
-#include "solver/solver.h"
+#include "body/body.h"
 
 #define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 #define FIXTURE HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
@@ -22,15 +22,15 @@
 #define FD_TOL 1e-8  /* m, central-difference error of a smooth length at FD_STEP */
 
 typedef struct fixture {
-  solver_model *m;
-  solver_kin *k;
+  body_model *m;
+  body_kin *k;
   double *q;
 } fixture;
 
 static fixture load(const char *path, const char *text) {
   fixture f = {0};
   f.m = test_load_model(path, text);
-  f.k = solver_kin_create(f.m);
+  f.k = body_kin_create(f.m);
   f.q = calloc((size_t)f.m->ncoord, sizeof *f.q);
   assert_non_null(f.k);
   assert_non_null(f.q);
@@ -39,18 +39,18 @@ static fixture load(const char *path, const char *text) {
 
 static void unload(fixture *f) {
   free(f->q);
-  solver_kin_destroy(f->k);
-  solver_model_destroy(f->m);
+  body_kin_destroy(f->k);
+  body_model_destroy(f->m);
 }
 
 static void run(fixture *f) {
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_kinematics(f->m, f->q, f->k, &err), HEXI_OK);
+  assert_int_equal(body_kinematics(f->m, f->q, f->k, &err), HEXI_OK);
 }
 
 static void set(fixture *f, const char *coord, double value) {
-  int c = solver_model_coord(f->m, coord);
+  int c = body_model_coord(f->m, coord);
   assert_true(c >= 0);
   f->q[c] = value;
 }
@@ -80,7 +80,7 @@ static double length(fixture *f, int muscle) {
 
 /* r = -dL/dq by central differences, m. */
 static double moment_arm(fixture *f, int muscle, const char *coord) {
-  int c = solver_model_coord(f->m, coord);
+  int c = body_model_coord(f->m, coord);
   double q0 = f->q[c];
   f->q[c] = q0 + FD_STEP;
   double lp = length(f, muscle);
@@ -93,9 +93,9 @@ static double moment_arm(fixture *f, int muscle, const char *coord) {
 static void gait_offsets(void **state) {
   fixture f = load(GAIT2392, NULL);
   assert_int_equal(f.m->nbody, 13);
-  assert_close(solver_model_total_mass(f.m), 75.1646, 1e-9);
-  int pelvis = solver_model_body(f.m, "pelvis"), femur = solver_model_body(f.m, "femur_r"),
-      tibia = solver_model_body(f.m, "tibia_r"), talus = solver_model_body(f.m, "talus_r");
+  assert_close(body_model_total_mass(f.m), 75.1646, 1e-9);
+  int pelvis = body_model_body(f.m, "pelvis"), femur = body_model_body(f.m, "femur_r"),
+      tibia = body_model_body(f.m, "tibia_r"), talus = body_model_body(f.m, "talus_r");
   /* All coordinates 0: the pelvis at the ground origin, the femur at the pelvis offset of hip_r. */
   run(&f);
   assert_v3(f.k->body_p + 3 * pelvis, 0, 0, 0, EXACT);
@@ -128,7 +128,7 @@ static void gait_offsets(void **state) {
 
 static void gait_hip_flexion(void **state) {
   fixture f = load(GAIT2392, NULL);
-  int femur = solver_model_body(f.m, "femur_r"), tibia = solver_model_body(f.m, "tibia_r");
+  int femur = body_model_body(f.m, "femur_r"), tibia = body_model_body(f.m, "tibia_r");
   set(&f, "hip_flexion_r", 90 * DEG);
   run(&f);
   const double Rz90[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
@@ -143,10 +143,10 @@ static void gait_hip_flexion(void **state) {
 
 static void pin_and_slider(void **state) {
   fixture f = load(FIXTURE, NULL);
-  int lower = solver_model_body(f.m, "lower"), slider = solver_model_body(f.m, "slider");
-  int slide = solver_model_coord(f.m, "slide");
+  int lower = body_model_body(f.m, "lower"), slider = body_model_body(f.m, "slider");
+  int slide = body_model_coord(f.m, "slide");
   assert_int_equal(f.m->coord_coupler[slide], 0);
-  assert_close(f.m->coord_default[solver_model_coord(f.m, "flex")], 0.1, 0);
+  assert_close(f.m->coord_default[body_model_coord(f.m, "flex")], 0.1, 0);
   set(&f, "flex", 90 * DEG);
   f.q[slide] = 123.0; /* overwritten by the coupler */
   run(&f);
@@ -159,7 +159,7 @@ static void pin_and_slider(void **state) {
   f.q[0] = NAN;
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_kinematics(f.m, f.q, f.k, &err), HEXI_EINPUT);
+  assert_int_equal(body_kinematics(f.m, f.q, f.k, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "flex"));
   unload(&f);
 }
@@ -226,7 +226,7 @@ static void custom_joint_order(void **state) {
 
 static void gait_path_points(void **state) {
   fixture f = load(GAIT2392, NULL);
-  int tibia = solver_model_body(f.m, "tibia_r"), rf = solver_model_muscle(f.m, "rect_fem_r");
+  int tibia = body_model_body(f.m, "tibia_r"), rf = body_model_muscle(f.m, "rect_fem_r");
   int p0 = f.m->muscle_point_start[rf];
   /* Moving point rect_fem_r-P3 at the knot -1.0472 rad: the tabulated location in the tibia. */
   set(&f, "knee_angle_r", -1.0472);
@@ -279,12 +279,12 @@ static void gait_moment_arms(void **state) {
   fixture f = load(GAIT2392, NULL);
   set(&f, "knee_angle_r", -0.5);
   set(&f, "hip_flexion_r", 0.3);
-  double vas = moment_arm(&f, solver_model_muscle(f.m, "vas_int_r"), "knee_angle_r");
-  double semimem = moment_arm(&f, solver_model_muscle(f.m, "semimem_r"), "knee_angle_r");
-  double bifemsh = moment_arm(&f, solver_model_muscle(f.m, "bifemsh_r"), "knee_angle_r");
-  double rf_hip = moment_arm(&f, solver_model_muscle(f.m, "rect_fem_r"), "hip_flexion_r");
-  double gmax = moment_arm(&f, solver_model_muscle(f.m, "glut_max1_r"), "hip_flexion_r");
-  double vas_hip = moment_arm(&f, solver_model_muscle(f.m, "vas_int_r"), "hip_flexion_r");
+  double vas = moment_arm(&f, body_model_muscle(f.m, "vas_int_r"), "knee_angle_r");
+  double semimem = moment_arm(&f, body_model_muscle(f.m, "semimem_r"), "knee_angle_r");
+  double bifemsh = moment_arm(&f, body_model_muscle(f.m, "bifemsh_r"), "knee_angle_r");
+  double rf_hip = moment_arm(&f, body_model_muscle(f.m, "rect_fem_r"), "hip_flexion_r");
+  double gmax = moment_arm(&f, body_model_muscle(f.m, "glut_max1_r"), "hip_flexion_r");
+  double vas_hip = moment_arm(&f, body_model_muscle(f.m, "vas_int_r"), "hip_flexion_r");
   print_message("moment arms at knee -0.5 rad, hip 0.3 rad: vas_int %.4f, semimem %.4f, bifemsh %.4f m (knee); rect_fem %.4f, glut_max1 %.4f m (hip)\n", vas, semimem, bifemsh, rf_hip, gmax);
   /* Literature knee moment arms are a few centimetres: vasti 3-6 cm, hamstrings 2-5 cm. */
   assert_true(vas > 0.02 && vas < 0.07);
@@ -313,7 +313,7 @@ static void analytic_moment_arms(void **state) {
   double worst = 0;
   for (int c = 0; c < f.m->ncoord; c++) {
     run(&f);
-    solver_moment_arms(f.m, f.k, c, arm);
+    body_moment_arms(f.m, f.k, c, arm);
     for (int i = 0; i < f.m->nmuscle; i++) {
       double fd = moment_arm(&f, i, f.m->coord_name[c]);
       if (fabs(arm[i] - fd) > worst) worst = fabs(arm[i] - fd);
@@ -331,7 +331,7 @@ static void analytic_moment_arms(void **state) {
   run(&f);
   double x = 0.05 * cos(0.4) + 0.2 * sin(0.4), y = 0.05 * sin(0.4) - 0.2 * cos(0.4) - 0.3;
   double arms[2];
-  solver_moment_arms(f.m, f.k, solver_model_coord(f.m, "flex"), arms);
+  body_moment_arms(f.m, f.k, body_model_coord(f.m, "flex"), arms);
   assert_close(arms[0], 0.3 * x / sqrt(x * x + y * y), 1e-15);
   /* The cord ends on the slider, which the coupler moves with flex (slide = 0.5 flex). */
   assert_close(arms[1], moment_arm(&f, 1, "flex"), FD_TOL);
@@ -350,9 +350,9 @@ static void compile_errors(void **state) {
   hexi_error err;
   hexi_error_clear(&err);
   cadin_osim_model *spec = NULL;
-  solver_model *m = NULL;
+  body_model *m = NULL;
   assert_int_equal(cadin_osim_read_memory(two_parents, strlen(two_parents), "inertia.osim", &spec, &err), HEXI_OK);
-  assert_int_equal(solver_model_compile(spec, &m, &err), HEXI_EINPUT);
+  assert_int_equal(body_model_compile(spec, &m, &err), HEXI_EINPUT);
   assert_null(m);
   assert_non_null(strstr(err.msg, "inertia.osim:3:"));
   assert_non_null(strstr(err.msg, "positive semi-definite"));

@@ -2,13 +2,13 @@
  * of a compiled model for one vector of coordinate values (OpenSim's CustomJoint
  * SpatialTransform; conventions in solver.h). Allocates nothing.
  */
-#include "solver/solver_internal.h"
+#include "body/body_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-solver_kin *solver_kin_create(const solver_model *m) {
-  solver_kin *k = calloc(1, sizeof *k);
+body_kin *body_kin_create(const body_model *m) {
+  body_kin *k = calloc(1, sizeof *k);
   if (!k) return NULL;
   size_t nc = (size_t)m->ncoord + 1, nb = (size_t)m->nbody, np = (size_t)m->npoint + 1, nm = (size_t)m->nmuscle + 1;
   k->q = calloc(nc, sizeof *k->q);
@@ -24,13 +24,13 @@ solver_kin *solver_kin_create(const solver_model *m) {
   k->coupler_rate = calloc((size_t)m->ncoupler + 1, sizeof *k->coupler_rate);
   if (!k->q || !k->body_R || !k->body_p || !k->point_pos || !k->point_active || !k->muscle_length ||
       !k->joint_origin || !k->joint_axis_g || !k->joint_rate || !k->coupler_rate) {
-    solver_kin_destroy(k);
+    body_kin_destroy(k);
     return NULL;
   }
   return k;
 }
 
-void solver_kin_destroy(solver_kin *k) {
+void body_kin_destroy(body_kin *k) {
   if (!k) return;
   free(k->q);
   free(k->body_R);
@@ -46,16 +46,16 @@ void solver_kin_destroy(solver_kin *k) {
 }
 
 /* Value and derivative of function f at its coordinate's value (0 when coord < 0). */
-static double func_eval(const solver_model *m, int f, int coord, const double *q, double *rate) {
+static double func_eval(const body_model *m, int f, int coord, const double *q, double *rate) {
   double v[3];
-  cadin_osim_function_eval(&m->func[f], coord >= 0 ? q[coord] : 0.0, v);
+  body_func_eval(m, f, coord >= 0 ? q[coord] : 0.0, v);
   if (rate) *rate = coord >= 0 ? v[1] : 0.0;
   return v[0];
 }
 
 /* X_FM of joint j: R_FM (9) and p_FM (3) in F; the axes in F as turned by the rotations
  * before them (axis_F, 6 x 3) and the functions' derivatives (rate, 6). */
-static void joint_transform(const solver_model *m, int j, const double *q, double R[9], double p[3],
+static void joint_transform(const body_model *m, int j, const double *q, double R[9], double p[3],
                             double axis_F[18], double rate[6]) {
   static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   memcpy(R, I, sizeof I);
@@ -77,7 +77,7 @@ static void joint_transform(const solver_model *m, int j, const double *q, doubl
   }
 }
 
-hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin *k, hexi_error *err) {
+hexi_status body_kinematics(const body_model *m, const double *q, body_kin *k, hexi_error *err) {
   for (int c = 0; c < m->ncoord; c++)
     if (!isfinite(q[c]))
       return hexi_fail(err, HEXI_EINPUT, "coordinate '%s' has the value %g; give a finite value", m->coord_name[c],
@@ -113,10 +113,10 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
     const int *coord = m->point_coord + 3 * p;
     hexi_v3_copy(loc, m->point_location + 3 * p);
     k->point_active[p] = 1;
-    if (m->point_type[p] == CADIN_OSIM_CONDITIONAL && coord[0] >= 0) {
+    if (m->point_type[p] == BODY_POINT_CONDITIONAL && coord[0] >= 0) {
       double x = k->q[coord[0]];
       k->point_active[p] = x >= m->point_range[2 * p] && x <= m->point_range[2 * p + 1];
-    } else if (m->point_type[p] == CADIN_OSIM_MOVING) {
+    } else if (m->point_type[p] == BODY_POINT_MOVING) {
       for (int c = 0; c < 3; c++) loc[c] = func_eval(m, m->point_func[3 * p + c], coord[c], k->q, NULL);
     }
     int b = m->point_body[p];
@@ -141,7 +141,7 @@ hexi_status solver_kinematics(const solver_model *m, const double *q, solver_kin
   return HEXI_OK;
 }
 
-double solver_coord_rate(const solver_model *m, const solver_kin *k, int other, int coord) {
+double body_coord_rate(const body_model *m, const body_kin *k, int other, int coord) {
   if (other == coord) return 1.0;
   if (other < 0) return 0.0;
   int c = m->coord_coupler[other];
@@ -149,15 +149,15 @@ double solver_coord_rate(const solver_model *m, const solver_kin *k, int other, 
 }
 
 /* d x / d q_coord of path point p (ground), m per unit of the coordinate. */
-static void point_rate(const solver_model *m, const solver_kin *k, int p, int coord, double dx[3]) {
+static void point_rate(const body_model *m, const body_kin *k, int p, int coord, double dx[3]) {
   const double *x = k->point_pos + 3 * p;
   hexi_v3_set(dx, 0, 0, 0);
   int b = m->point_body[p];
-  if (m->point_type[p] == CADIN_OSIM_MOVING) {
+  if (m->point_type[p] == BODY_POINT_MOVING) {
     double dloc[3];
     for (int c = 0; c < 3; c++) {
       int pc = m->point_coord[3 * p + c];
-      double s = solver_coord_rate(m, k, pc, coord), rate = 0.0;
+      double s = body_coord_rate(m, k, pc, coord), rate = 0.0;
       if (s != 0.0) func_eval(m, m->point_func[3 * p + c], pc, k->q, &rate);
       dloc[c] = s * rate;
     }
@@ -166,7 +166,7 @@ static void point_rate(const solver_model *m, const solver_kin *k, int p, int co
   }
   for (int j = m->body_joint[b]; j >= 0; j = m->body_joint[m->joint_parent[j]]) {
     for (int a = 0; a < 6; a++) {
-      double s = solver_coord_rate(m, k, m->joint_axis_coord[6 * j + a], coord) * k->joint_rate[6 * j + a];
+      double s = body_coord_rate(m, k, m->joint_axis_coord[6 * j + a], coord) * k->joint_rate[6 * j + a];
       if (s == 0.0) continue;
       const double *u = k->joint_axis_g + 18 * j + 3 * a;
       if (a < 3) { /* turning about u through the joint's M origin */
@@ -181,7 +181,7 @@ static void point_rate(const solver_model *m, const solver_kin *k, int p, int co
   }
 }
 
-void solver_moment_arms(const solver_model *m, const solver_kin *k, int coord, double *arm) {
+void body_moment_arms(const body_model *m, const body_kin *k, int coord, double *arm) {
   for (int i = 0; i < m->nmuscle; i++) {
     double dlen = 0, dprev[3] = {0, 0, 0};
     int prev = -1;

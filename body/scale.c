@@ -7,12 +7,12 @@
  * 2001; 17(1): 26-30. Equations and their sources: solver/solver.h and docs/scaling.md.
  *
  * Why the specification and not the compiled model: scaling is done once per subject,
- * before compiling, as OpenSim's scale tool writes a new model. The compiled solver_model
+ * before compiling, as OpenSim's scale tool writes a new model. The compiled body_model
  * stays immutable (compile once, then step), and the specification still says what every
  * function drives (a coordinate by name, a joint's translation or rotation axis), which
  * decides whether its argument and its value are lengths.
  */
-#include "solver/solver.h"
+#include "body/body_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -29,39 +29,39 @@
 #define FRANKENFIELD_WOMEN_B 0.0203
 #define FRANKENFIELD_WOMEN_C (-0.000156)
 
-solver_scale_reference solver_scale_reference_default(void) {
-  solver_scale_reference ref = {SOLVER_SCALE_REF_HEIGHT_M, NAN, SOLVER_MALE};
+body_scale_reference body_scale_reference_default(void) {
+  body_scale_reference ref = {BODY_SCALE_REF_HEIGHT_M, NAN, BODY_MALE};
   return ref;
 }
 
-double solver_fat_from_bmi(double bmi, solver_sex sex) {
-  if (sex == SOLVER_FEMALE) return FRANKENFIELD_WOMEN_A + FRANKENFIELD_WOMEN_B * bmi + FRANKENFIELD_WOMEN_C * bmi * bmi;
+double body_fat_from_bmi(double bmi, body_sex sex) {
+  if (sex == BODY_FEMALE) return FRANKENFIELD_WOMEN_A + FRANKENFIELD_WOMEN_B * bmi + FRANKENFIELD_WOMEN_C * bmi * bmi;
   return FRANKENFIELD_MEN_A + FRANKENFIELD_MEN_B * bmi + FRANKENFIELD_MEN_C * bmi * bmi;
 }
 
 static int positive(double x) { return isfinite(x) && x > 0; }
-static int fat_ok(double f) { return f >= 0 && f < SOLVER_SCALE_FAT_MAX; }
+static int fat_ok(double f) { return f >= 0 && f < BODY_SCALE_FAT_MAX; }
 
 /* The fat fraction of a subject (who names it in messages): given, or from BMI. */
-static hexi_status fat_of(const char *who, double given, double bmi, solver_sex sex, double *fat, int *from_bmi,
+static hexi_status fat_of(const char *who, double given, double bmi, body_sex sex, double *fat, int *from_bmi,
                           hexi_error *err) {
-  if (sex != SOLVER_MALE && sex != SOLVER_FEMALE)
+  if (sex != BODY_MALE && sex != BODY_FEMALE)
     return hexi_fail(err, HEXI_EINPUT, "%s: sex %d is neither male nor female", who, (int)sex);
   *from_bmi = isnan(given);
-  *fat = *from_bmi ? solver_fat_from_bmi(bmi, sex) : given;
+  *fat = *from_bmi ? body_fat_from_bmi(bmi, sex) : given;
   if (fat_ok(*fat)) return HEXI_OK;
   if (*from_bmi)
     return hexi_fail(err, HEXI_EINPUT,
                      "%s: BMI %.4g kg/m^2 gives a body fat fraction of %.4g by Frankenfield et al. 2001, outside "
                      "[0, %.2g); the regression does not hold there: give the fat fraction",
-                     who, bmi, *fat, SOLVER_SCALE_FAT_MAX);
+                     who, bmi, *fat, BODY_SCALE_FAT_MAX);
   return hexi_fail(err, HEXI_EINPUT, "%s: body fat fraction %g is outside [0, %.2g); give it as a fraction (0.2 for 20%%)",
-                   who, given, SOLVER_SCALE_FAT_MAX);
+                   who, given, BODY_SCALE_FAT_MAX);
 }
 
-hexi_status solver_scale_factors(const solver_subject *subject, const solver_scale_reference *ref,
-                                 double ref_mass_kg, solver_scale_report *report, hexi_error *err) {
-  solver_scale_reference def = solver_scale_reference_default();
+hexi_status body_scale_factors(const body_subject *subject, const body_scale_reference *ref,
+                                 double ref_mass_kg, body_scale_report *report, hexi_error *err) {
+  body_scale_reference def = body_scale_reference_default();
   if (!ref) ref = &def;
   if (!positive(subject->height_m))
     return hexi_fail(err, HEXI_EINPUT, "subject height %g m is not a positive number; give the stature in metres",
@@ -73,7 +73,7 @@ hexi_status solver_scale_factors(const solver_subject *subject, const solver_sca
   if (!positive(ref_mass_kg))
     return hexi_fail(err, HEXI_EINPUT, "the model's total mass %g kg is not positive: it cannot be scaled by mass",
                      ref_mass_kg);
-  solver_scale_report r;
+  body_scale_report r;
   memset(&r, 0, sizeof r);
   r.bmi = subject->mass_kg / (subject->height_m * subject->height_m);
   r.ref_height_m = ref->height_m;
@@ -101,20 +101,14 @@ static void scale_function(cadin_osim_function *f, double arg_factor, double val
     f->slope *= value_factor / arg_factor;
     f->intercept *= value_factor;
     break;
-  case CADIN_OSIM_SIMMSPLINE: {
-    /* f = y_k + b_k t + c_k t^2 + d_k t^3 with t = x - x_k: stretching t by arg_factor
-     * divides the k-th power coefficient by arg_factor^k (the FMM fit is linear in y, so
-     * this is the fit of the stretched knots). */
-    double b = value_factor / arg_factor, c = b / arg_factor, d = c / arg_factor;
+  case CADIN_OSIM_SIMMSPLINE:
+    /* the knots stretch; the compiled model fits the spline of the stretched knots, which is
+     * the stretched spline (the FMM fit is linear in y and scales with x) */
     for (int k = 0; k < f->npoint; k++) {
       f->x[k] *= arg_factor;
       f->y[k] *= value_factor;
-      f->b[k] *= b;
-      f->c[k] *= c;
-      f->d[k] *= d;
     }
     break;
-  }
   case CADIN_OSIM_MULTIPLIER:
     if (f->inner) scale_function(f->inner, arg_factor, value_factor);
     break;
@@ -126,7 +120,7 @@ static double coordinate_factor(const cadin_osim_model *spec, const char *name, 
   for (int i = 0; i < spec->ncoordinate; i++)
     if (!strcmp(spec->coordinate[i].name, name))
       return spec->coordinate[i].motion == CADIN_OSIM_TRANSLATIONAL ? length_factor : 1.0;
-  return 1.0; /* no such coordinate: solver_model_compile reports it */
+  return 1.0; /* no such coordinate: body_model_compile reports it */
 }
 
 static void scale_v3(double v[3], double k) {
@@ -177,12 +171,12 @@ static void scale_muscles(cadin_osim_model *spec, double kl, double ks) {
   }
 }
 
-hexi_status solver_scale_subject(cadin_osim_model *spec, const solver_subject *subject,
-                                 const solver_scale_reference *ref, solver_scale_report *report, hexi_error *err) {
-  solver_scale_report r;
+hexi_status body_scale_subject(cadin_osim_model *spec, const body_subject *subject,
+                                 const body_scale_reference *ref, body_scale_report *report, hexi_error *err) {
+  body_scale_report r;
   hexi_error why;
   hexi_error_clear(&why);
-  hexi_status st = solver_scale_factors(subject, ref, cadin_osim_total_mass(spec), &r, &why);
+  hexi_status st = body_scale_factors(subject, ref, cadin_osim_total_mass(spec), &r, &why);
   if (st) return hexi_fail(err, st, "%s: cannot scale the model: %s", spec->source, why.msg);
   for (int b = 0; b < spec->nbody; b++) {
     cadin_osim_body *body = &spec->body[b];

@@ -1,0 +1,605 @@
+/* The study: a cadin_study compiled against its model once (study_create) and run frame by
+ * frame (study_run): inverse dynamics through the equations and, for a run, the muscle
+ * recruitment (study.h; docs/study.md). */
+#include "study/study.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* One worker's frame data: created with the study, reused frame after frame. */
+struct study_frame {
+  body_kin *kin;
+  body_dyn *dyn;
+  body_eq *eq_net;              /* net_forces = 1 */
+  body_eq *eq;                  /* recruitment (STUDY_RUN), else NULL */
+  solver_problem *prob;         /* eq's numbers as the solver takes them (RUN) */
+  solver_workspace *ws;         /* for prob */
+  body_exo_data *placement;     /* NULL without an exoskeleton */
+  body_load *load;              /* this frame's known loads (nload) */
+  double *f_net;                /* net-force solution of the frame (eq_net->n) */
+  int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
+  int *joint_tibia;             /* the tibia next to each joint, -1 when none (njoint) */
+};
+
+static void frame_destroy(study_frame *w) {
+  if (!w) return;
+  body_kin_destroy(w->kin);
+  body_dyn_destroy(w->dyn);
+  body_eq_destroy(w->eq_net);
+  body_eq_destroy(w->eq);
+  solver_problem_destroy(w->prob);
+  solver_workspace_destroy(w->ws);
+  body_exo_data_destroy(w->placement);
+}
+
+void study_destroy(study *s) {
+  if (!s) return;
+  frame_destroy(s->frame);
+  body_exo_destroy(s->exo);
+  body_external_destroy(s->external);
+  body_model_destroy(s->model);
+  hexi_arena_destroy(s->arena);
+}
+
+/* count x size zeroed bytes from the study's arena (its failure is checked once per stage). */
+static void *alloc(study *s, size_t count, size_t size) { return hexi_arena_alloc(s->arena, count, size); }
+
+static hexi_status oom(const study *s, hexi_error *err) {
+  return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory", s->in.source);
+}
+
+/* ------------------------------------------------------------ what the study was made from */
+
+static void inputs(study *s, const cadin_study *sp, const char *default_model) {
+  study_inputs *in = &s->in;
+  snprintf(in->name, sizeof in->name, "%s", sp->name);
+  snprintf(in->source, sizeof in->source, "%s", sp->source);
+  snprintf(in->model_path, sizeof in->model_path, "%s", sp->model[0] ? sp->model : default_model);
+  snprintf(in->motion, sizeof in->motion, "%s", sp->motion);
+  snprintf(in->external_loads, sizeof in->external_loads, "%s", sp->external_loads);
+  in->has_subject = sp->has_subject;
+  in->height_m = sp->height_m;
+  in->mass_kg = sp->mass_kg;
+  in->female = sp->female;
+  snprintf(in->exo_file, sizeof in->exo_file, "%s", sp->exo_file);
+  if (sp->exo) snprintf(in->exo_name, sizeof in->exo_name, "%s", sp->exo->name);
+  in->exo_prescribed = sp->placement == CADIN_EXO_PRESCRIBED;
+  snprintf(in->exo_motion, sizeof in->exo_motion, "%s", sp->exo_motion);
+  /* the defaults of what the study leaves unset: applied here, once */
+  snprintf(in->solver, sizeof in->solver, "%s", sp->solver[0] ? sp->solver : STUDY_DEFAULT_SOLVER);
+  snprintf(in->criterion, sizeof in->criterion, "%s", sp->criterion[0] ? sp->criterion : STUDY_DEFAULT_CRITERION);
+  in->actuator_strength = isnan(sp->actuator_strength) ? BODY_ACTUATOR_STRENGTH : sp->actuator_strength;
+  in->residual_force = isnan(sp->residual_force) ? BODY_RESIDUAL_FORCE : sp->residual_force;
+  in->residual_moment = isnan(sp->residual_moment) ? BODY_RESIDUAL_MOMENT : sp->residual_moment;
+}
+
+/* ------------------------------------------------------------ the model */
+
+/* Model of the study (or the default), scaled to its subject, with the exoskeleton, compiled. */
+static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) {
+  cadin_osim_model *osim = NULL;
+  hexi_status st = cadin_osim_read(s->in.model_path, &osim, err);
+  if (!st && sp->has_subject) {
+    body_subject sub = {sp->height_m, sp->mass_kg, sp->fat_fraction, sp->female ? BODY_FEMALE : BODY_MALE};
+    hexi_error e;
+    hexi_error_clear(&e);
+    if ((st = body_scale_subject(osim, &sub, NULL, &s->scale, &e))) hexi_fail(err, st, "%s: subject: %s", sp->source, e.msg);
+    s->scaled = !st;
+  }
+  if (!st && sp->exo) st = body_exo_add(osim, sp->exo, err);
+  if (!st) st = body_model_compile(osim, &s->model, err);
+  cadin_osim_free(osim);
+  if (!st && sp->exo) st = body_exo_create(s->model, sp->exo, sp->nattach, sp->attach, sp->source, &s->exo, err);
+  if (st) return st;
+  size_t nc = (size_t)s->model->ncoord;
+  s->passive = alloc(s, nc, sizeof *s->passive);
+  s->exo_prescribed = alloc(s, nc, sizeof *s->exo_prescribed);
+  if (hexi_arena_failed(s->arena)) return oom(s, err);
+  for (int k = 0; s->exo && k < s->exo->ncoord; k++) s->passive[s->exo->coord[k]] = 1;
+  return HEXI_OK;
+}
+
+/* Default coordinates with the posture on top (q0), and which coordinates it fixes. */
+static hexi_status posture(study *s, const cadin_study *sp, double *q0, int *fixed, hexi_error *err) {
+  const body_model *m = s->model;
+  body_model_default_q(m, q0);
+  for (int i = 0; i < sp->nposture; i++) {
+    const cadin_study_value *v = &sp->posture[i];
+    int c = body_model_coord(m, v->name);
+    if (c < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: model '%s' has no coordinate '%s' ('hexi model-info' lists them)",
+                       sp->source, v->line, m->name, v->name);
+    if (s->exo && s->exo->fitted[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: '%s' is an exoskeleton coordinate, set by the placement; lock "
+                       "it with exoskeleton: rails: instead", sp->source, v->line, v->name);
+    if (m->coord_coupler[c] >= 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: coordinate '%s' is set by a coupler from another coordinate; "
+                       "give that one instead", sp->source, v->line, v->name);
+    int rot = m->coord_motion[c] != BODY_TRANSLATIONAL;
+    q0[c] = rot ? v->value_rad : v->value_m;
+    fixed[c] = 1;
+    const double *r = m->coord_range + 2 * c;
+    double shown = rot ? 1.0 / HEXI_DEG : 1.0;
+    if (q0[c] < r[0] || q0[c] > r[1])
+      hexi_warn("%s:%d: posture: %s = %.4g %s is outside its range %.4g .. %.4g %s in the model", sp->source, v->line,
+                v->name, q0[c] * shown, rot ? "deg" : "m", r[0] * shown, r[1] * shown, rot ? "deg" : "m");
+  }
+  return HEXI_OK;
+}
+
+/* ------------------------------------------------------------ the frames */
+
+/* Value of column c of motion at time t: linear between rows, held beyond them. */
+static double motion_at(const cadin_motion *mo, int c, double t) {
+  return hexi_interp_linear(mo->nrow, mo->time, mo->value + c, (size_t)mo->ncol, t);
+}
+
+/* The prescribed exoskeleton motion: read, every column an exoskeleton coordinate (xcol[c] its
+ * column, -1 for the others), rotational ones converted to rad; those coordinates prescribed. */
+static hexi_status exo_motion(study *s, const cadin_study *sp, cadin_motion **xm, int *xcol, hexi_error *err) {
+  const body_model *m = s->model;
+  int *all = calloc((size_t)m->ncoord + 1, sizeof *all);
+  if (!all) return oom(s, err);
+  for (int c = 0; c < m->ncoord; c++) all[c] = 1;
+  hexi_status st = cadin_motion_read(sp->exo_motion, xm, err);
+  if (!st) st = body_motion_columns(m, *xm, all, xcol, err);
+  free(all);
+  if (st) return st;
+  for (int k = 0; k < (*xm)->ncol; k++) {
+    int c = body_model_coord(m, (*xm)->col_name[k]);
+    if (c < 0 || !s->passive[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is not a coordinate of the exoskeleton %s (the exoskeleton "
+                       "motion of %s:%d prescribes exoskeleton coordinates only)", sp->exo_motion, (*xm)->col_name[k],
+                       sp->exo->source, sp->source, sp->exo_line);
+    if (m->coord_locked[c])
+      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is a locked exoskeleton coordinate (a rail); remove the column "
+                       "or the rail", sp->exo_motion, (*xm)->col_name[k]);
+    s->exo_prescribed[c] = 1;
+  }
+  return HEXI_OK;
+}
+
+/* The motion mo with the prescribed exoskeleton coordinates (columns xcol of xm) as extra
+ * columns at mo's rows (linear in time, held beyond xm's ends), so that they are filtered and
+ * differentiated with the human's; col (ncoord) maps them to the new motion's columns. */
+static hexi_status with_exo_columns(study *s, const cadin_motion *mo, const cadin_motion *xm, const int *xcol, int *col,
+                                    cadin_motion **out, hexi_error *err) {
+  const body_model *m = s->model;
+  size_t nrow = (size_t)mo->nrow, nc_old = (size_t)mo->ncol, nc = nc_old;
+  for (int c = 0; c < m->ncoord; c++) nc += xcol[c] >= 0;
+  cadin_motion *e = calloc(1, sizeof *e);
+  if (!e || !(e->col_name = calloc(nc, sizeof *e->col_name)) || !(e->time = calloc(nrow, sizeof *e->time)) ||
+      !(e->value = calloc(nrow * nc, sizeof *e->value))) {
+    cadin_motion_free(e);
+    return oom(s, err);
+  }
+  snprintf(e->source, sizeof e->source, "%s", mo->source);
+  e->version = mo->version;
+  e->nrow = mo->nrow;
+  e->ncol = (int)nc;
+  memcpy(e->time, mo->time, nrow * sizeof *e->time);
+  int ok = 1;
+  for (size_t k = 0; k < nc_old; k++) ok &= (e->col_name[k] = strdup(mo->col_name[k])) != NULL;
+  for (size_t i = 0; i < nrow; i++) memcpy(e->value + i * nc, mo->value + i * nc_old, nc_old * sizeof *e->value);
+  size_t k = nc_old;
+  for (int c = 0; c < m->ncoord && ok; c++) {
+    if (xcol[c] < 0) continue;
+    ok &= (e->col_name[k] = strdup(m->coord_name[c])) != NULL;
+    for (size_t i = 0; i < nrow; i++) e->value[i * nc + k] = motion_at(xm, xcol[c], mo->time[i]);
+    col[c] = (int)k++;
+  }
+  if (!ok) {
+    cadin_motion_free(e);
+    return oom(s, err);
+  }
+  *out = e;
+  return HEXI_OK;
+}
+
+/* Room for the frames' times and coordinates. */
+static hexi_status frame_arrays(study *s, int n, hexi_error *err) {
+  size_t nc = (size_t)s->model->ncoord;
+  s->nframe = n;
+  s->time = alloc(s, (size_t)n, sizeof *s->time);
+  s->q = alloc(s, (size_t)n * nc, sizeof *s->q);
+  s->qd = alloc(s, (size_t)n * nc, sizeof *s->qd);
+  s->qdd = alloc(s, (size_t)n * nc, sizeof *s->qdd);
+  return hexi_arena_failed(s->arena) ? oom(s, err) : HEXI_OK;
+}
+
+/* Frames: one static frame, or the motion's rows in [from, to] filtered and differentiated.
+ * q0 and fixed come from the posture. The exoskeleton's fitted coordinates start at q0 and
+ * are placed by study_run. */
+static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int *fixed, hexi_error *err) {
+  const body_model *m = s->model;
+  size_t nc = (size_t)m->ncoord;
+  cadin_motion *mo = NULL, *xm = NULL;
+  body_motion_frames fr;
+  memset(&fr, 0, sizeof fr);
+  int *col = calloc(nc + 1, sizeof *col), *xcol = calloc(nc + 1, sizeof *xcol), *need = calloc(nc + 1, sizeof *need);
+  double *times = NULL;
+  hexi_status st = col && xcol && need ? HEXI_OK : oom(s, err);
+  for (size_t c = 0; c < nc; c++) xcol[c] = -1;
+  if (!st && s->exo && sp->exo_motion[0]) st = exo_motion(s, sp, &xm, xcol, err);
+  if (!st && !sp->motion[0]) {
+    s->static_posture = 1;
+    for (size_t c = 0; xm && c < nc; c++)
+      if (xcol[c] >= 0) q0[c] = motion_at(xm, xcol[c], 0.0);
+    if (!(st = frame_arrays(s, 1, err))) memcpy(s->q, q0, nc * sizeof *s->q);
+    goto done;
+  }
+  for (size_t c = 0; !st && c < nc; c++) need[c] = fixed[c] || s->passive[c];
+  if (!st) st = cadin_motion_read(sp->motion, &mo, err);
+  if (!st) st = body_motion_columns(m, mo, need, col, err);
+  if (!st && xm) {
+    cadin_motion *both = NULL;
+    if (!(st = with_exo_columns(s, mo, xm, xcol, col, &both, err))) {
+      cadin_motion_free(mo);
+      mo = both;
+    }
+  }
+  if (!st && !(times = calloc((size_t)mo->nrow, sizeof *times))) st = oom(s, err);
+  int n = 0;
+  if (!st) {
+    for (size_t c = 0; c < nc; c++)
+      if (fixed[c] && col[c] >= 0)
+        hexi_warn("%s: posture gives '%s' but the motion %s has a column for it; the motion's values are used",
+                  sp->source, m->coord_name[c], sp->motion);
+    for (int i = 0; i < mo->nrow; i++)
+      if (mo->time[i] >= sp->t_from && mo->time[i] <= sp->t_to) times[n++] = mo->time[i];
+    if (n == 0)
+      st = hexi_fail(err, HEXI_EINPUT, "%s:%d: motion: no rows between from %g s and to %g s (%s runs %g .. %g s)",
+                     sp->source, sp->motion_line, sp->t_from, sp->t_to, sp->motion, mo->time[0], mo->time[mo->nrow - 1]);
+  }
+  double lowpass = isnan(sp->lowpass_hz) ? BODY_MOTION_LOWPASS_HZ : sp->lowpass_hz;
+  if (!st) st = body_motion_frames_make(mo, times, n, lowpass, &fr, err);
+  if (!st) {
+    body_motion_warn_ranges(m, &fr, col, sp->motion);
+    s->lowpass_hz = fr.lowpass_hz;
+    st = frame_arrays(s, n, err);
+  }
+  for (int f = 0; !st && f < n; f++) {
+    s->time[f] = fr.time[f];
+    for (size_t c = 0; c < nc; c++) {
+      size_t at = (size_t)f * (size_t)fr.ncol + (size_t)col[c], k = (size_t)f * nc + c;
+      s->q[k] = col[c] >= 0 ? fr.q[at] : q0[c];
+      s->qd[k] = col[c] >= 0 ? fr.qd[at] : 0.0;
+      s->qdd[k] = col[c] >= 0 ? fr.qdd[at] : 0.0;
+    }
+  }
+done:
+  body_motion_frames_free(&fr);
+  cadin_motion_free(mo);
+  cadin_motion_free(xm);
+  free(times);
+  free(col);
+  free(xcol);
+  free(need);
+  return st;
+}
+
+/* ------------------------------------------------------------ loads */
+
+/* External forces and the loads fixed to bodies. */
+static hexi_status loads(study *s, const cadin_study *sp, hexi_error *err) {
+  const body_model *m = s->model;
+  if (sp->external_loads[0]) {
+    cadin_external_loads *ext = NULL;
+    hexi_status st = cadin_external_loads_read(sp->external_loads, &ext, err);
+    if (!st) st = body_external_create(m, ext, &s->external, err);
+    cadin_external_loads_free(ext);
+    if (st) return st;
+  }
+  s->nfixed = sp->nload;
+  s->fixed = alloc(s, (size_t)sp->nload, sizeof *s->fixed);
+  s->fixed_info = alloc(s, (size_t)sp->nload, sizeof *s->fixed_info);
+  if (hexi_arena_failed(s->arena)) return oom(s, err);
+  for (int i = 0; i < sp->nload; i++) {
+    const cadin_study_load *l = &sp->load[i];
+    body_fixed_load *x = &s->fixed[i];
+    x->body = body_model_body(m, l->body);
+    if (x->body <= BODY_GROUND)
+      return hexi_fail(err, HEXI_EINPUT, "%s:%d: load '%s': %s '%s'; give a body of model '%s' (e.g. torso)", sp->source,
+                       l->line, l->name, x->body == BODY_GROUND ? "a load cannot act on the" : "the model has no body",
+                       l->body, m->name);
+    x->point_mass = l->type == CADIN_LOAD_POINT_MASS;
+    x->mass = l->mass;
+    hexi_v3_copy(x->point, l->point);
+    hexi_v3_copy(x->force, l->force);
+    hexi_v3_copy(x->torque, l->torque);
+    x->in_ground = l->in_ground;
+    snprintf(s->fixed_info[i].name, sizeof s->fixed_info[i].name, "%s", l->name);
+    snprintf(s->fixed_info[i].body, sizeof s->fixed_info[i].body, "%s", l->body);
+  }
+  s->nload = (s->external ? s->external->nforce : 0) + s->nfixed + (s->exo ? s->exo->nload : 0);
+  return HEXI_OK;
+}
+
+/* ------------------------------------------------------------ the worker */
+
+/* The recruitment settings: solver, criterion, residual body, parsed with their lines. */
+static hexi_status recruitment(study *s, const cadin_study *sp, body_eq_options *opt, hexi_error *err) {
+  const body_model *m = s->model;
+  opt->actuator_strength = s->in.actuator_strength;
+  opt->residual_force = s->in.residual_force;
+  opt->residual_moment = s->in.residual_moment;
+  if (sp->residual_body[0] && (opt->residual_body = body_model_body(m, sp->residual_body)) <= BODY_GROUND)
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: residuals body '%s' is not a body of model '%s'", sp->source,
+                     sp->recruitment_line, sp->residual_body, m->name);
+  hexi_error e;
+  hexi_error_clear(&e);
+  s->options = solver_options_default();
+  if (solver_method_parse(s->in.solver, &s->options.method, &e))
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source,
+                     sp->solver_line ? sp->solver_line : sp->recruitment_line, e.msg);
+  if (solver_criterion_parse(s->in.criterion, &s->criterion, &e))
+    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source,
+                     sp->criterion_line ? sp->criterion_line : sp->recruitment_line, e.msg);
+  return HEXI_OK;
+}
+
+
+solver_problem *study_problem_create(const body_eq *eq, solver_criterion criterion) {
+  solver_problem *p = solver_problem_create(eq->m, eq->n, eq->nnz);
+  if (!p) return NULL;
+  memcpy(p->col_start, eq->col_start, ((size_t)eq->n + 1) * sizeof *p->col_start);
+  memcpy(p->row, eq->row, (size_t)eq->nnz * sizeof *p->row);
+  for (int i = 0; i < eq->n; i++) {
+    p->kind[i] = eq->col_kind[i] == BODY_FREE ? SOLVER_FREE : SOLVER_UNILATERAL;
+    if (!(p->name[i] = strdup(eq->col_name[i]))) {
+      solver_problem_destroy(p);
+      return NULL;
+    }
+  }
+  p->criterion = criterion;
+  return p;
+}
+
+void study_problem_update(const body_eq *eq, solver_problem *p) {
+  memcpy(p->val, eq->val, (size_t)eq->nnz * sizeof *p->val);
+  memcpy(p->d, eq->d, (size_t)eq->m * sizeof *p->d);
+  memcpy(p->strength, eq->col_strength, (size_t)eq->n * sizeof *p->strength);
+  memcpy(p->upper, eq->col_upper, (size_t)eq->n * sizeof *p->upper);
+}
+
+static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
+  const body_model *m = s->model;
+  study_frame *w = s->frame = alloc(s, 1, sizeof *s->frame);
+  if (!w) return oom(s, err);
+  w->kin = body_kin_create(m);
+  w->dyn = body_dyn_create(m);
+  if (s->exo) w->placement = body_exo_data_create(s->exo);
+  w->load = alloc(s, (size_t)s->nload, sizeof *w->load);
+  w->coord_net_col = alloc(s, (size_t)m->ncoord, sizeof *w->coord_net_col);
+  w->joint_tibia = alloc(s, (size_t)m->njoint, sizeof *w->joint_tibia);
+  if (!w->kin || !w->dyn || (s->exo && !w->placement) || hexi_arena_failed(s->arena)) return oom(s, err);
+  for (int j = 0; j < m->njoint; j++) w->joint_tibia[j] = body_joint_tibia(m, j);
+  body_eq_options opt = body_eq_options_default();
+  opt.net_forces = 1;
+  opt.passive = s->passive;
+  if (s->exo) {
+    opt.nextra = s->exo->nextra;
+    opt.extra = s->exo->extra;
+  }
+  if (!(w->eq_net = body_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
+  w->f_net = alloc(s, (size_t)w->eq_net->n, sizeof *w->f_net);
+  if (hexi_arena_failed(s->arena)) return oom(s, err);
+  for (int c = 0; c < m->ncoord; c++) w->coord_net_col[c] = -1;
+  for (int i = w->eq_net->col_actuator; i < w->eq_net->col_actuator + w->eq_net->nactuator; i++)
+    w->coord_net_col[w->eq_net->col_ref[i]] = i;
+  if (s->mode != STUDY_RUN) return HEXI_OK;
+  opt.net_forces = 0;
+  hexi_status st = recruitment(s, sp, &opt, err);
+  if (st) return st;
+  if (!(w->eq = body_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
+  if (!(w->prob = study_problem_create(w->eq, s->criterion))) return oom(s, err);
+  if (!(w->ws = solver_workspace_create(w->prob, err))) return err->status ? err->status : HEXI_ECOMPUTE;
+  s->eq = w->eq;
+  s->neq_unknown = w->eq->n;
+  return HEXI_OK;
+}
+
+/* ------------------------------------------------------------ results */
+
+static hexi_status results(study *s, hexi_error *err) {
+  size_t nf = (size_t)s->nframe, nc = (size_t)s->model->ncoord, nj = (size_t)s->model->njoint,
+         nb = (size_t)s->model->nbody, n = (size_t)s->neq_unknown, na = (size_t)(s->exo ? s->exo->nattach : 0);
+  s->tau = alloc(s, nf * nc, sizeof *s->tau);
+  s->net_residual = alloc(s, nf, sizeof *s->net_residual);
+  s->net_joint_load = alloc(s, 6 * nf * nj, sizeof *s->net_joint_load);
+  s->net_compression = alloc(s, nf * nj, sizeof *s->net_compression);
+  s->body_origin = alloc(s, 3 * nf * nb, sizeof *s->body_origin);
+  s->body_com = alloc(s, 3 * nf * nb, sizeof *s->body_com);
+  s->worst_eq_frame = -1;
+  if (s->mode == STUDY_RUN) {
+    s->force = alloc(s, nf * n, sizeof *s->force);
+    s->activation = alloc(s, nf * n, sizeof *s->activation);
+    s->status = alloc(s, nf, sizeof *s->status);
+    s->method = alloc(s, nf, sizeof *s->method);
+    s->fallback = alloc(s, nf, sizeof *s->fallback);
+    s->iterations = alloc(s, nf, sizeof *s->iterations);
+    s->objective = alloc(s, nf, sizeof *s->objective);
+    s->kkt = alloc(s, 3 * nf, sizeof *s->kkt);
+    s->eq_residual = alloc(s, nf, sizeof *s->eq_residual);
+    s->reaction = alloc(s, 6 * nf * nj, sizeof *s->reaction);
+    s->compression = alloc(s, nf * nj, sizeof *s->compression);
+    s->attach_reaction = alloc(s, 6 * nf * na, sizeof *s->attach_reaction);
+  }
+  return hexi_arena_failed(s->arena) ? oom(s, err) : HEXI_OK;
+}
+
+hexi_status study_create(const cadin_study *spec, study_mode mode, const char *default_model, study **out,
+                         hexi_error *err) {
+  *out = NULL;
+  hexi_arena *arena = hexi_arena_create(0);
+  study *s = hexi_arena_alloc(arena, 1, sizeof *s);
+  if (!s) {
+    hexi_arena_destroy(arena);
+    return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory", spec->source);
+  }
+  s->arena = arena;
+  s->mode = mode;
+  inputs(s, spec, default_model);
+  double *q0 = NULL;
+  int *fixed = NULL;
+  hexi_status st = read_model(s, spec, err);
+  if (!st) {
+    q0 = calloc((size_t)s->model->ncoord + 1, sizeof *q0);
+    fixed = calloc((size_t)s->model->ncoord + 1, sizeof *fixed);
+    st = q0 && fixed ? posture(s, spec, q0, fixed, err) : oom(s, err);
+  }
+  if (!st) st = frames(s, spec, q0, fixed, err);
+  if (!st) st = loads(s, spec, err);
+  if (!st) st = worker(s, spec, err);
+  if (!st) st = results(s, err);
+  free(q0);
+  free(fixed);
+  if (st) study_destroy(s);
+  else *out = s;
+  return st;
+}
+
+/* ------------------------------------------------------------ the frame loop */
+
+/* Place the exoskeleton at frame f (its fitted coordinates and their rates written into the
+ * frame's q, qd, qdd; kin left at the frame's kinematics); keeps the worst misfit. */
+static hexi_status place(study *s, int f, double *q, double *qd, double *qdd, hexi_error *err) {
+  study_frame *w = s->frame;
+  body_exo_fit fit;
+  hexi_error e;
+  hexi_error_clear(&e);
+  hexi_status st = s->static_posture
+                       ? body_exo_place(s->exo, w->placement, s->exo_prescribed, q, w->kin, &fit, &e)
+                       : body_exo_place_motion(s->exo, w->placement, s->exo_prescribed, q, qd, qdd, w->kin, &fit, &e);
+  if (st) return hexi_fail(err, st, "%s: placing the exoskeleton at t = %g s: %s", s->in.source, s->time[f], e.msg);
+  double weighted = fit.max_translation_m + BODY_EXO_FIT_LENGTH_M * fit.max_rotation_rad;
+  if (s->nplaced == 0 || weighted > s->fit_worst_weighted) {
+    s->fit_worst_weighted = weighted;
+    s->fit.worst_attach = fit.worst_attach;
+  }
+  s->fit.max_translation_m = fmax(s->fit.max_translation_m, fit.max_translation_m);
+  s->fit.max_rotation_rad = fmax(s->fit.max_rotation_rad, fit.max_rotation_rad);
+  if (fit.iterations > s->fit.iterations) s->fit.iterations = fit.iterations;
+  s->nplaced++;
+  return HEXI_OK;
+}
+
+/* Inverse dynamics of frame f through eq_net (filled): net forces, residual, joint loads. */
+static hexi_status net_frame(study *s, int f, hexi_error *err) {
+  const body_model *m = s->model;
+  study_frame *w = s->frame;
+  size_t nj = (size_t)m->njoint;
+  double *tau = s->tau + (size_t)f * (size_t)m->ncoord, residual = 0.0;
+  hexi_status st = body_eq_net_forces(w->eq_net, w->f_net, tau, &residual, err);
+  if (st) return st;
+  s->net_residual[f] = residual;
+  s->worst_net_residual = fmax(s->worst_net_residual, residual);
+  static const double tibia_axis[3] = BODY_TIBIA_AXIS;
+  for (size_t j = 0; j < nj; j++) {
+    double *W = s->net_joint_load + 6 * ((size_t)f * nj + j);
+    body_eq_joint_load(w->eq_net, w->kin, w->f_net, (int)j, W);
+    int tib = w->joint_tibia[j];
+    s->net_compression[(size_t)f * nj + j] = tib >= 0 ? body_axial_compression(w->kin, W, tib, tibia_axis) : NAN;
+  }
+  for (int c = 0; c < m->ncoord; c++)
+    if (w->coord_net_col[c] < 0)
+      tau[c] = body_joint_load_project(m, w->kin, c, s->net_joint_load + 6 * ((size_t)f * nj + (size_t)m->coord_joint[c]));
+  return HEXI_OK;
+}
+
+/* Recruitment of frame f through eq (filled), with the fast -> Ipopt fallback of
+ * solver_solve_frame (counted also when the fast solve handed the frame to Ipopt itself). */
+static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
+  const body_model *m = s->model;
+  study_frame *w = s->frame;
+  study_problem_update(w->eq, w->prob);
+  solver_result res;
+  int fell_back = 0;
+  hexi_status st = solver_solve_frame(w->prob, &s->options, w->ws, &res, &fell_back, err);
+  if (st) return st;
+  s->fallback[f] = fell_back;
+  s->nfallback += fell_back;
+  size_t n = (size_t)s->neq_unknown, nj = (size_t)m->njoint;
+  memcpy(s->force + (size_t)f * n, res.f, n * sizeof *res.f);
+  memcpy(s->activation + (size_t)f * n, res.activation, n * sizeof *res.activation);
+  s->status[f] = res.status;
+  s->method[f] = res.method;
+  s->iterations[f] = res.iterations;
+  s->objective[f] = res.objective;
+  s->kkt[3 * f] = res.kkt_primal;
+  s->kkt[3 * f + 1] = res.kkt_stationarity;
+  s->kkt[3 * f + 2] = res.kkt_complementarity;
+  s->nnot_optimal += res.status != SOLVER_OPTIMAL;
+  s->eq_residual[f] = body_eq_residual(w->eq, res.f);
+  if (s->worst_eq_frame < 0 || s->eq_residual[f] > s->worst_eq_residual) {
+    s->worst_eq_residual = s->eq_residual[f];
+    s->worst_eq_frame = f;
+  }
+  static const double tibia_axis[3] = BODY_TIBIA_AXIS;
+  for (size_t j = 0; j < nj; j++) {
+    double *r = s->reaction + 6 * ((size_t)f * nj + j);
+    body_eq_joint_reaction(w->eq, res.f, (int)j, r, r + 3);
+    int tib = w->joint_tibia[j];
+    s->compression[(size_t)f * nj + j] = tib >= 0 ? body_axial_compression(w->kin, r, tib, tibia_axis) : NAN;
+  }
+  for (int k = 0; s->exo && k < s->exo->nattach; k++) {
+    double *r = s->attach_reaction + 6 * ((size_t)f * (size_t)s->exo->nattach + (size_t)k);
+    body_exo_reaction(s->exo, w->eq, res.f, 0, k, r, r + 3);
+  }
+  return HEXI_OK;
+}
+
+/* Origins and mass centres of every body at frame f. */
+static void body_positions(study *s, int f) {
+  const study_frame *w = s->frame;
+  size_t nb = (size_t)s->model->nbody;
+  memcpy(s->body_origin + 3 * nb * (size_t)f, w->kin->body_p, 3 * nb * sizeof *s->body_origin);
+  memcpy(s->body_com + 3 * nb * (size_t)f, w->dyn->com_pos, 3 * nb * sizeof *s->body_com);
+}
+
+/* The known loads of frame f, in the order external forces, fixed loads, cable points. */
+static void frame_loads(study *s, int f) {
+  study_frame *w = s->frame;
+  int next = s->external ? s->external->nforce : 0;
+  if (next) body_external_at(s->external, w->kin, s->time[f], w->load);
+  body_fixed_loads_at(s->model, w->kin, w->dyn, s->nfixed, s->fixed, w->load + next);
+  if (s->exo) body_exo_cable_loads(s->exo, w->kin, s->time[f], w->load + next + s->nfixed);
+}
+
+hexi_status study_run(study *s, hexi_error *err) {
+  const body_model *m = s->model;
+  study_frame *w = s->frame;
+  size_t nc = (size_t)m->ncoord;
+  hexi_progress prog;
+  int show = s->mode == STUDY_RUN;
+  if (show) hexi_progress_begin(&prog, "recruiting frames", s->nframe);
+  hexi_status st = HEXI_OK;
+  s->nfallback = s->nnot_optimal = s->nplaced = 0;
+  s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = 0.0;
+  s->worst_eq_frame = -1;
+  memset(&s->fit, 0, sizeof s->fit);
+  s->fit.worst_attach = -1;
+  body_exo_data_reset(w->placement);
+  solver_workspace_reset(w->ws);
+  int warnings_net = w->eq_net->warnings, warnings_eq = w->eq ? w->eq->warnings : 0;
+  for (int f = 0; f < s->nframe && !st; f++) {
+    if (show) hexi_progress_update(&prog, f);
+    double *q = s->q + (size_t)f * nc, *qd = s->qd + (size_t)f * nc, *qdd = s->qdd + (size_t)f * nc;
+    if (s->exo) st = place(s, f, q, qd, qdd, err);
+    else st = body_kinematics(m, q, w->kin, err);
+    if (st || (st = body_dynamics(m, w->kin, qd, qdd, w->dyn, err))) break;
+    frame_loads(s, f);
+    body_positions(s, f);
+    body_eq_fill(w->eq_net, w->kin, w->dyn, s->nload, w->load);
+    if (s->exo) body_exo_fill(s->exo, w->eq_net, w->kin, w->dyn, 0);
+    if ((st = net_frame(s, f, err))) break;
+    if (s->mode != STUDY_RUN) continue;
+    body_eq_fill(w->eq, w->kin, w->dyn, s->nload, w->load);
+    if (s->exo) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, 0);
+    st = recruit_frame(s, f, err);
+  }
+  s->degenerate_frames = (w->eq ? w->eq->warnings - warnings_eq : w->eq_net->warnings - warnings_net);
+  if (show) hexi_progress_end(&prog);
+  return st;
+}

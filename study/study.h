@@ -1,0 +1,181 @@
+/* study.h — a study compiled once and run frame by frame (docs/study.md, docs/architecture.md).
+ *
+ * A study specification (cad_in's cadin_study: a study file, or one built by a command such
+ * as hexi id --motion) is compiled by study_create into a study that owns everything it reads
+ * while running, so the specification can be freed right after:
+ *   - the model: the study's .osim (or the default), scaled to the subject (body_scale_subject),
+ *     with the exoskeleton joined to it (body_exo_add), compiled (body_model_compile);
+ *   - the exoskeleton's attachments and cables (body_exo), the force plates (body_external),
+ *     the loads fixed to bodies (body_fixed_load);
+ *   - the time frames to run: a static posture is one frame at t = 0 s with zero speeds and
+ *     accelerations; a motion gives its rows in [from, to], filtered and differentiated
+ *     (body_motion_frames_make); coordinates it lacks take the posture's value or the model
+ *     default; a prescribed exoskeleton motion's columns are resampled to the motion's rows and
+ *     filtered with them;
+ *   - the defaults of everything the specification leaves unset (the one place they are
+ *     applied): lowpass BODY_MOTION_LOWPASS_HZ, solver STUDY_DEFAULT_SOLVER, criterion
+ *     STUDY_DEFAULT_CRITERION, actuator strength BODY_ACTUATOR_STRENGTH, residuals
+ *     BODY_RESIDUAL_FORCE and BODY_RESIDUAL_MOMENT; the solver and criterion are parsed here by
+ *     the solver's own parsers, errors at their lines of the study file;
+ *   - one worker's frame data (kinematics, dynamics, the equations, the solver workspace, the
+ *     placement state), created once.
+ * study_run then runs every frame: coordinates -> (exoskeleton placed on the human,
+ * body_exo_place_motion) -> kinematics -> velocities and accelerations -> known loads (force
+ * plates, fixed loads, cables) -> C f = d ->
+ *   - net generalized forces (always): the equations with net_forces = 1 solved by
+ *     body_eq_net_forces (minimum-norm least squares): inverse dynamics through the same
+ *     equations the recruitment solves — the one implementation hexi id and hexi run use;
+ *   - STUDY_RUN also: the recruitment (muscles, actuators, residuals, reactions) solved by
+ *     solver_solve_frame with the study's solver and criterion (the fast path, and Ipopt for a
+ *     frame it does not finish, counted).
+ * Nothing is allocated in the frame loop. Results of every frame are kept in the study and
+ * written afterwards by reports/ (report_study_write), so a run that fails at any frame writes
+ * nothing.
+ */
+#ifndef HEXI_STUDY_H
+#define HEXI_STUDY_H
+
+#include "core/core.h"
+#include "cad_in/cad_in.h"
+#include "body/body.h"
+#include "solver/solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define STUDY_DEFAULT_SOLVER "fast"      /* recruitment solver when the study names none */
+#define STUDY_DEFAULT_CRITERION "poly:3" /* recruitment criterion when the study names none */
+
+typedef enum study_mode {
+  STUDY_ID = 0, /* inverse dynamics only: net generalized forces (hexi id) */
+  STUDY_RUN = 1 /* also the muscle recruitment and joint reactions (hexi run, hexi id --muscles) */
+} study_mode;
+
+/* A load fixed to a body as the study gave it, for the reports. */
+typedef struct study_load_info {
+  char name[CADIN_LABEL_MAX];
+  char body[CADIN_LABEL_MAX];
+} study_load_info;
+
+/* What the study was made from, copied from the specification for the reports. */
+typedef struct study_inputs {
+  char name[CADIN_LABEL_MAX];    /* study name */
+  char source[4096];             /* study file (or what the command built it from) */
+  char model_path[4096];         /* the .osim file read */
+  char motion[4096];             /* motion file, "" for a static posture */
+  char external_loads[4096];     /* ExternalLoads xml, "" when none */
+  int has_subject;               /* 1 when scaled to a subject */
+  double height_m, mass_kg;      /* the subject: stature m, mass kg */
+  int female;                    /* 1 female, 0 male */
+  char exo_file[4096];           /* exoskeleton file, "" when none */
+  char exo_name[CADIN_LABEL_MAX];
+  int exo_prescribed;            /* 1: the exoskeleton follows its own motion (exo_motion) */
+  char exo_motion[4096];
+  char solver[16];               /* recruitment solver, as resolved ("fast", "ipopt") */
+  char criterion[32];            /* recruitment criterion, as resolved ("poly:3", "minmax", ...) */
+  double actuator_strength;      /* N m */
+  double residual_force;         /* N */
+  double residual_moment;        /* N m */
+} study_inputs;
+
+/* One worker's frame data: everything a time frame writes, created once (private). */
+typedef struct study_frame study_frame;
+
+/* A compiled study and, after study_run, its results. Per-frame arrays are frame-major:
+ * entry (f, i) of an (nframe x k) array is [f k + i]. */
+typedef struct study {
+  study_mode mode;
+  study_inputs in;
+  /* compiled once */
+  body_model *model;            /* the (scaled) model with the exoskeleton joined */
+  int scaled;                   /* 1 when scaled to the subject */
+  body_scale_report scale;      /* what scaling did (when scaled) */
+  body_exo *exo;                /* attachments and cables, NULL without an exoskeleton */
+  int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
+  int *exo_prescribed;          /* 1 for the exoskeleton coordinates of the exoskeleton motion (ncoord) */
+  body_external *external;      /* force plates, NULL when none */
+  int nfixed;                   /* loads fixed to bodies (point masses, constant forces) */
+  body_fixed_load *fixed;       /* (nfixed) */
+  study_load_info *fixed_info;  /* their names and bodies as given (nfixed) */
+  int nload;                    /* known loads of a frame: external forces + fixed loads + cable points */
+  solver_options options;       /* recruitment solver options */
+  solver_criterion criterion;   /* recruitment criterion */
+  int neq_unknown;              /* unknowns of the recruitment (RUN), 0 in ID mode */
+  /* the time frames (the exoskeleton's fitted coordinates and their rates are written by study_run) */
+  int nframe;
+  int static_posture;           /* 1: one frame from the posture (no motion) */
+  double lowpass_hz;            /* coordinate filter cut-off used, Hz (0: none; static: 0) */
+  double *time;                 /* frame times, s (nframe) */
+  double *q, *qd, *qdd;         /* coordinates, rad or m, and their rates (nframe x ncoord) */
+  study_frame *frame;           /* the worker */
+  /* results: inverse dynamics (both modes) */
+  double *tau;                  /* net generalized force of every coordinate, N·m (rotational) or N (nframe x ncoord);
+                                   coordinates without a net-force column (locked, dependent of a coupler,
+                                   passive exoskeleton ones) get the load their joint transmits projected on
+                                   their own axes (0 for a passive joint, the holding force of a locked rail) */
+  double *net_residual;         /* ||C f - d||_inf of the net-force solution, N or N·m (nframe) */
+  double *net_joint_load;       /* load each joint transmits from parent to child without muscles: force N, moment
+                                   N·m about the joint's child-frame origin, ground axes (nframe x njoint x 6) */
+  double *net_compression;      /* net tibia compression at each joint next to a tibia, N; NAN elsewhere
+                                   (nframe x njoint) */
+  double worst_net_residual;    /* max of net_residual, N or N·m */
+  double *body_origin;          /* origin of every body, ground, m (nframe x nbody x 3) */
+  double *body_com;             /* mass centre of every body, ground, m (nframe x nbody x 3) */
+  /* results: exoskeleton placement */
+  int nplaced;                  /* placements done (one per frame) */
+  double fit_worst_weighted;    /* largest weighted misfit of one placement (m + BODY_EXO_FIT_LENGTH_M rad) */
+  body_exo_fit fit;             /* worst over the placements: largest translation (m) and rotation (rad) misfit,
+                                   most iterations, the attachment of the largest weighted misfit */
+  /* results: recruitment (STUDY_RUN) */
+  const body_eq *eq;            /* the recruitment equations (names, kinds, strengths of the unknowns), RUN */
+  double *force;                /* every unknown, N or N·m (nframe x neq_unknown) */
+  double *activation;           /* force / strength, 0 for free unknowns (nframe x neq_unknown) */
+  int *status;                  /* solver_status (nframe) */
+  int *method;                  /* solver_method that produced the frame (nframe) */
+  int *fallback;                /* 1 when the fast path did not finish and Ipopt solved the frame (nframe) */
+  int *iterations;              /* (nframe) */
+  double *objective;            /* criterion value (nframe) */
+  double *kkt;                  /* primal, stationarity, complementarity (solver_result) (nframe x 3) */
+  double *eq_residual;          /* ||C f - d||_inf of the recruitment, N or N·m (nframe) */
+  double *reaction;             /* reaction of every joint: force N, moment N·m about its child-frame origin,
+                                   parent on child, ground axes (body_eq_joint_reaction) (nframe x njoint x 6) */
+  double *compression;          /* tibia compression of those reactions at joints next to a tibia, N; NAN
+                                   elsewhere (nframe x njoint) */
+  double *attach_reaction;      /* reaction of every attachment, on the exoskeleton by the human: force N,
+                                   moment N·m about E's origin, ground axes (nframe x nattach x 6) */
+  int nfallback;                /* frames solved by Ipopt after the fast path */
+  int nnot_optimal;             /* frames whose final status is not optimal */
+  double worst_eq_residual;     /* max of eq_residual, N or N·m */
+  int worst_eq_frame;           /* its frame, -1 before a run */
+  int degenerate_frames;        /* frames where a joint's mobilities were degenerate (body_eq warnings) */
+  hexi_arena *arena;            /* owns the arrays above */
+} study;
+
+/* Compile spec for mode: model (spec->model, or default_model_path when spec->model is ""),
+ * scaling, frames, loads, equations, workspaces, the defaults of what spec leaves unset.
+ * Errors (HEXI_EINPUT, naming the study file and the line where it comes from the study):
+ * files that do not read, a posture coordinate or a load or residual body the model lacks, a
+ * motion missing a coordinate that the posture does not fix, a time window with no rows, an
+ * unknown solver or a criterion outside (1, 5], the exoskeleton's errors (body_exo_add,
+ * body_exo_create), a prescribed exoskeleton motion whose columns are not exoskeleton
+ * coordinates. On error *out is NULL. spec is not kept: free it whenever. */
+hexi_status study_create(const cadin_study *spec, study_mode mode, const char *default_model_path, study **out,
+                         hexi_error *err);
+/* Run every frame (progress on stderr for a run). Stops at the first frame that fails hard
+ * (HEXI_ECOMPUTE from a solver or the placement, a non-finite coordinate): the results are then
+ * incomplete and must not be written. Frames that are merely not optimal are counted, not
+ * errors. Allocates nothing. A study may be run again (the results are overwritten). */
+hexi_status study_run(study *s, hexi_error *err);
+void study_destroy(study *s); /* accepts NULL */
+
+/* The recruitment problem of equations eq as the solver takes it: the pattern, the kinds and
+ * the names copied once (NULL when out of memory); study_problem_update copies the numbers of
+ * the frame eq was filled for (coefficients, loads, strengths, bounds), allocating nothing. */
+solver_problem *study_problem_create(const body_eq *eq, solver_criterion criterion);
+void study_problem_update(const body_eq *eq, solver_problem *prob);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
