@@ -38,47 +38,72 @@ set(HEXI_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 set(HEXI_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared")
 
 # One static library per module; sources are every .c/.cpp in the module's folder.
-# Modules depend downwards only: app -> optimise -> solver -> geom -> cad_in -> core.
+# Modules depend downwards only (docs/architecture.md):
+#   app -> reports, optimise -> study -> body, solver;  body, geom -> cad_in -> core;  solver -> core.
+# hexi_module(NAME DEPENDS hexi modules... LIBS external libraries...) links the library to
+# exactly the modules it names, and configuring fails when a source of the module includes a
+# header of a module it does not name: a wrong arrow is a build error, not a convention.
+function(hexi_check_includes name srcs allowed)
+  foreach(src ${srcs})
+    file(STRINGS "${src}" includes REGEX "^#include \"[a-z_]+/")
+    foreach(line ${includes})
+      string(REGEX REPLACE "^#include \"([a-z_]+)/.*" "\\1" mod "${line}")
+      if(NOT mod STREQUAL name)
+        list(FIND allowed "${mod}" found)
+        if(found EQUAL -1)
+          message(FATAL_ERROR "${src} includes ${mod}/, which module '${name}' does not depend on "
+                              "(its DEPENDS in CMakeLists.txt: ${allowed}); see docs/architecture.md")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
 function(hexi_module name)
+  cmake_parse_arguments(M "" "" "DEPENDS;LIBS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${name}/*.c" "${CMAKE_SOURCE_DIR}/${name}/*.cpp")
+  file(GLOB hdrs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${name}/*.h")
   if(srcs)
+    hexi_check_includes(${name} "${srcs};${hdrs}" "${M_DEPENDS}")
     add_library(hexi_${name} STATIC ${srcs})
     target_include_directories(hexi_${name} PUBLIC "${CMAKE_SOURCE_DIR}")
-    target_link_libraries(hexi_${name} PUBLIC ${ARGN})
+    foreach(dep ${M_DEPENDS})
+      target_link_libraries(hexi_${name} PUBLIC hexi_${dep})
+    endforeach()
+    target_link_libraries(hexi_${name} PRIVATE ${M_LIBS})
   endif()
 endfunction()
 
-hexi_module(core m)
-hexi_module(cad_in hexi_core assimp::assimp LibXml2::LibXml2 PkgConfig::LIBZIP PkgConfig::FYAML PkgConfig::CJSON)
-hexi_module(geom hexi_cad_in embree CGAL::CGAL Threads::Threads ${LAPACK_LIBRARIES})
-hexi_module(solver hexi_core PkgConfig::IPOPT PkgConfig::CJSON glpk ${LAPACK_LIBRARIES})
-hexi_module(body hexi_cad_in ${LAPACK_LIBRARIES})
-hexi_module(study hexi_body hexi_solver)
+hexi_module(core LIBS m)
+hexi_module(cad_in DEPENDS core LIBS assimp::assimp LibXml2::LibXml2 PkgConfig::LIBZIP PkgConfig::FYAML)
+hexi_module(geom DEPENDS core cad_in LIBS embree CGAL::CGAL Threads::Threads ${LAPACK_LIBRARIES})
+hexi_module(solver DEPENDS core LIBS PkgConfig::IPOPT PkgConfig::CJSON glpk ${LAPACK_LIBRARIES})
 # The fast recruitment path never reads errno: without it sqrt is one instruction that
 # vectorises, instead of a call on an error path. The results are the same bits.
 set_source_files_properties("${CMAKE_SOURCE_DIR}/solver/solver_fast.c" PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-hexi_module(optimise hexi_study PkgConfig::NLOPT)
-hexi_module(reports hexi_study hexi_geom assimp::assimp PkgConfig::CJSON)
-hexi_module(bench hexi_core)
+hexi_module(body DEPENDS core cad_in LIBS ${LAPACK_LIBRARIES})
+hexi_module(study DEPENDS core cad_in body solver)
+hexi_module(optimise DEPENDS core study LIBS PkgConfig::NLOPT)
+hexi_module(reports DEPENDS core cad_in geom body solver study LIBS assimp::assimp PkgConfig::CJSON)
+hexi_module(bench DEPENDS core cad_in geom solver LIBS PkgConfig::CJSON)
 
-# Link every module that exists into the executable and the tests.
+# The executable links what app/ includes; tests and benchmarks link every module.
 set(HEXI_LIBS)
 foreach(m bench reports optimise study body solver geom cad_in core)
   if(TARGET hexi_${m})
     list(APPEND HEXI_LIBS hexi_${m})
   endif()
 endforeach()
-if(TARGET hexi_bench)
-  foreach(m reports optimise study body solver geom cad_in)
-    if(TARGET hexi_${m})
-      target_link_libraries(hexi_bench PUBLIC hexi_${m})
-    endif()
-  endforeach()
-endif()
 
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/app/*.c")
+file(GLOB app_hdrs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/app/*.h")
+set(HEXI_APP_DEPENDS core cad_in geom body solver study reports bench)
+hexi_check_includes(app "${app_srcs};${app_hdrs}" "${HEXI_APP_DEPENDS}")
 add_executable(hexi ${app_srcs})
-target_link_libraries(hexi PRIVATE ${HEXI_LIBS})
+foreach(dep ${HEXI_APP_DEPENDS})
+  target_link_libraries(hexi PRIVATE hexi_${dep})
+endforeach()
+target_link_libraries(hexi PRIVATE PkgConfig::CJSON)
 target_compile_definitions(hexi PRIVATE HEXI_VERSION="${PROJECT_VERSION}" HEXI_DATA_DIR="${HEXI_DATA_DIR}")
 set_target_properties(hexi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 
