@@ -1,6 +1,6 @@
 # The bundled synthetic squat with the knee exoskeleton of ../exo/knee_exo.yaml on the
-# right leg (schema: docs/study.md). The exoskeleton is placed on the human at every row
-# of the motion; its fitted coordinates are filtered and differentiated with the human's.
+# right leg (schema: docs/study.md). The exoskeleton is placed on the human at every frame
+# of the motion, on the filtered human coordinates, with the rates of its placement.
 # Unscaled gait2392 (no subject:). Lengths in m, angles in deg.
 name: squat_with_knee_exo
 motion:
