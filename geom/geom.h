@@ -11,7 +11,9 @@
  *  - ray casts and fast point queries (an Embree scene built once per mesh);
  *  - parametric interface shapes (cuff shells, seats, limbs as truncated
  *    elliptic cones);
- *  - contact frames on cuffs and seats, with their matching nodes on the limb.
+ *  - contact frames on cuffs and seats, with their matching nodes on the limb;
+ *  - the whole pipeline for one interface (mesh files or meshes in, frames with
+ *    their limb nodes out): geom_interface_run / geom_interface_sample.
  *
  * Units: metres and radians inside; angles that people type (cuff lines) are in
  * degrees and named *_deg. No CGAL or Embree type appears in this header; the
@@ -353,6 +355,130 @@ hexi_status geom_limb_nodes(const geom_limb *limb, double max_gap, int nthread, 
  * cone's length. */
 int geom_limb_cone_ray(const geom_limb_cone *cone, const double o[3], const double d[3], double tmin, double *t,
                        double p[3]);
+
+/* ================================================ Interfaces: the sampling pipeline */
+/* One interface (a cuff or a seat) sampled into contact frames and, with a limb, each
+ * frame given its human node: what `hexi frames` and `hexi demo` run, and what the
+ * outer loop runs per design evaluation. geom_interface_run reads the meshes from
+ * files; geom_interface_sample takes meshes already in memory (a reshaped or trimmed
+ * mesh resampled without reading files). Both run the same stages, so the same meshes
+ * give the same frames bit for bit: build the scene, fit the cuff axis (unless
+ * given), sample (geom_cuff_frames / geom_seat_frames), then the nodes on the limb
+ * (geom_limb_nodes). Frames without limb along their normal, and frames farther than
+ * max_gap from it, are counted, listed in the result and named in one warning each
+ * (hexi_warn). */
+
+typedef enum geom_interface_kind {
+  GEOM_INTERFACE_CUFF = 0, /* lines about an axis (geom_cuff_frames) */
+  GEOM_INTERFACE_SEAT = 1  /* a grid over the load-bearing surface (geom_seat_frames) */
+} geom_interface_kind;
+
+/* Defaults filled in by geom_interface_defaults. */
+#define GEOM_INTERFACE_EVERY_DEG 15.0    /* cuff line step, deg */
+#define GEOM_INTERFACE_SPACING 0.018     /* cuff frame spacing along a line; seat square cell, m */
+#define GEOM_INTERFACE_MAX_TILT_DEG 60.0 /* steepest load-bearing seat surface, deg */
+#define GEOM_INTERFACE_MAX_GAP 0.02      /* largest gap to the limb before a frame is reported, m */
+/* Frames named in one warning before "... and N more". */
+#define GEOM_INTERFACE_WARN_NAMES 20
+
+/* How to sample one interface. geom_interface_defaults fills every field with its
+ * default (noted per field); set what differs. Fields of the other kind (seat fields
+ * for a cuff) are not read, except that spacing, every_deg, limb_cone.aspect,
+ * max_gap and nthread are always checked. */
+typedef struct geom_interface_options {
+  geom_interface_kind kind;  /* cuff or seat; default cuff */
+  const char *name;          /* interface name, prefix of the frame names (at most 95 characters are kept);
+                                NULL (default): geom_interface_run takes the mesh file's base name without
+                                extension, geom_interface_sample refuses it */
+  /* cuff */
+  int has_axis;              /* 1: axis given; 0 (default): fitted (geom_fit_axis) */
+  geom_axis axis;            /* when has_axis: a point inside the cuff, m, and the direction proximal->distal
+                                (any non-zero length: it is made unit) */
+  int has_front;             /* 1: front given; 0 (default): cuff: the middle of the largest opening, else +x;
+                                seat: +x */
+  double front[3];           /* cuff: the 0 deg direction; seat: the seat's front (towards the knees); any
+                                non-zero length, projected across the axis / up */
+  double every_deg;          /* cuff: angle between lines, deg, in (0, 360]; default 15 */
+  double from_deg;           /* cuff: angle of the first line, deg; default 0 */
+  double to_deg;             /* cuff: largest line angle (inclusive), deg; default 360 */
+  double spacing;            /* cuff: frame spacing along a line, measured along the axis, m; seat: square cell
+                                size when neither rows/cols nor the cell are given; > 0; default 0.018 */
+  /* seat */
+  int rows, cols;            /* grid of rows (front->rear) x columns, > 0; 0, 0 (default): from the cell size */
+  int has_cell;              /* 1: cell_w and cell_l given; 0 (default): the seat's extent divided by the grid,
+                                or spacing without a grid */
+  double cell_w, cell_l;     /* cell width (across) and length (along the seat), m, > 0 */
+  double up[3];              /* direction towards the thigh, any non-zero length; default 0,0,1 */
+  double max_tilt_deg;       /* surfaces tilted more than this from up bear no load, deg; default 60 */
+  /* limb: a mesh (the limb argument of the run functions) or this cone, not both, or none */
+  int has_limb_cone;         /* 1: the frames get their nodes on limb_cone; default 0 */
+  geom_limb_cone limb_cone;  /* when has_limb_cone: proximal and distal centres (distinct), m, radii (> 0), m,
+                                and aspect (> 0; default 1); u is not read: the sections are oriented by front
+                                when given, else by the cuff's 0 deg direction (seat: +x) */
+  double max_gap;            /* frames farther than this from the limb are reported, and limb rays start this
+                                far behind each frame, m, > 0; default 0.02 */
+  int nthread;               /* sampling threads, >= 1 (the frames do not depend on it); default
+                                geom_default_threads() */
+  int progress_min_triangles; /* an interface mesh of at least this many triangles shows stage progress on
+                                 stderr (hexi_progress; silenced by hexi_log_set_quiet); 0 (default): never */
+} geom_interface_options;
+
+/* Fill *opt with the defaults noted in geom_interface_options. */
+void geom_interface_defaults(geom_interface_options *opt);
+
+/* The mesh files geom_interface_run reads (cadin_mesh_load, implausible extents
+ * refused, then geom_mesh_prepare). */
+typedef struct geom_interface_files {
+  const char *mesh_path;     /* interface mesh file (any format cadin_mesh_load reads) */
+  const char *unit;          /* its unit ("mm", "cm", "m", "in"); NULL: the format's own */
+  const char *part;          /* the one part of it to sample; NULL: all parts merged */
+  const char *limb_path;     /* limb mesh file; NULL: no limb mesh (a limb cone in the options, or no limb) */
+  const char *limb_unit;     /* its unit; NULL: the format's own */
+} geom_interface_files;
+
+/* What sampling one interface gave. Filled by geom_interface_run and
+ * geom_interface_sample; free with geom_interface_result_free. */
+typedef struct geom_interface_result {
+  char name[96];             /* interface name used, prefix of the frame names */
+  char source[4096];         /* the interface mesh: its file (geom_interface_run) or its source
+                                (geom_interface_sample), for messages and summaries */
+  geom_interface_kind kind;  /* as in the options */
+  hexi_frameset set;         /* the contact frames (cuff: in line order; seat: row by row), owned */
+  geom_sample_stats stats;   /* lines (seat: rows) tried and skipped, frames dropped, area (m^2), 0 deg direction */
+  int axis_fitted;           /* cuff: 1 when the axis was fitted, 0 when given; seat: 0 */
+  geom_axis axis;            /* cuff: the axis used (point, m; unit direction proximal->distal); seat: zero */
+  double fit_radius;         /* fitted radius at axis.p, m; NAN when the axis was not fitted */
+  double fit_rms;            /* radial rms residual of the fit, m; NAN when the axis was not fitted */
+  double max_gap;            /* the largest gap that was not reported (the option), m */
+  int has_limb;              /* 1 when every frame has its human node (set.has_nodes) */
+  double gap_min, gap_max;   /* smallest and largest gap of the frames, m; NAN without a limb */
+  int nlimb_missed;          /* frames whose ray along n missed the limb (their node is its closest point) */
+  int *limb_missed_frame;    /* their ids into set.frame, increasing (nlimb_missed); NULL when none */
+  int nlimb_far;             /* frames whose ray met the limb at |gap| > max_gap */
+  int *limb_far_frame;       /* their ids into set.frame, increasing (nlimb_far); NULL when none */
+} geom_interface_result;
+
+/* Sample one interface from mesh files: read and prepare the interface mesh, sample
+ * it, then read and prepare the limb mesh (files->limb_path, if any) and give every
+ * frame its node on it or on opt->limb_cone. The options are checked before any file
+ * is read. Errors (HEXI_EINPUT, the message names the quantity with its value and
+ * unit, or the file): an option out of range (e.g. "frame spacing 0 m must be
+ * positive"), a limb mesh and a limb cone both given, a mesh cadin_mesh_load refuses,
+ * whatever the samplers refuse (an axis outside the cuff, no surface met), a limb that
+ * the ray along n of no frame meets. On failure *res is empty (freeing it is harmless). */
+hexi_status geom_interface_run(const geom_interface_files *files, const geom_interface_options *opt,
+                               geom_interface_result *res, hexi_error *err);
+
+/* geom_interface_run on meshes the caller owns and has prepared (geom_mesh_prepare;
+ * they are used as given and not modified): mesh is the interface, limb_mesh the limb
+ * or NULL (then opt->limb_cone, or no limb). opt->name is required. Progress, when
+ * shown, is labelled with mesh->source. Same errors as geom_interface_run, except for
+ * reading files. */
+hexi_status geom_interface_sample(const hexi_mesh *mesh, const hexi_mesh *limb_mesh,
+                                  const geom_interface_options *opt, geom_interface_result *res, hexi_error *err);
+
+/* Free what a result owns and empty it. Accepts NULL and results of failed runs. */
+void geom_interface_result_free(geom_interface_result *res);
 
 #ifdef __cplusplus
 }
