@@ -56,7 +56,7 @@ hexi_module(solver hexi_geom PkgConfig::IPOPT PkgConfig::CJSON glpk ${LAPACK_LIB
 # vectorises, instead of a call on an error path. The results are the same bits.
 set_source_files_properties("${CMAKE_SOURCE_DIR}/solver/solver_fast.c" PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 hexi_module(optimise hexi_solver PkgConfig::NLOPT)
-hexi_module(reports hexi_core hexi_cad_in assimp::assimp PkgConfig::CJSON)
+hexi_module(reports hexi_core hexi_cad_in hexi_geom assimp::assimp PkgConfig::CJSON)
 hexi_module(bench hexi_core)
 
 # Link every module that exists into the executable and the tests.

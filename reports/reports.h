@@ -1,7 +1,7 @@
 /* reports.h — everything hexi writes for people and for CAD: contact frames as
- * CSV, meshes as STL, and (see the export functions) STEP, IGES, AnyScript,
- * PLY/glTF. Writers only read results; every file is written under a temporary
- * name and renamed into place. */
+ * CSV, meshes as STL, summaries of sampled interfaces, and (see the export
+ * functions) STEP, IGES, AnyScript, PLY/glTF. Writers only read results; every
+ * file is written under a temporary name and renamed into place. */
 #ifndef HEXI_REPORTS_H
 #define HEXI_REPORTS_H
 
@@ -9,6 +9,7 @@
 
 #include <stdio.h>
 
+struct geom_interface_result;
 struct solver_model;
 struct solver_study;
 
@@ -25,6 +26,22 @@ hexi_status report_frames_csv(const hexi_frameset *set, const char *path, hexi_e
 /* Write a mesh as binary STL in the given unit ("mm" or "m"; NULL: mm, what CAD expects
  * of a unitless STL). */
 hexi_status report_mesh_stl(const hexi_mesh *mesh, const char *path, const char *unit, hexi_error *err);
+
+/* ---------------------------------------------------------------- sampled interfaces
+ *
+ * Summaries people read after geom_interface_run / geom_interface_sample (geom.h), units on
+ * every number: lengths in m (axis points) or mm, areas in cm^2. */
+
+/* The summary of one interface, as `hexi frames` prints it: "interface", "frames" (lines and
+ * skipped lines, or rows and dropped cells), the cuff's "axis" (given, or fitted with its
+ * radius and rms) and "0 deg" direction, "area", and with a limb the gap range and the counts
+ * of reported frames ("limb"); one line each. */
+void report_interface_summary(FILE *fp, const struct geom_interface_result *res);
+
+/* A table of interfaces, as `hexi demo` prints it: a header, one row per interface (name,
+ * kind, frames, lines or rows, skipped lines or dropped cells, area, gap range to the limb)
+ * and a total of frames and area. */
+void report_interface_table(FILE *fp, int ninterface, const struct geom_interface_result *res);
 
 /* ---------------------------------------------------------------- frames back to CAD
  *
