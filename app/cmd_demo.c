@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "app/cli.h"
-#include "app/frames_job.h"
+#include "geom/geom.h"
 #include "reports/reports.h"
 
 #ifndef HEXI_DATA_DIR
@@ -75,8 +75,7 @@ int cmd_demo(int argc, char **argv) {
   hexi_error err;
   hexi_error_clear(&err);
 
-  frames_result res[DEMO_NINTERFACE];
-  frames_job job[DEMO_NINTERFACE];
+  geom_interface_result res[DEMO_NINTERFACE];
   char mesh_path[DEMO_NINTERFACE][4096], limb_path[DEMO_NINTERFACE][4096];
   int ndone = 0;
   rc = 0;
@@ -84,27 +83,25 @@ int cmd_demo(int argc, char **argv) {
     const demo_interface *d = &study[i];
     snprintf(mesh_path[i], sizeof mesh_path[i], "%s/examples/%s", data_dir, d->mesh);
     snprintf(limb_path[i], sizeof limb_path[i], "%s/examples/%s", data_dir, d->limb);
-    frames_job *j = &job[i];
-    frames_job_defaults(j);
-    j->mesh_path = mesh_path[i];
-    j->limb_path = limb_path[i];
-    j->unit = j->limb_unit = "mm";
-    j->name = d->name;
-    j->seat = d->seat;
-    j->max_gap = d->max_gap;
-    j->nthread = nthread;
+    geom_interface_files files = {mesh_path[i], "mm", NULL, limb_path[i], "mm"};
+    geom_interface_options opt;
+    geom_interface_defaults(&opt);
+    opt.name = d->name;
+    opt.kind = d->seat ? GEOM_INTERFACE_SEAT : GEOM_INTERFACE_CUFF;
+    opt.max_gap = d->max_gap;
+    opt.nthread = nthread;
+    opt.progress_min_triangles = CLI_PROGRESS_MIN_TRIANGLES;
     if (d->seat) {
-      j->rows = d->rows;
-      j->cols = d->cols;
-      j->has_cell = 1;
-      j->cell[0] = j->cell[1] = d->cell;
+      opt.rows = d->rows;
+      opt.cols = d->cols;
+      opt.has_cell = 1;
+      opt.cell_w = opt.cell_l = d->cell;
     } else {
-      j->every = d->every;
-      j->spacing = d->spacing;
+      opt.every_deg = d->every;
+      opt.spacing = d->spacing;
     }
     hexi_note("demo: %s (%s)", d->name, mesh_path[i]);
-    if (frames_job_run(j, &res[i], &err)) {
-      frames_result_free(&res[i]);
+    if (geom_interface_run(&files, &opt, &res[i], &err)) {
       rc = cli_report("demo", &err);
       break;
     }
@@ -115,32 +112,13 @@ int cmd_demo(int argc, char **argv) {
   for (int i = 0; rc == 0 && i < ndone; i++)
     if (export_all(&res[i].set, out_dir, study[i].name, &err)) rc = cli_report("demo", &err);
   if (rc == 0) {
-    int total = 0;
-    double total_area = 0;
     printf("hexi demo: contact frames on the bundled example interfaces, written to %s/\n\n", out_dir);
-    printf("%-12s %-5s %7s %14s %9s %12s  %s\n", "interface", "kind", "frames", "lines/rows", "skipped", "area",
-           "gap to limb");
-    for (int i = 0; i < ndone; i++) {
-      const frames_result *r = &res[i];
-      char lines[32], skipped[32];
-      if (study[i].seat) {
-        snprintf(lines, sizeof lines, "%d rows", r->st.nline);
-        snprintf(skipped, sizeof skipped, "%d cells", r->st.nmissed);
-      } else {
-        snprintf(lines, sizeof lines, "%d lines", r->st.nline - r->st.nline_skipped);
-        snprintf(skipped, sizeof skipped, "%d lines", r->st.nline_skipped);
-      }
-      printf("%-12s %-5s %7d %14s %9s %9.2f cm^2  %.1f .. %.1f mm\n", r->iface, study[i].seat ? "seat" : "cuff",
-             r->set.nframe, lines, skipped, 1e4 * r->st.area, 1e3 * r->gap_lo, 1e3 * r->gap_hi);
-      total += r->set.nframe;
-      total_area += r->st.area;
-    }
-    printf("%-12s %-5s %7d %14s %9s %9.2f cm^2\n", "total", "", total, "", "", 1e4 * total_area);
+    report_interface_table(stdout, ndone, res);
     printf("\nskipped: cuff lines where the ray from the axis meets no surface (the cuff's opening);\n"
            "seat cells outside the load-bearing surface. Files per interface: .csv (frames, m),\n"
            ".step (AP214 assembly, one named component per frame, mm), .igs (IGES 5.3, mm),\n"
            ".any (AnyScript AnyRefNodes, m).\n");
   }
-  for (int i = 0; i < ndone; i++) frames_result_free(&res[i]);
+  for (int i = 0; i < ndone; i++) geom_interface_result_free(&res[i]);
   return rc;
 }
