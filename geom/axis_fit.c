@@ -179,7 +179,7 @@ hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radi
   double r = 0;
   if (!geom_circle_fit(m, axis->d, axis->p, &r))
     return hexi_fail(err, HEXI_EINPUT, "%s: cannot fit a cuff axis: the mesh is not curved about any axis; give "
-                     "--axis PX,PY,PZ,DX,DY,DZ", m->source);
+                     "the axis (a point inside the cuff and the direction proximal->distal)", m->source);
   /* 3. Gauss-Newton on the inner surface as rays from the current axis see it */
   double *pts = malloc(sizeof(double) * 3 * FIT_NANGLE * FIT_NAXIAL);
   if (!pts) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
@@ -204,12 +204,13 @@ hexi_status geom_fit_axis(const geom_scene *scene, geom_axis *axis, double *radi
     if (npt < FIT_MIN_POINTS) {
       free(pts);
       return hexi_fail(err, HEXI_EINPUT, "%s: cannot fit a cuff axis: only %d of %d rays from the estimated axis "
-                       "meet the surface; give --axis PX,PY,PZ,DX,DY,DZ", m->source, npt, FIT_NANGLE * FIT_NAXIAL);
+                       "meet the surface; give the axis (a point inside the cuff and the direction "
+                       "proximal->distal)", m->source, npt, FIT_NANGLE * FIT_NAXIAL);
     }
     geom_axis before = *axis;
     if (!cone_gauss_newton(pts, npt, axis, &r, &taper)) {
       free(pts);
-      return hexi_fail(err, HEXI_ECOMPUTE, "%s: the cylinder fit failed; give --axis", m->source);
+      return hexi_fail(err, HEXI_ECOMPUTE, "%s: the cylinder fit failed; give the cuff axis", m->source);
     }
     double c[3];
     hexi_v3_cross(c, axis->d, before.d);

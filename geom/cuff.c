@@ -286,10 +286,10 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
     return hexi_fail(err, HEXI_EINPUT, "line angle step (%g deg) and frame spacing (%g m) must be positive",
                      opt->every_deg, opt->spacing);
   if (opt->every_deg > 360)
-    return hexi_fail(err, HEXI_EINPUT, "line angle step --every %g deg is more than a full turn; give at most 360 deg",
+    return hexi_fail(err, HEXI_EINPUT, "cuff line step %g deg is more than a full turn; give at most 360 deg",
                      opt->every_deg);
   if (!(span > 0) || span > 360 + CUFF_FULL_TOL_DEG)
-    return hexi_fail(err, HEXI_EINPUT, "the angular range --from %g --to %g deg must be increasing and at most 360 deg",
+    return hexi_fail(err, HEXI_EINPUT, "cuff line angles from %g to %g deg must increase and span at most 360 deg",
                      opt->from_deg, opt->to_deg);
   cuff_ctx c;
   memset(&c, 0, sizeof c);
@@ -301,7 +301,7 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
   c.full = span >= 360 - CUFF_FULL_TOL_DEG;
   double nl = c.full ? ceil(360 / opt->every_deg - GEOM_REL_EPS) : floor(span / opt->every_deg + GEOM_REL_EPS) + 1;
   if (nl > CUFF_MAX_LINES)
-    return hexi_fail(err, HEXI_EINPUT, "--every %g deg gives %.0f lines (at most %d); use a larger step",
+    return hexi_fail(err, HEXI_EINPUT, "cuff line step %g deg gives %.0f lines (at most %d); use a larger step",
                      opt->every_deg, nl, CUFF_MAX_LINES);
   c.nline = (int)nl;
   c.step = opt->every_deg * GEOM_DEG;
@@ -314,21 +314,21 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
     hexi_v3_cross(x, q, c.d);
     if (hexi_v3_norm(x) > rfit)
       return hexi_fail(err, HEXI_EINPUT, "%s: the axis passes %.1f mm from the cuff's centre, outside the cuff "
-                       "(radius about %.1f mm); correct --axis (a point inside the cuff, then the direction) or "
-                       "leave it out to fit it", m->source, 1e3 * hexi_v3_norm(x), 1e3 * rfit);
+                       "(radius about %.1f mm); give a cuff axis through a point inside the cuff, or have the axis "
+                       "fitted", m->source, 1e3 * hexi_v3_norm(x), 1e3 * rfit);
   }
   /* ... and along it: a cuff's walls are parallel to its axis */
   double across = axis_obliquity(m, c.d);
   if (across > CUFF_AXIS_ACROSS)
     return hexi_fail(err, HEXI_EINPUT, "%s: the axis direction %.3f,%.3f,%.3f runs across the cuff (its surface "
-                     "faces along the axis, mean |cos| %.2f); give the direction from the proximal to the distal "
-                     "edge in --axis, or leave --axis out to fit it", m->source, c.d[0], c.d[1], c.d[2], across);
+                     "faces along the axis, mean |cos| %.2f); give the axis direction from the proximal to the "
+                     "distal edge, or have the axis fitted", m->source, c.d[0], c.d[1], c.d[2], across);
   double b0[3];
   geom_perpendicular(c.d, b0);
   if (opt->has_front) {
     hexi_v3_axpy(c.r0, opt->front, -hexi_v3_dot(opt->front, c.d), c.d);
     if (hexi_v3_normalize(c.r0) < GEOM_REL_EPS * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
-      return hexi_fail(err, HEXI_EINPUT, "--front %g,%g,%g is parallel to the cuff axis; give a direction across it",
+      return hexi_fail(err, HEXI_EINPUT, "cuff front %g,%g,%g is parallel to the cuff axis; give a direction across it",
                        opt->front[0], opt->front[1], opt->front[2]);
   } else {
     opening_direction(m, c.p, c.d, b0, c.r0);
@@ -355,11 +355,11 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
   if (!nhit) {
     free(c.line);
     return hexi_fail(err, HEXI_EINPUT, "%s: no ray from the axis meets the surface (all %d lines missed); the axis "
-                     "must run inside the cuff: check --axis, or leave it out to fit it", m->source, c.nline);
+                     "must run inside the cuff: check the cuff axis, or have it fitted", m->source, c.nline);
   }
   if (total + set->nframe > 2000000000LL) {
     free(c.line);
-    return hexi_fail(err, HEXI_EINPUT, "%lld frames are too many; use a larger --spacing or --every", total);
+    return hexi_fail(err, HEXI_EINPUT, "%lld frames are too many; use a larger frame spacing or cuff line step", total);
   }
   if (geom_frameset_reserve(set, set->nframe + (int)total, err)) {
     free(c.line);

@@ -70,7 +70,7 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
   if (hexi_v3_normalize(c.up) == 0) return hexi_fail(err, HEXI_EINPUT, "the seat's up direction is zero");
   hexi_v3_axpy(c.front, opt->front, -hexi_v3_dot(opt->front, c.up), c.up);
   if (hexi_v3_normalize(c.front) < GEOM_REL_EPS * hexi_v3_norm(opt->front) || hexi_v3_norm(opt->front) == 0)
-    return hexi_fail(err, HEXI_EINPUT, "the seat's front direction %g,%g,%g is parallel to up; give --front along "
+    return hexi_fail(err, HEXI_EINPUT, "the seat's front direction %g,%g,%g is parallel to up; give a front along "
                      "the seat", opt->front[0], opt->front[1], opt->front[2]);
   /* columns run along b = n x t = up x rear = front x up for a level seat */
   hexi_v3_cross(c.side, c.front, c.up);
@@ -102,8 +102,8 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
     c.cell_l = (amax - amin) / c.rows;
     c.cell_w = (smax - smin) / c.cols;
     if (!(c.cell_l > 0) || !(c.cell_w > 0))
-      return hexi_fail(err, HEXI_EINPUT, "%s: the seat has no extent across up (%g x %g m); check --up", m->source,
-                       amax - amin, smax - smin);
+      return hexi_fail(err, HEXI_EINPUT, "%s: the seat has no extent across up (%g x %g m); check the up direction",
+                       m->source, amax - amin, smax - smin);
   } else if (c.rows == 0) {
     c.rows = (int)floor((amax - amin) / c.cell_l + GEOM_REL_EPS);
     c.cols = (int)floor((smax - smin) / c.cell_w + GEOM_REL_EPS);
@@ -132,6 +132,6 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
   hexi_v3_copy(stats->ref, c.front);
   if (w == 0)
     return hexi_fail(err, HEXI_EINPUT, "%s: no ray cast down along up meets a load-bearing surface (all %d cells "
-                     "missed); check --up (towards the thigh) and the seat's position", m->source, ncell);
+                     "missed); check the up direction (towards the thigh) and the seat's position", m->source, ncell);
   return HEXI_OK;
 }
