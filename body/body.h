@@ -186,6 +186,7 @@ typedef struct body_kin {
   double *joint_axis_g;  /* each axis in ground: rotation k as turned by rotations 1..k-1, translations in F (njoint x 6 x 3) */
   double *joint_rate;    /* d(axis function)/d(its coordinate) at q: rad or m per unit of the coordinate (njoint x 6) */
   double *coupler_rate;  /* d q_dependent / d q_independent at q (ncoupler) */
+  hexi_arena *arena;     /* owns every array above */
 } body_kin;
 
 /* Kinematic state sized for model; NULL when out of memory. Destroy accepts NULL. */
@@ -317,6 +318,7 @@ typedef struct body_dyn {
   /* body_eq_fill: */
   double *body_force;  /* m a_com - m g - sum of known forces on the body, N (nbody x 3) */
   double *body_moment; /* I alpha + w x I w - known moments about the mass centre, N·m (nbody x 3) */
+  hexi_arena *arena;   /* owns every array above */
 } body_dyn;
 
 /* Sized for model; NULL when out of memory. Destroy accepts NULL. */
@@ -526,9 +528,9 @@ void body_eq_joint_reaction(const body_eq *eq, const double *f, int joint, doubl
  * exoskeleton held by too few attachment directions). tau (ncoord, may be NULL) gets the net
  * generalized force of every coordinate (0 for those without a column). Works in the dense
  * copy of C that body_eq_create allocated: allocates nothing. */
-hexi_status body_eq_net_forces(const body_eq *eq, double *f, double *tau, double *residual, hexi_error *err);
+hexi_status body_eq_net_forces(body_eq *eq, double *f, double *tau, double *residual, hexi_error *err);
 /* ||C f - d||_inf over all rows for unknowns f (n), N or N·m. */
-double body_eq_residual(const body_eq *eq, const double *f);
+double body_eq_residual(body_eq *eq, const double *f);
 /* The load joint j transmits from its parent to its child in a solution f of the equations
  * filled last (force N, moment N·m about the child-frame origin, ground axes, into W): its
  * reactions plus the generalized forces of its coordinates' actuator (or net-force) columns

@@ -12,43 +12,30 @@
 #include <string.h>
 
 body_dyn *body_dyn_create(const body_model *m) {
-  body_dyn *d = calloc(1, sizeof *d);
-  if (!d) return NULL;
-  size_t nc = (size_t)m->ncoord + 1, nb3 = 3 * (size_t)m->nbody, nj = (size_t)m->njoint + 1;
-  d->qd = calloc(nc, sizeof *d->qd);
-  d->qdd = calloc(nc, sizeof *d->qdd);
-  d->axis_rate = calloc(6 * nj, sizeof *d->axis_rate);
-  d->axis_accel = calloc(6 * nj, sizeof *d->axis_accel);
+  hexi_arena *a = hexi_arena_create(0);
+  body_dyn *d = hexi_arena_alloc(a, 1, sizeof *d);
+  if (!d) {
+    hexi_arena_destroy(a);
+    return NULL;
+  }
+  d->arena = a;
+  size_t nc = (size_t)m->ncoord, nb3 = 3 * (size_t)m->nbody, nj = (size_t)m->njoint;
+  d->qd = hexi_arena_alloc(a, nc, sizeof *d->qd);
+  d->qdd = hexi_arena_alloc(a, nc, sizeof *d->qdd);
+  d->axis_rate = hexi_arena_alloc(a, 6 * nj, sizeof *d->axis_rate);
+  d->axis_accel = hexi_arena_alloc(a, 6 * nj, sizeof *d->axis_accel);
   double **v[] = {&d->body_w, &d->body_alpha, &d->body_v, &d->body_a, &d->com_pos, &d->com_v, &d->com_a,
                   &d->body_force, &d->body_moment};
-  int ok = d->qd && d->qdd && d->axis_rate && d->axis_accel;
-  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-    *v[i] = calloc(nb3, sizeof **v[i]);
-    ok = ok && *v[i];
-  }
-  if (!ok) {
-    body_dyn_destroy(d);
+  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) *v[i] = hexi_arena_alloc(a, nb3, sizeof **v[i]);
+  if (hexi_arena_failed(a)) {
+    hexi_arena_destroy(a);
     return NULL;
   }
   return d;
 }
 
 void body_dyn_destroy(body_dyn *d) {
-  if (!d) return;
-  free(d->qd);
-  free(d->qdd);
-  free(d->axis_rate);
-  free(d->axis_accel);
-  free(d->body_w);
-  free(d->body_alpha);
-  free(d->body_v);
-  free(d->body_a);
-  free(d->com_pos);
-  free(d->com_v);
-  free(d->com_a);
-  free(d->body_force);
-  free(d->body_moment);
-  free(d);
+  if (d) hexi_arena_destroy(d->arena);
 }
 
 /* Velocity v and acceleration a of a point at offset r from a frame point moving with

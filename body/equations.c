@@ -580,8 +580,8 @@ void body_eq_joint_reaction(const body_eq *eq, const double *f, int joint, doubl
   }
 }
 
-double body_eq_residual(const body_eq *eq, const double *f) {
-  const body_eq *p = eq;
+double body_eq_residual(body_eq *eq, const double *f) {
+  const body_eq *p = eq; /* writes only its scratch row_work */
   double *r = eq->row_work, worst = 0.0;
   for (int j = 0; j < p->m; j++) r[j] = -p->d[j];
   for (int i = 0; i < p->n; i++)
@@ -590,7 +590,7 @@ double body_eq_residual(const body_eq *eq, const double *f) {
   return worst;
 }
 
-hexi_status body_eq_net_forces(const body_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
+hexi_status body_eq_net_forces(body_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
   const body_eq *p = eq;
   const body_model *m = eq->model;
   if (!eq->net_forces)

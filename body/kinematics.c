@@ -1,6 +1,6 @@
 /* kinematics.c — poses of the bodies, path point positions and muscle-tendon lengths
  * of a compiled model for one vector of coordinate values (OpenSim's CustomJoint
- * SpatialTransform; conventions in solver.h). Allocates nothing.
+ * SpatialTransform; conventions in body.h). Allocates nothing after body_kin_create.
  */
 #include "body/body_internal.h"
 
@@ -8,41 +8,33 @@
 #include <string.h>
 
 body_kin *body_kin_create(const body_model *m) {
-  body_kin *k = calloc(1, sizeof *k);
-  if (!k) return NULL;
-  size_t nc = (size_t)m->ncoord + 1, nb = (size_t)m->nbody, np = (size_t)m->npoint + 1, nm = (size_t)m->nmuscle + 1;
-  k->q = calloc(nc, sizeof *k->q);
-  k->body_R = calloc(9 * nb, sizeof *k->body_R);
-  k->body_p = calloc(3 * nb, sizeof *k->body_p);
-  k->point_pos = calloc(3 * np, sizeof *k->point_pos);
-  k->point_active = calloc(np, sizeof *k->point_active);
-  k->muscle_length = calloc(nm, sizeof *k->muscle_length);
-  size_t nj = (size_t)m->njoint + 1;
-  k->joint_origin = calloc(3 * nj, sizeof *k->joint_origin);
-  k->joint_axis_g = calloc(18 * nj, sizeof *k->joint_axis_g);
-  k->joint_rate = calloc(6 * nj, sizeof *k->joint_rate);
-  k->coupler_rate = calloc((size_t)m->ncoupler + 1, sizeof *k->coupler_rate);
-  if (!k->q || !k->body_R || !k->body_p || !k->point_pos || !k->point_active || !k->muscle_length ||
-      !k->joint_origin || !k->joint_axis_g || !k->joint_rate || !k->coupler_rate) {
-    body_kin_destroy(k);
+  hexi_arena *a = hexi_arena_create(0);
+  body_kin *k = hexi_arena_alloc(a, 1, sizeof *k);
+  if (!k) {
+    hexi_arena_destroy(a);
+    return NULL;
+  }
+  k->arena = a;
+  size_t nc = (size_t)m->ncoord, nb = (size_t)m->nbody, np = (size_t)m->npoint, nj = (size_t)m->njoint;
+  k->q = hexi_arena_alloc(a, nc, sizeof *k->q);
+  k->body_R = hexi_arena_alloc(a, 9 * nb, sizeof *k->body_R);
+  k->body_p = hexi_arena_alloc(a, 3 * nb, sizeof *k->body_p);
+  k->point_pos = hexi_arena_alloc(a, 3 * np, sizeof *k->point_pos);
+  k->point_active = hexi_arena_alloc(a, np, sizeof *k->point_active);
+  k->muscle_length = hexi_arena_alloc(a, (size_t)m->nmuscle, sizeof *k->muscle_length);
+  k->joint_origin = hexi_arena_alloc(a, 3 * nj, sizeof *k->joint_origin);
+  k->joint_axis_g = hexi_arena_alloc(a, 18 * nj, sizeof *k->joint_axis_g);
+  k->joint_rate = hexi_arena_alloc(a, 6 * nj, sizeof *k->joint_rate);
+  k->coupler_rate = hexi_arena_alloc(a, (size_t)m->ncoupler, sizeof *k->coupler_rate);
+  if (hexi_arena_failed(a)) {
+    hexi_arena_destroy(a);
     return NULL;
   }
   return k;
 }
 
 void body_kin_destroy(body_kin *k) {
-  if (!k) return;
-  free(k->q);
-  free(k->body_R);
-  free(k->body_p);
-  free(k->point_pos);
-  free(k->point_active);
-  free(k->muscle_length);
-  free(k->joint_origin);
-  free(k->joint_axis_g);
-  free(k->joint_rate);
-  free(k->coupler_rate);
-  free(k);
+  if (k) hexi_arena_destroy(k->arena);
 }
 
 /* Value and derivative of function f at its coordinate's value (0 when coord < 0). */

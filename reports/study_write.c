@@ -190,7 +190,7 @@ static int reactions_csv(FILE *fp, const study *s) {
   for (int j = 0; j < m->njoint; j++) {
     if (!has_reaction(s, j)) continue;
     for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s", m->joint_name[j], comp[c]);
-    if (body_joint_tibia(m, j) >= 0)
+    if (s->joint_tibia[j] >= 0)
       fprintf(fp, ",%s_tibia_compression_N,%s_net_tibia_compression_N", m->joint_name[j], m->joint_name[j]);
   }
   int na = s->exo ? s->exo->nattach : 0;
@@ -204,7 +204,7 @@ static int reactions_csv(FILE *fp, const study *s) {
       if (!has_reaction(s, (int)j)) continue;
       const double *r = s->reaction + 6 * ((size_t)f * nj + j);
       for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", r[c]);
-      if (body_joint_tibia(m, (int)j) >= 0)
+      if (s->joint_tibia[j] >= 0)
         fprintf(fp, ",%.10g,%.10g", s->compression[(size_t)f * nj + j], s->net_compression[(size_t)f * nj + j]);
     }
     for (int k = 0; k < na; k++)
@@ -234,7 +234,7 @@ static int reactions_json(FILE *fp, const study *s) {
       cJSON *x = cJSON_AddObjectToObject(joints, m->joint_name[j]);
       cJSON_AddItemToObject(x, "force_N", cJSON_CreateDoubleArray(r, 3));
       cJSON_AddItemToObject(x, "moment_Nm", cJSON_CreateDoubleArray(r + 3, 3));
-      if (body_joint_tibia(m, (int)j) >= 0) {
+      if (s->joint_tibia[j] >= 0) {
         cJSON_AddNumberToObject(x, "tibia_compression_N", s->compression[(size_t)f * nj + j]);
         cJSON_AddNumberToObject(x, "net_tibia_compression_N", s->net_compression[(size_t)f * nj + j]);
       }
@@ -390,7 +390,7 @@ static int joint_loads_csv(FILE *fp, const study *s) {
   fprintf(fp, "time_s");
   for (int j = 0; j < m->njoint; j++) {
     for (int c = 0; c < 6; c++) fprintf(fp, ",%s_%s_%s", m->joint_name[j], comp[c], c < 3 ? "N" : "Nm");
-    if (body_joint_tibia(m, j) >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
+    if (s->joint_tibia[j] >= 0) fprintf(fp, ",%s_tibia_compression_N", m->joint_name[j]);
   }
   fprintf(fp, "\n");
   for (int f = 0; f < s->nframe; f++) {
@@ -398,7 +398,7 @@ static int joint_loads_csv(FILE *fp, const study *s) {
     for (size_t j = 0; j < nj; j++) {
       const double *W = s->net_joint_load + 6 * ((size_t)f * nj + j);
       for (int c = 0; c < 6; c++) fprintf(fp, ",%.10g", W[c]);
-      if (body_joint_tibia(m, (int)j) >= 0) fprintf(fp, ",%.10g", s->net_compression[(size_t)f * nj + j]);
+      if (s->joint_tibia[j] >= 0) fprintf(fp, ",%.10g", s->net_compression[(size_t)f * nj + j]);
     }
     fprintf(fp, "\n");
   }

@@ -19,7 +19,6 @@ struct study_frame {
   body_load *load;              /* this frame's known loads (nload) */
   double *f_net;                /* net-force solution of the frame (eq_net->n) */
   int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
-  int *joint_tibia;             /* the tibia next to each joint, -1 when none (njoint) */
 };
 
 static void frame_destroy(study_frame *w) {
@@ -95,8 +94,10 @@ static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) 
   size_t nc = (size_t)s->model->ncoord;
   s->passive = alloc(s, nc, sizeof *s->passive);
   s->exo_prescribed = alloc(s, nc, sizeof *s->exo_prescribed);
+  s->joint_tibia = alloc(s, (size_t)s->model->njoint, sizeof *s->joint_tibia);
   if (hexi_arena_failed(s->arena)) return oom(s, err);
   for (int k = 0; s->exo && k < s->exo->ncoord; k++) s->passive[s->exo->coord[k]] = 1;
+  for (int j = 0; j < s->model->njoint; j++) s->joint_tibia[j] = body_joint_tibia(s->model, j);
   return HEXI_OK;
 }
 
@@ -372,9 +373,7 @@ static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
   if (s->exo) w->placement = body_exo_data_create(s->exo);
   w->load = alloc(s, (size_t)s->nload, sizeof *w->load);
   w->coord_net_col = alloc(s, (size_t)m->ncoord, sizeof *w->coord_net_col);
-  w->joint_tibia = alloc(s, (size_t)m->njoint, sizeof *w->joint_tibia);
   if (!w->kin || !w->dyn || (s->exo && !w->placement) || hexi_arena_failed(s->arena)) return oom(s, err);
-  for (int j = 0; j < m->njoint; j++) w->joint_tibia[j] = body_joint_tibia(m, j);
   body_eq_options opt = body_eq_options_default();
   opt.net_forces = 1;
   opt.passive = s->passive;
@@ -499,7 +498,7 @@ static hexi_status net_frame(study *s, int f, hexi_error *err) {
   for (size_t j = 0; j < nj; j++) {
     double *W = s->net_joint_load + 6 * ((size_t)f * nj + j);
     body_eq_joint_load(w->eq_net, w->kin, w->f_net, (int)j, W);
-    int tib = w->joint_tibia[j];
+    int tib = s->joint_tibia[j];
     s->net_compression[(size_t)f * nj + j] = tib >= 0 ? body_axial_compression(w->kin, W, tib, tibia_axis) : NAN;
   }
   for (int c = 0; c < m->ncoord; c++)
@@ -540,7 +539,7 @@ static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
   for (size_t j = 0; j < nj; j++) {
     double *r = s->reaction + 6 * ((size_t)f * nj + j);
     body_eq_joint_reaction(w->eq, res.f, (int)j, r, r + 3);
-    int tib = w->joint_tibia[j];
+    int tib = s->joint_tibia[j];
     s->compression[(size_t)f * nj + j] = tib >= 0 ? body_axial_compression(w->kin, r, tib, tibia_axis) : NAN;
   }
   for (int k = 0; s->exo && k < s->exo->nattach; k++) {

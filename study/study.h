@@ -94,6 +94,7 @@ typedef struct study {
   body_exo *exo;                /* attachments and cables, NULL without an exoskeleton */
   int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
   int *exo_prescribed;          /* 1 for the exoskeleton coordinates of the exoskeleton motion (ncoord) */
+  int *joint_tibia;             /* the tibia next to each joint (body_joint_tibia), -1 when none (njoint) */
   body_external *external;      /* force plates, NULL when none */
   int nfixed;                   /* loads fixed to bodies (point masses, constant forces) */
   body_fixed_load *fixed;       /* (nfixed) */
