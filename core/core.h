@@ -242,6 +242,8 @@ void hexi_mesh_free(hexi_mesh *mesh);
 void hexi_mesh_bounds(const hexi_mesh *mesh, double lo[3], double hi[3]);
 /* Sum of triangle areas, m^2. */
 double hexi_mesh_area(const hexi_mesh *mesh);
+/* Triangles of each part into count (npart entries). */
+void hexi_mesh_part_triangles(const hexi_mesh *mesh, int *count);
 /* w = (b - a) x (c - a) for triangle i with corners a, b, c: along its normal (the side it
  * faces), of length twice its area, m^2. */
 void hexi_mesh_tri_cross(const hexi_mesh *mesh, int i, double w[3]);

@@ -35,6 +35,12 @@ void hexi_mesh_free(hexi_mesh *m) {
   free(m);
 }
 
+void hexi_mesh_part_triangles(const hexi_mesh *m, int *count) {
+  for (int p = 0; p < m->npart; p++) count[p] = 0;
+  for (int t = 0; t < m->ntri; t++)
+    if (m->tri_part[t] >= 0 && m->tri_part[t] < m->npart) count[m->tri_part[t]]++;
+}
+
 void hexi_mesh_bounds(const hexi_mesh *m, double lo[3], double hi[3]) {
   for (int k = 0; k < 3; k++) { lo[k] = INFINITY; hi[k] = -INFINITY; }
   for (int i = 0; i < m->nvert; i++)

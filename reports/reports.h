@@ -108,6 +108,17 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
                                const report_export_options *opt, const char *path, hexi_error *err);
 
 
+/* ---------------------------------------------------------------- meshes */
+
+struct geom_mesh_stats;
+struct geom_repair_report;
+/* hexi mesh-info (docs/mesh-info.md): unit, parts with their triangles (part_triangles, npart,
+ * counted before any repair), extents lo..hi (m), the analysis of the mesh as given, and what
+ * the automatic repair would change, as text or one JSON object to fp. */
+hexi_status report_mesh_info(FILE *fp, const char *path, const hexi_mesh *mesh, const int *part_triangles,
+                             const double lo[3], const double hi[3], const struct geom_mesh_stats *stats,
+                             const struct geom_repair_report *repair, int json, hexi_error *err);
+
 /* ---------------------------------------------------------------- models */
 
 /* hexi model-info (docs/model.md): bodies, joints, coordinates, muscles with counts and total
