@@ -3,7 +3,9 @@
  * (body-fixed order, offset-frame Euler angles) against hand-computed matrices, a
  * coupled slider, moving and conditional path points, and muscle-tendon lengths whose
  * derivative gives the documented moment-arm sign (r = -dL/dq): a closed-form pin
- * muscle, and gait2392's knee and hip flexors and extensors. */
+ * muscle, and gait2392's knee and hip flexors and extensors; the compiled functions: the
+ * SimmSpline against hand-computed values and reproducing cubics, parabolas and lines,
+ * nested MultiplierFunctions folded into one factor. */
 #include "support.h"
 
 #include <math.h>
@@ -186,8 +188,9 @@ static const char *CUSTOM =
     "<TransformAxis name=\"rotation3\"><coordinates></coordinates><axis>0 1 0</axis>"
     "<Constant name=\"function\"><value>0</value></Constant></TransformAxis>\n"
     "<TransformAxis name=\"translation1\"><coordinates>c</coordinates><axis>2 0 0</axis>"
-    "<MultiplierFunction name=\"function\"><function><LinearFunction><coefficients>1 0</coefficients>"
-    "</LinearFunction></function><scale>1</scale></MultiplierFunction></TransformAxis>\n"
+    "<MultiplierFunction name=\"function\"><function><MultiplierFunction><function><LinearFunction>"
+    "<coefficients>-2 0</coefficients></LinearFunction></function><scale>0.25</scale></MultiplierFunction></function>"
+    "<scale>-2</scale></MultiplierFunction></TransformAxis>\n"
     "</SpatialTransform></CustomJoint></objects></JointSet>\n"
     "</Model></OpenSimDocument>\n";
 
@@ -202,8 +205,9 @@ static void custom_joint_order(void **state) {
   /* Body-fixed: R = Rz(90) Rx(90) (by hand); a space-fixed order would give Rx(90) Rz(90). */
   const double R[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
   assert_m3(f.k->body_R + 9, R, 1e-15);
-  /* M's origin slides 0.25 m along F's x (the axis is normalised); the body origin is
-   * 0.1 m above M along the body's y, which R maps to ground z. */
+  /* M's origin slides -2 x 0.25 x (-2 c) = c = 0.25 m along F's x (nested MultiplierFunctions
+   * of a LinearFunction; the axis is normalised); the body origin is 0.1 m above M along the
+   * body's y, which R maps to ground z. */
   assert_v3(f.k->body_p + 3, 0.25, 0, 0.1, 1e-15);
   unload(&f);
   /* Offset frame orientation (0, 90 deg, 0): R = Ry(90) Rz(90) for a = 90 deg, b = 0. */
@@ -222,6 +226,53 @@ static void custom_joint_order(void **state) {
   const double RxRy[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
   assert_m3(f.k->body_R + 9, RxRy, 1e-15);
   unload(&f);
+}
+
+/* The spline through (0,0) (1,1) (2,0) (3,1): with four knots FMM's end conditions
+ * make it the one cubic through them, p(x) = 2/3 x^3 - 3 x^2 + 10/3 x (by hand). */
+static void spline_hand(void **state) {
+  double x[4] = {0, 1, 2, 3}, y[4] = {0, 1, 0, 1}, b[4], c[4], d[4];
+  body_spline_fit(4, x, y, b, c, d);
+  double v[3];
+  body_spline_eval(4, x, y, b, c, d, 0.5, v);
+  assert_close(v[0], 1.0, 1e-12);        /* 2/3/8 - 3/4 + 5/3 */
+  assert_close(v[1], 0.5 + 10.0 / 3 - 3, 1e-12); /* 2 x^2 - 6 x + 10/3 at 0.5 */
+  assert_close(v[2], 2.0 - 6, 1e-12);    /* 4 x - 6 */
+  body_spline_eval(4, x, y, b, c, d, 1.5, v);
+  assert_close(v[0], 0.5, 1e-12);
+  body_spline_eval(4, x, y, b, c, d, 3.0, v);
+  assert_close(v[0], 1.0, 1e-12);
+  /* Linear beyond the ends with the end slopes p'(0) = 10/3, p'(3) = 10/3. */
+  body_spline_eval(4, x, y, b, c, d, -1.0, v);
+  assert_close(v[0], -10.0 / 3, 1e-12);
+  assert_close(v[1], 10.0 / 3, 1e-12);
+  assert_close(v[2], 0.0, 0);
+  body_spline_eval(4, x, y, b, c, d, 4.0, v);
+  assert_close(v[0], 1.0 + 10.0 / 3, 1e-12);
+}
+
+/* On unevenly spaced knots the spline reproduces any cubic (end conditions from the
+ * cubic through the end knots), three knots give the parabola, two the line. */
+static void spline_reproduces(void **state) {
+  double x[7] = {-2.0, -1.3, -0.2, 0.1, 0.9, 1.7, 3.0}, y[7], b[7], c[7], d[7];
+  for (int i = 0; i < 7; i++) y[i] = 0.3 * x[i] * x[i] * x[i] - x[i] * x[i] + 0.5 * x[i] - 2;
+  body_spline_fit(7, x, y, b, c, d);
+  for (double t = -2.0; t <= 3.0; t += 0.123) {
+    double v[3];
+    body_spline_eval(7, x, y, b, c, d, t, v);
+    assert_close(v[0], 0.3 * t * t * t - t * t + 0.5 * t - 2, 1e-12);
+    assert_close(v[1], 0.9 * t * t - 2 * t + 0.5, 1e-11);
+    assert_close(v[2], 1.8 * t - 2, 1e-10);
+  }
+  double x3[3] = {0, 0.5, 2}, y3[3], b3[3], c3[3], d3[3], v[3];
+  for (int i = 0; i < 3; i++) y3[i] = 1 - 2 * x3[i] + 3 * x3[i] * x3[i];
+  body_spline_fit(3, x3, y3, b3, c3, d3);
+  body_spline_eval(3, x3, y3, b3, c3, d3, 1.2, v);
+  assert_close(v[0], 1 - 2.4 + 3 * 1.44, 1e-12);
+  double x2[2] = {-1, 1}, y2[2] = {2, 3}, b2[2], c2[2], d2[2];
+  body_spline_fit(2, x2, y2, b2, c2, d2);
+  body_spline_eval(2, x2, y2, b2, c2, d2, 5.0, v);
+  assert_close(v[0], 3 + 4 * 0.5, 1e-12);
 }
 
 static void gait_path_points(void **state) {
@@ -364,6 +415,7 @@ int main(void) {
       cmocka_unit_test(gait_offsets),     cmocka_unit_test(gait_hip_flexion), cmocka_unit_test(pin_and_slider),
       cmocka_unit_test(custom_joint_order), cmocka_unit_test(gait_path_points), cmocka_unit_test(pin_moment_arm),
       cmocka_unit_test(gait_moment_arms), cmocka_unit_test(analytic_moment_arms), cmocka_unit_test(compile_errors),
+      cmocka_unit_test(spline_hand),      cmocka_unit_test(spline_reproduces),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

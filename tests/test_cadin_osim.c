@@ -1,6 +1,6 @@
 /* Reading OpenSim models: gait2392's counts and numbers as in the file, the test
- * fixture (Pin/Slider/Weld joints, coupler, conditional point, skipped markers), the
- * SimmSpline against hand-computed values, bad input naming the element and its line,
+ * fixture (Pin/Slider/Weld joints, coupler, conditional point, skipped markers), bad
+ * input naming the element and its line,
  * and `hexi model-info`. */
 #include "support.h"
 
@@ -123,53 +123,6 @@ static void fixture_read(void **state) {
   cadin_osim_free(m);
 }
 
-/* The spline through (0,0) (1,1) (2,0) (3,1): with four knots FMM's end conditions
- * make it the one cubic through them, p(x) = 2/3 x^3 - 3 x^2 + 10/3 x (by hand). */
-static void spline_hand(void **state) {
-  double x[4] = {0, 1, 2, 3}, y[4] = {0, 1, 0, 1}, b[4], c[4], d[4];
-  body_spline_fit(4, x, y, b, c, d);
-  double v[3];
-  body_spline_eval(4, x, y, b, c, d, 0.5, v);
-  assert_close(v[0], 1.0, 1e-12);        /* 2/3/8 - 3/4 + 5/3 */
-  assert_close(v[1], 0.5 + 10.0 / 3 - 3, 1e-12); /* 2 x^2 - 6 x + 10/3 at 0.5 */
-  assert_close(v[2], 2.0 - 6, 1e-12);    /* 4 x - 6 */
-  body_spline_eval(4, x, y, b, c, d, 1.5, v);
-  assert_close(v[0], 0.5, 1e-12);
-  body_spline_eval(4, x, y, b, c, d, 3.0, v);
-  assert_close(v[0], 1.0, 1e-12);
-  /* Linear beyond the ends with the end slopes p'(0) = 10/3, p'(3) = 10/3. */
-  body_spline_eval(4, x, y, b, c, d, -1.0, v);
-  assert_close(v[0], -10.0 / 3, 1e-12);
-  assert_close(v[1], 10.0 / 3, 1e-12);
-  assert_close(v[2], 0.0, 0);
-  body_spline_eval(4, x, y, b, c, d, 4.0, v);
-  assert_close(v[0], 1.0 + 10.0 / 3, 1e-12);
-}
-
-/* On unevenly spaced knots the spline reproduces any cubic (end conditions from the
- * cubic through the end knots), three knots give the parabola, two the line. */
-static void spline_reproduces(void **state) {
-  double x[7] = {-2.0, -1.3, -0.2, 0.1, 0.9, 1.7, 3.0}, y[7], b[7], c[7], d[7];
-  for (int i = 0; i < 7; i++) y[i] = 0.3 * x[i] * x[i] * x[i] - x[i] * x[i] + 0.5 * x[i] - 2;
-  body_spline_fit(7, x, y, b, c, d);
-  for (double t = -2.0; t <= 3.0; t += 0.123) {
-    double v[3];
-    body_spline_eval(7, x, y, b, c, d, t, v);
-    assert_close(v[0], 0.3 * t * t * t - t * t + 0.5 * t - 2, 1e-12);
-    assert_close(v[1], 0.9 * t * t - 2 * t + 0.5, 1e-11);
-    assert_close(v[2], 1.8 * t - 2, 1e-10);
-  }
-  double x3[3] = {0, 0.5, 2}, y3[3], b3[3], c3[3], d3[3], v[3];
-  for (int i = 0; i < 3; i++) y3[i] = 1 - 2 * x3[i] + 3 * x3[i] * x3[i];
-  body_spline_fit(3, x3, y3, b3, c3, d3);
-  body_spline_eval(3, x3, y3, b3, c3, d3, 1.2, v);
-  assert_close(v[0], 1 - 2.4 + 3 * 1.44, 1e-12);
-  double x2[2] = {-1, 1}, y2[2] = {2, 3}, b2[2], c2[2], d2[2];
-  body_spline_fit(2, x2, y2, b2, c2, d2);
-  body_spline_eval(2, x2, y2, b2, c2, d2, 5.0, v);
-  assert_close(v[0], 3 + 4 * 0.5, 1e-12);
-}
-
 /* A small model; JOINT goes on line 9 and FORCE on line 11. */
 static const char *TEMPLATE =
     "<?xml version=\"1.0\"?>\n"
@@ -289,8 +242,7 @@ static void cli_model_info(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(gait2392_counts), cmocka_unit_test(fixture_read),     cmocka_unit_test(spline_hand),
-      cmocka_unit_test(spline_reproduces), cmocka_unit_test(bad_input),    cmocka_unit_test(cli_model_info),
+      cmocka_unit_test(gait2392_counts), cmocka_unit_test(fixture_read), cmocka_unit_test(bad_input),    cmocka_unit_test(cli_model_info),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
