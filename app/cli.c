@@ -146,8 +146,12 @@ int cli_report(const char *command, const hexi_error *err) {
 #endif
 #define CLI_DEFAULT_MODEL "models/gait2392_thelen2003muscle.osim"
 
-const char *cli_default_model(char *buf, size_t size) {
+const char *cli_data_dir(void) {
   const char *data = getenv("HEXI_DATA");
-  snprintf(buf, size, "%s/%s", data && *data ? data : HEXI_DATA_DIR, CLI_DEFAULT_MODEL);
+  return data && *data ? data : HEXI_DATA_DIR;
+}
+
+const char *cli_default_model(char *buf, size_t size) {
+  snprintf(buf, size, "%s/%s", cli_data_dir(), CLI_DEFAULT_MODEL);
   return buf;
 }

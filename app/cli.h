@@ -27,6 +27,11 @@ typedef struct cli_opt {
   const char *alias;  /* optional one-letter short form without "-" ("o" for -o), NULL when none */
 } cli_opt;
 
+/* The options every command spells the same way. */
+#define CLI_OPT_OUTPUT(dest, meta, defval, help) {"output", CLI_STRING, (dest), 0, (meta), NULL, (defval), (help), NULL, "o"}
+#define CLI_OPT_JSON(dest, help) {"json", CLI_FLAG, (dest), 0, NULL, NULL, "off", (help)}
+#define CLI_OPT_THREADS(dest, defval) {"threads", CLI_INT, (dest), 0, "N", NULL, (defval), "threads for sampling"}
+
 /* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
  * against opts (terminated by an entry with name NULL); --quiet and --help are
  * always accepted; an option with an alias is also matched by "-<alias>" (an
@@ -43,8 +48,10 @@ int cli_report(const char *command, const hexi_error *err);
  * seconds): commands then show stage progress on stderr (silenced by --quiet). */
 #define CLI_PROGRESS_MIN_TRIANGLES 100000
 
-/* Path of the bundled default human model (gait2392) into buf: under $HEXI_DATA when set and
- * not empty, else under the data/ folder hexi was built from. Returns buf. */
+/* hexi's bundled data folder: $HEXI_DATA when set and not empty, else the data/ folder hexi
+ * was built from. */
+const char *cli_data_dir(void);
+/* Path of the bundled default human model (gait2392) into buf, under cli_data_dir(). Returns buf. */
 const char *cli_default_model(char *buf, size_t size);
 
 /* The study form of a command (hexi id STUDY.yaml -o DIR): 1 when the first positional

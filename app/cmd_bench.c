@@ -7,8 +7,8 @@
 static int bench_frames_cmd(int argc, char **argv) {
   int json = 0, threads = 2, repeat = 3;
   const cli_opt opts[] = {
-      {"json", CLI_FLAG, &json, 0, NULL, NULL, "off: text", "print one JSON object"},
-      {"threads", CLI_INT, &threads, 0, "N", NULL, "2", "sampling threads"},
+      CLI_OPT_JSON(&json, "print one JSON object instead of a table"),
+      CLI_OPT_THREADS(&threads, "2"),
       {"repeat", CLI_INT, &repeat, 0, "N", NULL, "3", "runs; times are medians"},
       {0}};
   const char *pos[1];
@@ -30,7 +30,7 @@ static int bench_recruit_cmd(int argc, char **argv) {
   bench_recruit_options bo = bench_recruit_defaults();
   int json = 0;
   const cli_opt opts[] = {
-      {"json", CLI_FLAG, &json, 0, NULL, NULL, NULL, "print one JSON object instead of a table"},
+      CLI_OPT_JSON(&json, "print one JSON object instead of a table"),
       {"max-n", CLI_INT, &bo.max_n, 0, "N", NULL, "10000", "largest number of unknowns to run"},
       {"frames", CLI_INT, &bo.frames, 0, "K", NULL, "100", "frames of the warm-start sequence"},
       {0}};

@@ -9,9 +9,6 @@
 #include "geom/geom.h"
 #include "reports/reports.h"
 
-#ifndef HEXI_DATA_DIR
-#define HEXI_DATA_DIR "data"
-#endif
 
 /* One interface of the default study (sizes in m, angles in deg). */
 typedef struct demo_interface {
@@ -52,13 +49,13 @@ static hexi_status export_all(const hexi_frameset *set, const char *dir, const c
 
 int cmd_demo(int argc, char **argv) {
   const char *out_dir = "out/demo";
-  const char *data_dir = getenv("HEXI_DATA") ? getenv("HEXI_DATA") : HEXI_DATA_DIR;
+  const char *data_dir = cli_data_dir();
   int nthread = geom_default_threads();
   const cli_opt opts[] = {
-      {"output", CLI_STRING, &out_dir, 0, "DIR", NULL, "out/demo", "directory for the results (created)", NULL, "o"},
+      CLI_OPT_OUTPUT(&out_dir, "DIR", "out/demo", "directory for the results (created)"),
       {"data", CLI_STRING, &data_dir, 0, "DIR", NULL, "$HEXI_DATA, else the data/ folder hexi was built from",
        "hexi's bundled data (examples/ inside)"},
-      {"threads", CLI_INT, &nthread, 0, "N", NULL, "the machine's cores", "threads for sampling"},
+      CLI_OPT_THREADS(&nthread, "the machine's cores"),
       {0}};
   const char *pos[1];
   int npos;

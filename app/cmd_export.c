@@ -36,7 +36,7 @@ int cmd_export(int argc, char **argv) {
   double glyph = REPORT_GLYPH_DEFAULT;
   int frames_only = 0;
   const cli_opt opts[] = {
-      {"output", CLI_STRING, &output, 0, "FILE", NULL, NULL, "file to write (required)", NULL, "o"},
+      CLI_OPT_OUTPUT(&output, "FILE", NULL, "file to write (required)"),
       {"format", CLI_STRING, &format, 0, "FMT", NULL,
        "from the extension of -o (.step/.stp, .iges/.igs, .any, .csv, .ply, .gltf/.glb)",
        "step|iges|anyscript|csv|ply|gltf: STEP AP214 assembly (mm), IGES 5.3 points and lines (mm), AnyScript AnyRefNodes (m), "

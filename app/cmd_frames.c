@@ -32,7 +32,7 @@ int cmd_frames(int argc, char **argv) {
   const cli_opt opts[] = {
       {"cuff", CLI_FLAG, &cuff, 0, NULL, NULL, NULL, "sample a cuff: lines about its axis"},
       {"seat", CLI_FLAG, &seat, 0, NULL, NULL, NULL, "sample a seat: a grid over its load-bearing surface"},
-      {"output", CLI_STRING, &out, 0, "FILE", NULL, NULL, "frames CSV to write (required)", NULL, "o"},
+      CLI_OPT_OUTPUT(&out, "FILE", NULL, "frames CSV to write (required)"),
       {"name", CLI_STRING, &opt.name, 0, "INTERFACE", NULL, "the mesh file's base name",
        "interface name, prefix of frame names"},
       {"unit", CLI_STRING, &files.unit, 0, "mm|cm|m|in", NULL, "the file's own unit (mm for STL/OBJ/PLY/OFF)",
@@ -65,7 +65,7 @@ int cmd_frames(int argc, char **argv) {
        "parametric limb: semi-axis ratio (across / along the 0 deg direction) of the elliptic sections"},
       {"max-gap", CLI_DOUBLE, &opt.max_gap, 0, "M", "m", "0.02",
        "frames whose gap to the limb exceeds this are reported; rays start this far behind the surface"},
-      {"threads", CLI_INT, &opt.nthread, 0, "N", NULL, "the machine's cores", "threads for sampling"},
+      CLI_OPT_THREADS(&opt.nthread, "the machine's cores"),
       {0}};
   const char *pos[1];
   int npos;

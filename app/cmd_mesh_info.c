@@ -13,7 +13,7 @@ int cmd_mesh_info(int argc, char **argv) {
       {"unit", CLI_STRING, &unit, 0, "mm|cm|m|in", NULL, "the file's own unit (mm for STL/OBJ/PLY/OFF)",
        "unit of the coordinates in the file"},
       {"part", CLI_STRING, &part, 0, "NAME", NULL, "all parts merged", "describe only the named part"},
-      {"json", CLI_FLAG, &json, 0, NULL, NULL, "off", "print one JSON object instead of text"},
+      CLI_OPT_JSON(&json, "print one JSON object instead of text"),
       {0}};
   const char *pos[1];
   int npos;

@@ -14,7 +14,7 @@ int cmd_model_info(int argc, char **argv) {
   body_scale_reference ref = body_scale_reference_default();
   const char *sex = "male";
   const cli_opt opts[] = {
-      {"json", CLI_FLAG, &json, 0, NULL, NULL, "off", "print one JSON object instead of text"},
+      CLI_OPT_JSON(&json, "print one JSON object instead of text"),
       {"height", CLI_DOUBLE, &subject.height_m, 0, "M", "m", "no scaling",
        "scale the model to a subject of this stature (needs --mass)", &seen_height},
       {"mass", CLI_DOUBLE, &subject.mass_kg, 0, "KG", "kg", "no scaling", "the subject's body mass (needs --height)",

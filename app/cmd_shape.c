@@ -23,7 +23,7 @@ int cmd_shape(int argc, char **argv) {
   double ends[6];
   int has_radius_y = 0, has_radius_distal = 0, has_length = 0, has_thickness = 0, has_res = 0, has_ends = 0;
   const cli_opt opts[] = {
-      {"output", CLI_STRING, &out, 0, "FILE.stl", NULL, NULL, "STL file to write (required)", NULL, "o"},
+      CLI_OPT_OUTPUT(&out, "FILE.stl", NULL, "STL file to write (required)"),
       {"unit", CLI_STRING, &stl_unit, 0, "mm|m", NULL, "mm", "unit of the STL coordinates"},
       {"radius", CLI_DOUBLE, &radius, 0, "M", "m", "0.065",
        "cuff: inner semi-axis along x at the proximal end; limb: proximal semi-axis"},

@@ -11,8 +11,7 @@ int cmd_solve(int argc, char **argv) {
       {"criterion", CLI_STRING, &criterion_text, 0, "poly:P|minmax", NULL, "the problem's, else poly:3",
        "recruitment criterion, 1 < P <= 5"},
       {"max-iter", CLI_INT, &max_iter, 0, "N", NULL, "200", "iteration limit of the fast path"},
-      {"output", CLI_STRING, &out_path, 0, "SOLUTION.json", NULL, NULL, "where to write the solution (required)",
-       NULL, "o"},
+      CLI_OPT_OUTPUT(&out_path, "SOLUTION.json", NULL, "where to write the solution (required)"),
       {0}};
   const char *pos[1];
   int npos;

@@ -27,8 +27,7 @@ static const char *const DESCRIPTION_RUN =
 static int study_command(const char *command, study_mode mode, int argc, char **argv) {
   const char *out_dir = NULL;
   const cli_opt opts[] = {
-      {"output", CLI_STRING, &out_dir, 0, "DIR", NULL, NULL, "folder for the results (required; created when missing)",
-       NULL, "o"},
+      CLI_OPT_OUTPUT(&out_dir, "DIR", NULL, "folder for the results (required; created when missing)"),
       {0}};
   const char *pos[1];
   int npos;
