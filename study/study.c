@@ -19,6 +19,7 @@ struct study_frame {
   body_load *load;              /* this frame's known loads (nload) */
   double *f_net;                /* net-force solution of the frame (eq_net->n) */
   int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
+  int warnings_start;           /* the equations' degenerate-frame count when the run began */
 };
 
 static void frame_destroy(study_frame *w) {
@@ -566,14 +567,8 @@ static void frame_loads(study *s, int f) {
   if (s->exo) body_exo_cable_loads(s->exo, w->kin, s->time[f], w->load + next + s->nfixed);
 }
 
-hexi_status study_run(study *s, hexi_error *err) {
-  const body_model *m = s->model;
+void study_run_begin(study *s) {
   study_frame *w = s->frame;
-  size_t nc = (size_t)m->ncoord;
-  hexi_progress prog;
-  int show = s->mode == STUDY_RUN;
-  if (show) hexi_progress_begin(&prog, "recruiting frames", s->nframe);
-  hexi_status st = HEXI_OK;
   s->nfallback = s->nnot_optimal = s->nplaced = 0;
   s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = 0.0;
   s->worst_eq_frame = -1;
@@ -581,24 +576,40 @@ hexi_status study_run(study *s, hexi_error *err) {
   s->fit.worst_attach = -1;
   body_exo_data_reset(w->placement);
   solver_workspace_reset(w->ws);
-  int warnings_net = w->eq_net->warnings, warnings_eq = w->eq ? w->eq->warnings : 0;
+  w->warnings_start = w->eq ? w->eq->warnings : w->eq_net->warnings;
+}
+
+hexi_status study_run_frame(study *s, int f, hexi_error *err) {
+  const body_model *m = s->model;
+  study_frame *w = s->frame;
+  size_t nc = (size_t)m->ncoord;
+  if (f < 0 || f >= s->nframe)
+    return hexi_fail(err, HEXI_EINPUT, "%s: time frame %d does not exist (0 .. %d)", s->in.source, f, s->nframe - 1);
+  double *q = s->q + (size_t)f * nc, *qd = s->qd + (size_t)f * nc, *qdd = s->qdd + (size_t)f * nc;
+  hexi_status st = s->exo ? place(s, f, q, qd, qdd, err) : body_kinematics(m, q, w->kin, err);
+  if (st || (st = body_dynamics(m, w->kin, qd, qdd, w->dyn, err))) return st;
+  frame_loads(s, f);
+  body_positions(s, f);
+  body_eq_fill(w->eq_net, w->kin, w->dyn, s->nload, w->load);
+  if (s->exo) body_exo_fill(s->exo, w->eq_net, w->kin, w->dyn, 0);
+  if ((st = net_frame(s, f, err)) || s->mode != STUDY_RUN) return st;
+  body_eq_fill(w->eq, w->kin, w->dyn, s->nload, w->load);
+  if (s->exo) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, 0);
+  st = recruit_frame(s, f, err);
+  s->degenerate_frames = (w->eq ? w->eq->warnings : w->eq_net->warnings) - w->warnings_start;
+  return st;
+}
+
+hexi_status study_run(study *s, hexi_error *err) {
+  hexi_progress prog;
+  int show = s->mode == STUDY_RUN;
+  if (show) hexi_progress_begin(&prog, "recruiting frames", s->nframe);
+  hexi_status st = HEXI_OK;
+  study_run_begin(s);
   for (int f = 0; f < s->nframe && !st; f++) {
     if (show) hexi_progress_update(&prog, f);
-    double *q = s->q + (size_t)f * nc, *qd = s->qd + (size_t)f * nc, *qdd = s->qdd + (size_t)f * nc;
-    if (s->exo) st = place(s, f, q, qd, qdd, err);
-    else st = body_kinematics(m, q, w->kin, err);
-    if (st || (st = body_dynamics(m, w->kin, qd, qdd, w->dyn, err))) break;
-    frame_loads(s, f);
-    body_positions(s, f);
-    body_eq_fill(w->eq_net, w->kin, w->dyn, s->nload, w->load);
-    if (s->exo) body_exo_fill(s->exo, w->eq_net, w->kin, w->dyn, 0);
-    if ((st = net_frame(s, f, err))) break;
-    if (s->mode != STUDY_RUN) continue;
-    body_eq_fill(w->eq, w->kin, w->dyn, s->nload, w->load);
-    if (s->exo) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, 0);
-    st = recruit_frame(s, f, err);
+    st = study_run_frame(s, f, err);
   }
-  s->degenerate_frames = (w->eq ? w->eq->warnings - warnings_eq : w->eq_net->warnings - warnings_net);
   if (show) hexi_progress_end(&prog);
   return st;
 }

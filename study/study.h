@@ -168,6 +168,13 @@ hexi_status study_create(const cadin_study *spec, study_mode mode, const char *d
  * incomplete and must not be written. Frames that are merely not optimal are counted, not
  * errors. Allocates nothing. A study may be run again (the results are overwritten). */
 hexi_status study_run(study *s, hexi_error *err);
+/* study_run in steps, for callers that drive the frames themselves (an outer loop, a test
+ * that audits the frame loop): study_run_begin resets the run's statistics, the placement's
+ * warm start and the solver's; study_run_frame runs time frame f (0 .. nframe - 1; frames in
+ * order, since each starts from the previous one's placement and multipliers), allocating
+ * nothing. */
+void study_run_begin(study *s);
+hexi_status study_run_frame(study *s, int f, hexi_error *err);
 void study_destroy(study *s); /* accepts NULL */
 
 /* The recruitment problem of equations eq as the solver takes it: the pattern, the kinds and
