@@ -144,6 +144,13 @@ void solver_row_scales(const solver_problem *p, double *rscale);
 /* The scale of one row from its largest |N_i C_ji| (the rule above). */
 double solver_row_scale_of(double rowmax);
 
+/* The checks of solver_problem_check split by what they look at: the pattern (sizes,
+ * column pointers, rows in range, kinds), checked once when a workspace is created, and the
+ * values (finite C and d, strengths finite and >= 0, upper bounds > 0, the criterion),
+ * checked by every solve. Same messages as solver_problem_check. */
+hexi_status solver_problem_check_pattern(const solver_problem *prob, hexi_error *err);
+hexi_status solver_problem_check_values(const solver_problem *prob, hexi_error *err);
+
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err);

@@ -60,39 +60,47 @@ static inline unsigned long long not_finite_bits(double x) {
   return (~b & 0x7ff0000000000000ULL) == 0;
 }
 
+/* What a check looks at: the pattern (fixed for a workspace) and the values (every solve). */
+enum { CHECK_PATTERN = 1, CHECK_VALUES = 2 };
+
 /* Whether the entries of C are free of the errors check_arrays reports, in one pass of
- * integer operations without branches (runs on every solve, so it must cost little next to
- * a dual evaluation); the message, when there is an error, comes from check_arrays. */
-SOLVER_VECTOR_CLONES static int entries_look_valid(const solver_problem *p) {
+ * integer operations without branches (the value part runs on every solve, so it must cost
+ * little next to a dual evaluation); the message, when there is an error, comes from
+ * check_arrays. */
+SOLVER_VECTOR_CLONES static int entries_look_valid(const solver_problem *p, int what) {
   unsigned long long bad = 0;
   unsigned badrow = 0;
   int end = p->col_start[p->n];
-  for (int k = 0; k < end; k++) bad |= not_finite_bits(p->val[k]);
-  for (int k = 0; k < end; k++) badrow |= (unsigned)p->row[k] >= (unsigned)p->m;
+  if (what & CHECK_VALUES)
+    for (int k = 0; k < end; k++) bad |= not_finite_bits(p->val[k]);
+  if (what & CHECK_PATTERN)
+    for (int k = 0; k < end; k++) badrow |= (unsigned)p->row[k] >= (unsigned)p->m;
   return !bad && !badrow;
 }
 
-/* The checks of solver_problem_check on d and the columns, first error first. fast: the
- * entries of C are known to be valid (entries_look_valid), only the columns are checked. */
-static hexi_status check_arrays(const solver_problem *p, int fast, hexi_error *err) {
-  for (int j = 0; j < p->m; j++)
+/* The checks of solver_problem_check on d and the columns that `what` asks for, first error
+ * first. fast: the entries of C are known to be valid (entries_look_valid), only the columns
+ * are checked. A check of the values alone assumes a valid pattern. */
+static hexi_status check_arrays(const solver_problem *p, int what, int fast, hexi_error *err) {
+  int pattern = what & CHECK_PATTERN, values = what & CHECK_VALUES;
+  for (int j = 0; values && j < p->m; j++)
     if (!isfinite(p->d[j]))
       return hexi_fail(err, HEXI_EINPUT, "d[%d] is %g; every load must be a finite number (N or N·m)", j, p->d[j]);
   for (int i = 0; i < p->n; i++) {
-    if (p->col_start[i + 1] < p->col_start[i])
+    if (pattern && p->col_start[i + 1] < p->col_start[i])
       return hexi_fail(err, HEXI_EINPUT, "column pointers of unknown %d '%s' decrease", i, unknown_name(p, i));
     for (int k = p->col_start[i]; !fast && k < p->col_start[i + 1]; k++) {
-      if (p->row[k] < 0 || p->row[k] >= p->m)
+      if (pattern && (p->row[k] < 0 || p->row[k] >= p->m))
         return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has row %d out of range [0, %d)", i, unknown_name(p, i),
                          p->row[k], p->m);
-      if (!isfinite(p->val[k]))
+      if (values && !isfinite(p->val[k]))
         return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has coefficient %g in row %d; coefficients must be finite",
                          i, unknown_name(p, i), p->val[k], p->row[k]);
     }
-    if (p->kind[i] != SOLVER_UNILATERAL && p->kind[i] != SOLVER_FREE)
+    if (pattern && p->kind[i] != SOLVER_UNILATERAL && p->kind[i] != SOLVER_FREE)
       return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has kind %d; use unilateral or free", i, unknown_name(p, i),
                        p->kind[i]);
-    if (p->kind[i] == SOLVER_UNILATERAL) {
+    if (values && p->kind[i] == SOLVER_UNILATERAL) {
       if (!isfinite(p->strength[i]) || p->strength[i] < 0)
         return hexi_fail(err, HEXI_EINPUT, "unknown %d '%s' has strength %g; strengths must be finite and >= 0 N", i,
                          unknown_name(p, i), p->strength[i]);
@@ -105,7 +113,7 @@ static hexi_status check_arrays(const solver_problem *p, int fast, hexi_error *e
   return HEXI_OK;
 }
 
-hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
+static hexi_status check_sizes(const solver_problem *p, hexi_error *err) {
   if (!p) return hexi_fail(err, HEXI_EINPUT, "no problem given");
   if (p->m < 1 || p->n < 1)
     return hexi_fail(err, HEXI_EINPUT, "problem has m = %d equations and n = %d unknowns; both must be >= 1", p->m,
@@ -113,14 +121,36 @@ hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
   if (p->col_start[0] != 0 || p->col_start[p->n] > p->nnz)
     return hexi_fail(err, HEXI_EINPUT, "column pointers must start at 0 and end at most at nnz = %d (end %d)", p->nnz,
                      p->col_start[p->n]);
-  hexi_status st = check_arrays(p, entries_look_valid(p), err);
-  if (st) return st;
+  return HEXI_OK;
+}
+
+static hexi_status check_criterion(const solver_problem *p, hexi_error *err) {
   if (p->criterion.type == SOLVER_POLYNOMIAL &&
       !(p->criterion.power > SOLVER_POWER_MIN && p->criterion.power <= SOLVER_POWER_MAX))
     return hexi_fail(err, HEXI_EINPUT, "criterion power p = %g is outside (1, 5]; use e.g. 2 or 3", p->criterion.power);
   if (p->criterion.type != SOLVER_POLYNOMIAL && p->criterion.type != SOLVER_MINMAX)
     return hexi_fail(err, HEXI_EINPUT, "unknown criterion type %d", (int)p->criterion.type);
   return HEXI_OK;
+}
+
+hexi_status solver_problem_check(const solver_problem *p, hexi_error *err) {
+  int both = CHECK_PATTERN | CHECK_VALUES;
+  hexi_status st = check_sizes(p, err);
+  if (!st) st = check_arrays(p, both, entries_look_valid(p, both), err);
+  if (!st) st = check_criterion(p, err);
+  return st;
+}
+
+hexi_status solver_problem_check_pattern(const solver_problem *p, hexi_error *err) {
+  hexi_status st = check_sizes(p, err);
+  if (!st) st = check_arrays(p, CHECK_PATTERN, entries_look_valid(p, CHECK_PATTERN), err);
+  return st;
+}
+
+hexi_status solver_problem_check_values(const solver_problem *p, hexi_error *err) {
+  hexi_status st = check_arrays(p, CHECK_VALUES, entries_look_valid(p, CHECK_VALUES), err);
+  if (!st) st = check_criterion(p, err);
+  return st;
 }
 
 hexi_status solver_criterion_parse(const char *text, solver_criterion *crit, hexi_error *err) {
