@@ -135,10 +135,17 @@ typedef struct solver_result {
   double solve_ms;           /* wall time of the solve alone, ms (for reports, never for tests) */
 } solver_result;
 
-/* Workspace for repeated solves of problems shaped like prob: same m, same n, at most
- * prob->nnz entries and at most as many free unknowns. Created once, reused frame after
- * frame; it keeps the last multipliers for warm starts and the factorisation of the
- * reaction columns while they do not change. NULL with err filled when out of memory. */
+/* Workspace for repeated solves of the problems of one pattern. Contract: every problem
+ * solved with a workspace has the pattern — m, n, col_start, row, kind — of the problem it
+ * was created for; the values — val, d, strength, upper, criterion — may change every frame.
+ * Creation checks the pattern (solver_problem_check's checks of sizes, column pointers, rows
+ * and kinds) and analyses it once: the groups of columns with the same rows, the free
+ * columns, the pattern of the Newton matrix; those are not re-checked per solve. A solve
+ * checks the values (finite, strengths >= 0, upper bounds > 0) and, as a guard, m, n and the
+ * number of entries (debug builds compare the whole pattern). The workspace keeps the last
+ * multipliers for warm starts and the factorisation of the reaction columns while they do not
+ * change. One workspace per worker. NULL with err filled: HEXI_EINPUT for a bad pattern,
+ * HEXI_ECOMPUTE when out of memory. */
 typedef struct solver_workspace solver_workspace;
 solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err);
 /* Free a workspace. Accepts NULL. */
@@ -148,8 +155,8 @@ void solver_workspace_reset(solver_workspace *ws);
 
 /* Solve prob with opt (NULL: defaults) in ws; fills *res (arrays owned by ws).
  * Returns HEXI_OK whenever res is filled — also for INFEASIBLE and MAX_ITER, which the
- * caller reads from res->status; HEXI_EINPUT when prob fails solver_problem_check or does
- * not fit ws; HEXI_ECOMPUTE (and status SOLVER_ERROR) on a numerical or library failure.
+ * caller reads from res->status; HEXI_EINPUT when prob's values fail the checks of
+ * solver_problem_check or prob does not have ws's pattern; HEXI_ECOMPUTE (and status SOLVER_ERROR) on a numerical or library failure.
  * The fast polynomial path allocates nothing; min/max, Ipopt and the infeasibility
  * diagnosis (an LP) allocate. Deterministic: same input, same workspace history, same bits. */
 hexi_status solver_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

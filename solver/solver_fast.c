@@ -127,34 +127,36 @@ static int same_rows(const solver_problem *p, int i, int j) {
   return li == lj && !memcmp(p->row + p->col_start[i], p->row + p->col_start[j], sizeof(int) * (size_t)li);
 }
 
-/* Group the non-empty unilateral columns by row pattern (rebuilt only when the pattern
- * changed since the last solve). Deterministic: groups ordered by pattern hash, columns by id. */
-static void build_groups(const solver_problem *p, solver_workspace *ws) {
-  int n = p->n, nnz = p->col_start[n];
-  if (ws->pat_valid && !memcmp(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1)) &&
-      !memcmp(ws->pat_kind, p->kind, sizeof(int) * (size_t)n) &&
-      !memcmp(ws->pat_row, p->row, sizeof(int) * (size_t)nnz))
-    return;
-  memcpy(ws->pat_col_start, p->col_start, sizeof(int) * (size_t)(n + 1));
-  memcpy(ws->pat_kind, p->kind, sizeof(int) * (size_t)n);
-  memcpy(ws->pat_row, p->row, sizeof(int) * (size_t)nnz);
+/* Pattern analysis, once per workspace (solver_workspace_create): group the non-empty
+ * unilateral columns by row pattern, say where each column's scaled entries live, list the
+ * free columns with entries and the empty unilateral ones, and find the entries of B B^T
+ * that some group touches. Deterministic: groups ordered by pattern hash, columns by id. */
+void solver_fast_analyse(const solver_problem *p, solver_workspace *ws, struct solver_colkey *keys,
+                         unsigned char *hmark) {
+  int n = p->n;
+  ws->nfree = ws->nempty_unil = 0;
+  for (int i = 0; i < n; i++) {
+    int empty = p->col_start[i + 1] == p->col_start[i];
+    if (p->kind[i] == SOLVER_FREE && !empty) ws->free_col[ws->nfree++] = i;
+    if (p->kind[i] == SOLVER_UNILATERAL && empty) ws->empty_unil[ws->nempty_unil++] = i;
+  }
   int nk = 0;
   for (int i = 0; i < n; i++) {
     if (p->kind[i] != SOLVER_UNILATERAL || p->col_start[i + 1] == p->col_start[i]) continue;
     unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the length and rows */
     h = (h ^ (unsigned long long)(p->col_start[i + 1] - p->col_start[i])) * 1099511628211ULL;
     for (int k = p->col_start[i]; k < p->col_start[i + 1]; k++) h = (h ^ (unsigned long long)p->row[k]) * 1099511628211ULL;
-    ws->keys[nk].hash = h;
-    ws->keys[nk].col = i;
+    keys[nk].hash = h;
+    keys[nk].col = i;
     nk++;
   }
-  qsort(ws->keys, (size_t)nk, sizeof *ws->keys, key_cmp);
+  qsort(keys, (size_t)nk, sizeof *keys, key_cmp);
   ws->ngroup = 0;
   for (int q = 0; q < nk; q++) {
-    int c = ws->keys[q].col;
+    int c = keys[q].col;
     int first = ws->ngroup ? ws->group_col[ws->group_start[ws->ngroup - 1]] : -1;
     int len = p->col_start[c + 1] - p->col_start[c];
-    if (first < 0 || len > SOLVER_GROUP_MAX_LEN || ws->keys[q].hash != ws->keys[q - 1].hash || !same_rows(p, c, first))
+    if (first < 0 || len > SOLVER_GROUP_MAX_LEN || keys[q].hash != keys[q - 1].hash || !same_rows(p, c, first))
       ws->group_start[ws->ngroup++] = q;
     ws->group_col[q] = c;
   }
@@ -182,20 +184,19 @@ static void build_groups(const solver_problem *p, solver_workspace *ws) {
     if (ws->colpos[i] < 0) ws->other_col[ws->nother++] = i;
   /* the entries of B B^T that some group touches, by column (symmetric, rows ascending) */
   int m = p->m;
-  memset(ws->hmark, 0, (size_t)m * m);
+  memset(hmark, 0, (size_t)m * m);
   for (int gi = 0; gi < ws->ngroup; gi++) {
     int c0 = ws->group_col[ws->group_start[gi]];
     for (int ka = p->col_start[c0]; ka < p->col_start[c0 + 1]; ka++)
-      for (int kb = p->col_start[c0]; kb < p->col_start[c0 + 1]; kb++) ws->hmark[(size_t)p->row[ka] * m + p->row[kb]] = 1;
+      for (int kb = p->col_start[c0]; kb < p->col_start[c0 + 1]; kb++) hmark[(size_t)p->row[ka] * m + p->row[kb]] = 1;
   }
   int e = 0;
   for (int j = 0; j < m; j++) {
     ws->hpat_start[j] = e;
     for (int k = 0; k < m; k++)
-      if (ws->hmark[(size_t)j * m + k]) ws->hpat_row[e++] = k;
+      if (hmark[(size_t)j * m + k]) ws->hpat_row[e++] = k;
   }
   ws->hpat_start[m] = e;
-  ws->pat_valid = 1;
 }
 
 #if defined(__GNUC__)
@@ -231,7 +232,7 @@ static SOLVER_ALWAYS_INLINE dot4_vec sqrt4(dot4_vec v) {
   return r;
 }
 
-static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, const solver_workspace *ws, const int *rows,
+static SOLVER_ALWAYS_INLINE double dual_group12(const solver_problem *p, solver_workspace *ws, const int *rows,
                                                 int q0, int q1, const double *restrict bg, double pw,
                                                 const double *lam, double *tval, double *act, double *grad) {
   typedef long long mask4 __attribute__((vector_size(4 * sizeof(long long))));
@@ -320,7 +321,7 @@ static inline const double *scaled_col(const solver_problem *p, const solver_wor
  * contribution to the gradient — for 12-row groups as k updates of the 12 sums by the
  * contiguous columns, otherwise as len dot products of length k. Always inlined, so that a
  * constant power pw (p = 2, 3) turns into straight-line code. */
-static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const solver_workspace *ws, const int *rows,
+static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, solver_workspace *ws, const int *rows,
                                               int len, int q0, int q1, const double *restrict bt, double pw,
                                               const double *lam, double *tval, double *act, double *grad) {
   int k = q1 - q0;
@@ -358,7 +359,7 @@ static SOLVER_ALWAYS_INLINE double dual_group(const solver_problem *p, const sol
   return gsum;
 }
 
-static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const solver_workspace *ws, double pw,
+static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, solver_workspace *ws, double pw,
                                                 const double *lam, double *tval, double *act, double *grad) {
   int m = p->m;
   double g = 0;
@@ -398,7 +399,7 @@ static SOLVER_ALWAYS_INLINE double dual_eval_pw(const solver_problem *p, const s
 /* Evaluate the dual at lam: t_i, activations act_i, gradient grad = d - B a, and g. Works
  * group by group (see dual_group); specialised for p = 3 and p = 2, whose closed forms need
  * a square root or nothing instead of pow(). */
-SOLVER_VECTOR_CLONES static double dual_eval(const solver_problem *p, const solver_workspace *ws, const double *lam, double *tval,
+SOLVER_VECTOR_CLONES static double dual_eval(const solver_problem *p, solver_workspace *ws, const double *lam, double *tval,
                         double *act, double *grad) {
   double pw = p->criterion.power;
   if (pw == 3.0) return dual_eval_pw(p, ws, 3.0, lam, tval, act, grad);
@@ -471,20 +472,18 @@ SOLVER_VECTOR_CLONES static void scale_groups12(const solver_problem *p, solver_
 
 /* Scale rows and columns into ws; build and (when changed) factor the reaction columns. */
 static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_error *err) {
-  int m = p->m, n = p->n;
+  int m = p->m;
   /* Row scales (solver_row_scales) and scaled columns in one pass over C: the columns are
    * scaled with the previous solve's row scales — powers of two, which rarely change from
    * frame to frame — while the new ones are found; a second pass only if one changed. The
    * 12-row groups go group by group into their block (scale_groups12), the other columns
    * one by one into bval. */
-  build_groups(p, ws);
   double *rmax = ws->rowmax;
   for (int pass = 0; pass < 2; pass++) {
     for (int j = 0; j < SOLVER_ROWMAX_COPIES * m; j++) rmax[j] = 0;
 #if defined(__GNUC__)
     scale_groups12(p, ws, rmax);
 #endif
-    ws->nfree = 0;
     for (int o = 0; o < ws->nother; o++) {
       int i = ws->other_col[o];
       double s = p->kind[i] == SOLVER_UNILATERAL ? p->strength[i] : 1.0, *rm = rmax + (size_t)(o % SOLVER_ROWMAX_COPIES) * m;
@@ -494,7 +493,6 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
         ws->bval[k] = ws->rscale[j] * v;
         rm[j] = av > rm[j] ? av : rm[j]; /* not fmax: a library call here */
       }
-      if (p->kind[i] == SOLVER_FREE && p->col_start[i + 1] > p->col_start[i]) ws->free_col[ws->nfree++] = i;
     }
     int rescale = 0;
     for (int j = 0; j < m; j++) {
@@ -520,11 +518,11 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
       for (int e = 0; e < len; e++) bt[(size_t)e * k + q] = b[e];
     }
   }
-  for (int i = 0; i < n; i++)
-    if (p->kind[i] == SOLVER_UNILATERAL && p->col_start[i + 1] == p->col_start[i]) {
-      ws->tval[i] = 0;
-      ws->activation[i] = ws->act_try[i] = 0;
-    }
+  for (int u = 0; u < ws->nempty_unil; u++) {
+    int i = ws->empty_unil[u];
+    ws->tval[i] = 0;
+    ws->activation[i] = ws->act_try[i] = 0;
+  }
   int nf = ws->nfree;
   size_t mf = (size_t)m * nf;
   if (nf == 0) {

@@ -5,13 +5,22 @@
 
 #include "solver/solver.h"
 
-/* The workspace. Every array is allocated by solver_workspace_create; the fast polynomial
- * path only writes into them. Invariants between solves: have_prev says lambda_prev holds
- * the multipliers of the last successful solve (original units); qr_valid says A_prev holds
- * the scaled dense reaction columns whose pivoted QR is in A/tau/jpvt/Q. */
+/* The workspace: everything one worker needs to solve the problems of one pattern, built
+ * once by solver_workspace_create (every array below comes from ws->arena) and then only
+ * written into. What depends on the pattern (m, n, col_start, row, kind) — the groups of
+ * columns, the free-column list, the pattern of B B^T, the layout of the Ipopt and GLPK
+ * problems — is computed there and never re-checked per solve (solver.h states the
+ * contract); what depends on the values is refilled by every solve.
+ * Invariants between solves: have_prev says lambda_prev holds the multipliers of the last
+ * optimal solve (original units); qr_valid says A_prev holds the scaled dense reaction
+ * columns whose pivoted QR is in AR/tau/jpvt/Q; chol_valid says Hk holds a Cholesky factor
+ * of a reduced Newton matrix of size chol_kd. */
 struct solver_workspace {
-  int m, n, nnz;       /* shape the workspace was made for (nnz: capacity) */
-  int nfree_max;       /* free unknowns of the problem it was made for */
+  hexi_arena *arena;   /* owns every array of the workspace */
+  /* the pattern it was built for */
+  int m, n, nnz;       /* equations, unknowns, entries of C (col_start[n]) */
+  int *pat_col_start, *pat_row, *pat_kind; /* a copy, compared with the problem's in debug builds only
+                                            * (n+1), (nnz), (n) */
   /* results (what solver_result points to) */
   double *f;           /* N (n) */
   double *activation;  /* (n) */
@@ -24,8 +33,10 @@ struct solver_workspace {
   double *bval;        /* scaled entries: rscale[row] * N_i * C (unilateral), rscale[row] * C (free), at
                         * the positions of C; not kept for the columns of 12-row groups, which are
                         * scaled into bt (see colpos) (nnz) */
-  int *free_col;       /* ids of the free unknowns with at least one entry (nfree_max) */
-  int nfree;           /* how many of them this solve */
+  int *free_col;       /* ids of the free unknowns with at least one entry, ascending (nfree) */
+  int nfree;           /* how many (fixed by the pattern) */
+  int *empty_unil;     /* ids of the unilateral unknowns without entries (nempty_unil of n) */
+  int nempty_unil;
   /* dual Newton iteration, scaled units */
   double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
   double *tval, *act_try;                                       /* (n) */
@@ -33,23 +44,21 @@ struct solver_workspace {
                          * (HZ, kd x m with rows padded to whole 4-vectors; H itself when there are no
                          * reactions) (m x m each, HZ m x (m + SOLVER_PAD4)) */
   /* reactions: A = dense scaled reaction columns (m x nfree), pivoted QR A P = Q R */
-  double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree_max), column-major */
-  double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree_max) */
+  double *A, *A_prev;  /* this solve's and the factored solve's dense columns (m x nfree), column-major */
+  double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree) */
   int nfree_qr;        /* number of columns of A_prev */
   double *tau;         /* Householder scalars (m) */
-  int *jpvt;           /* column pivots, 1-based as LAPACK returns them (nfree_max) */
+  int *jpvt;           /* column pivots, 1-based as LAPACK returns them (nfree) */
   double *Q;           /* orthogonal factor, m x m column-major; columns rank..m-1 span null(A^T) */
   double *work;        /* LAPACK work (lwork) */
   int lwork;
   int qr_valid, rank;
   /* unilateral columns grouped by identical row pattern (contact elements between the same two
-   * segments share one), so the dual and its Hessian work on small dense blocks */
+   * segments share one), so the dual and its Hessian work on small dense blocks; built by
+   * solver_fast_analyse */
   int ngroup;
   int *group_start;    /* group g is group_col[group_start[g] .. group_start[g+1]) (n+1) */
   int *group_col;      /* column ids, grouped (n) */
-  struct solver_colkey *keys; /* sort scratch (n) */
-  int *pat_col_start, *pat_kind, *pat_row; /* the pattern the groups were built for (n+1), (n), (nnz) */
-  int pat_valid;
   double *bt;          /* the scaled entries of the grouped columns, group by group: group g of k
                         * columns and len rows at bt_off[g], transposed (entry e of its q-th column at
                         * [e k + q]), or for 12-row groups column after column ([q len + e]) (nnz) */
@@ -61,9 +70,8 @@ struct solver_workspace {
   int *other_col;      /* the columns not in a 12-row group, ascending (nother of n) */
   int nother;
   double *gbuf;        /* dense block of one group (GROUP_MAX_LEN^2 + 2 GROUP_MAX_LEN) */
-  unsigned char *hmark; /* scratch: which entries of B B^T the groups touch (m x m) */
-  int *hpat_start, *hpat_row; /* that pattern by column: column j has rows hpat_row[hpat_start[j] ..
-                               * hpat_start[j+1]) ascending (m+1), (m x m) */
+  int *hpat_start, *hpat_row; /* the entries of B B^T that some group touches, by column: column j has
+                               * rows hpat_row[hpat_start[j] .. hpat_start[j+1]) ascending (m+1), (m x m) */
   double *Zt;          /* Z^T, row k of Z contiguous and zero-padded to whole 4-vectors (solver_fast.c,
                          * ZT_STRIDE) (m x (m + SOLVER_PAD4)) */
   int chol_valid, chol_kd; /* Hk holds the Cholesky factor of the last regularised reduced Hessian (kd x kd) */
@@ -132,11 +140,6 @@ static inline double solver_act_curv(double a, double p) {
 #define SOLVER_ALWAYS_INLINE inline
 #endif
 
-struct solver_colkey {
-  unsigned long long hash; /* of the column's length and rows */
-  int col;
-};
-
 /* Row scales: rscale[j] is the power of two nearest to 1 / (largest |N_i C_ji| of row j, with
  * N = 1 for free unknowns), 1 for an empty row. Powers of two scale exactly and do not move
  * when the coefficients change a little from frame to frame. */
@@ -150,6 +153,16 @@ double solver_row_scale_of(double rowmax);
  * checked by every solve. Same messages as solver_problem_check. */
 hexi_status solver_problem_check_pattern(const solver_problem *prob, hexi_error *err);
 hexi_status solver_problem_check_values(const solver_problem *prob, hexi_error *err);
+
+/* Pattern analysis of the fast path (solver_fast.c), at workspace creation: groups of
+ * columns with the same rows, where each column's scaled entries live, the pattern of
+ * B B^T. keys (n) and hmark (m x m bytes) are scratch of the caller. */
+struct solver_colkey {
+  unsigned long long hash; /* of the column's length and rows */
+  int col;
+};
+void solver_fast_analyse(const solver_problem *prob, solver_workspace *ws, struct solver_colkey *keys,
+                         unsigned char *hmark);
 
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,

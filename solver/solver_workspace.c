@@ -12,103 +12,73 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
-  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale, ws->rowmax,  ws->dsc,     ws->bval,  ws->lam,
-                   ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
-                   ws->tval,  ws->act_try,    ws->H, ws->Zt, ws->bt, ws->gt, ws->ga,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
-                   ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
-  for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
-  free(ws->infeasible_row);
-  free(ws->group_start);
-  free(ws->group_col);
-  free(ws->keys);
-  free(ws->pat_col_start);
-  free(ws->pat_kind);
-  free(ws->pat_row);
-  free(ws->gbuf);
-  free(ws->hmark);
-  free(ws->bt_off);
-  free(ws->gidx);
-  free(ws->colpos);
-  free(ws->other_col);
-  free(ws->hpat_start);
-  free(ws->hpat_row);
-  free(ws->free_col);
-  free(ws->jpvt);
+  hexi_arena_destroy(ws->arena);
   free(ws);
 }
 
-static double *dalloc(size_t count, int *ok) {
-  double *p = calloc(count ? count : 1, sizeof *p);
-  if (!p) *ok = 0;
-  return p;
-}
+/* count doubles or ints from the workspace's arena a (zeroed; count 0 gives a valid pointer) */
+#define WS_DOUBLES(count) hexi_arena_alloc(a, (size_t)(count), sizeof(double))
+#define WS_INTS(count) hexi_arena_alloc(a, (size_t)(count), sizeof(int))
 
 solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err) {
-  if (!prob || prob->m < 1 || prob->n < 1) {
-    hexi_fail(err, HEXI_EINPUT, "a workspace needs a problem with m >= 1 equations and n >= 1 unknowns");
+  if (!prob) {
+    hexi_fail(err, HEXI_EINPUT, "a workspace needs a problem");
     return NULL;
   }
+  if (solver_problem_check_pattern(prob, err)) return NULL;
+  int m = prob->m, n = prob->n, nnz = prob->col_start[n];
+  struct solver_colkey *keys = malloc(sizeof *keys * (size_t)n); /* scratch of the pattern analysis */
+  unsigned char *hmark = malloc((size_t)m * m);
   solver_workspace *ws = calloc(1, sizeof *ws);
-  if (!ws) goto oom;
-  int m = prob->m, n = prob->n, nnz = prob->nnz, ok = 1;
-  int nfree = 0;
-  for (int i = 0; i < n; i++) nfree += prob->kind[i] == SOLVER_FREE;
+  hexi_arena *a = ws ? hexi_arena_create(0) : NULL;
+  if (!keys || !hmark || !a) goto oom;
+  ws->arena = a;
   ws->m = m;
   ws->n = n;
   ws->nnz = nnz;
-  ws->nfree_max = nfree;
-  size_t mm = (size_t)m * m, mf = (size_t)m * (nfree ? nfree : 1);
-  ws->f = dalloc(n, &ok);
-  ws->activation = dalloc(n, &ok);
-  ws->lambda = dalloc(m, &ok);
-  ws->rscale = dalloc(m, &ok);
-  ws->rowmax = dalloc((size_t)SOLVER_ROWMAX_COPIES * m, &ok);
-  ws->dsc = dalloc(m, &ok);
-  ws->bval = dalloc(nnz, &ok);
-  ws->lam = dalloc(m, &ok);
-  ws->lam_try = dalloc(m, &ok);
-  ws->dlam = dalloc(m, &ok);
-  ws->grad = dalloc(m, &ok);
-  ws->grad_try = dalloc(m, &ok);
-  ws->zg = dalloc(m, &ok);
-  ws->x = dalloc(m, &ok);
-  ws->rhs = dalloc(m, &ok);
-  ws->tval = dalloc(n, &ok);
-  ws->act_try = dalloc(n, &ok);
-  ws->H = dalloc(mm, &ok);
-  ws->Hk = dalloc(mm, &ok);
-  ws->HZ = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
-  ws->Zt = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
-  ws->bt = dalloc(nnz, &ok);
-  ws->gt = dalloc(n, &ok);
-  ws->ga = dalloc((size_t)n + SOLVER_PAD4, &ok);
-  ws->bt_off = calloc((size_t)n + 1, sizeof(int));
-  ws->gidx = calloc((size_t)n, sizeof(int));
-  ws->colpos = calloc((size_t)n, sizeof(int));
-  ws->other_col = calloc((size_t)n, sizeof(int));
-  ws->hmark = calloc(mm, 1);
-  ws->hpat_start = calloc((size_t)m + 1, sizeof(int));
-  ws->hpat_row = calloc(mm, sizeof(int));
-  ws->A = dalloc(mf, &ok);
-  ws->A_prev = dalloc(mf, &ok);
-  ws->AR = dalloc(mf, &ok);
-  ws->tau = dalloc(m, &ok);
-  ws->Q = dalloc(mm, &ok);
-  ws->lambda_prev = dalloc(m, &ok);
-  ws->lambda_prev2 = dalloc(m, &ok);
-  ws->infeasible_row = calloc((size_t)m, sizeof *ws->infeasible_row);
-  ws->free_col = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->free_col);
-  ws->jpvt = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->jpvt);
-  ws->group_start = calloc((size_t)n + 1, sizeof(int));
-  ws->group_col = calloc((size_t)n, sizeof(int));
-  ws->keys = calloc((size_t)n, sizeof *ws->keys);
-  ws->pat_col_start = calloc((size_t)n + 1, sizeof(int));
-  ws->pat_kind = calloc((size_t)n, sizeof(int));
-  ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
-  ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
-  if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
-      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->gidx || !ws->colpos || !ws->other_col || !ws->hpat_start || !ws->hpat_row)
-    goto oom;
+  int nfree = 0;
+  for (int i = 0; i < n; i++) nfree += prob->kind[i] == SOLVER_FREE && prob->col_start[i + 1] > prob->col_start[i];
+  size_t mm = (size_t)m * m, mf = (size_t)m * (nfree ? nfree : 1), mp = (size_t)m * (m + SOLVER_PAD4);
+  ws->pat_col_start = WS_INTS(n + 1);
+  ws->pat_row = WS_INTS(nnz);
+  ws->pat_kind = WS_INTS(n);
+  ws->f = WS_DOUBLES(n);
+  ws->activation = WS_DOUBLES(n);
+  ws->lambda = WS_DOUBLES(m);
+  ws->infeasible_row = WS_INTS(m);
+  ws->rscale = WS_DOUBLES(m);
+  ws->rowmax = WS_DOUBLES((size_t)SOLVER_ROWMAX_COPIES * m);
+  ws->dsc = WS_DOUBLES(m);
+  ws->bval = WS_DOUBLES(nnz);
+  ws->free_col = WS_INTS(nfree);
+  ws->empty_unil = WS_INTS(n);
+  double **mvec[] = {&ws->lam, &ws->lam_try, &ws->dlam, &ws->grad, &ws->grad_try, &ws->zg, &ws->x, &ws->rhs,
+                     &ws->tau, &ws->lambda_prev, &ws->lambda_prev2};
+  for (size_t k = 0; k < sizeof mvec / sizeof mvec[0]; k++) *mvec[k] = WS_DOUBLES(m);
+  ws->tval = WS_DOUBLES(n);
+  ws->act_try = WS_DOUBLES(n);
+  ws->H = WS_DOUBLES(mm);
+  ws->Hk = WS_DOUBLES(mm);
+  ws->HZ = WS_DOUBLES(mp);
+  ws->Zt = WS_DOUBLES(mp);
+  ws->A = WS_DOUBLES(mf);
+  ws->A_prev = WS_DOUBLES(mf);
+  ws->AR = WS_DOUBLES(mf);
+  ws->jpvt = WS_INTS(nfree);
+  ws->Q = WS_DOUBLES(mm);
+  ws->group_start = WS_INTS(n + 1);
+  ws->group_col = WS_INTS(n);
+  ws->bt = WS_DOUBLES(nnz);
+  ws->bt_off = WS_INTS(n + 1);
+  ws->gt = WS_DOUBLES(n);
+  ws->ga = WS_DOUBLES((size_t)n + SOLVER_PAD4);
+  ws->gidx = WS_INTS(n);
+  ws->colpos = WS_INTS(n);
+  ws->other_col = WS_INTS(n);
+  ws->gbuf = WS_DOUBLES((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2));
+  ws->hpat_start = WS_INTS(m + 1);
+  ws->hpat_row = WS_INTS(mm);
+  if (hexi_arena_failed(a)) goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
     int info, lq = -1, nf = nfree ? nfree : 1;
@@ -116,11 +86,19 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
     dgeqp3_(&m, &nf, ws->A, &m, ws->jpvt, ws->tau, &q1, &lq, &info);
     dorgqr_(&m, &m, &m, ws->Q, &m, ws->tau, &q2, &lq, &info);
     ws->lwork = (int)fmax(fmax(q1, q2), 3.0 * (m + nf) + 1);
-    ws->work = dalloc((size_t)ws->lwork, &ok);
-    if (!ok) goto oom;
+    ws->work = WS_DOUBLES(ws->lwork);
   }
+  if (hexi_arena_failed(a)) goto oom;
+  memcpy(ws->pat_col_start, prob->col_start, sizeof(int) * (size_t)(n + 1));
+  memcpy(ws->pat_row, prob->row, sizeof(int) * (size_t)nnz);
+  memcpy(ws->pat_kind, prob->kind, sizeof(int) * (size_t)n);
+  solver_fast_analyse(prob, ws, keys, hmark);
+  free(keys);
+  free(hmark);
   return ws;
 oom:
+  free(keys);
+  free(hmark);
   solver_workspace_destroy(ws);
   hexi_fail(err, HEXI_ECOMPUTE, "out of memory creating a solver workspace for %d equations and %d unknowns",
             prob->m, prob->n);
@@ -131,30 +109,51 @@ void solver_workspace_reset(solver_workspace *ws) {
   if (ws) ws->have_prev = ws->have_prev2 = ws->chol_valid = 0;
 }
 
-hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
-                         solver_result *res, hexi_error *err) {
-  solver_options opt = opt_in ? *opt_in : solver_options_default();
+/* Whether prob has the pattern ws was made for: sizes and the number of entries on every
+ * solve (cheap), the whole pattern only in debug builds. */
+static hexi_status check_fits(const solver_problem *prob, const solver_workspace *ws, hexi_error *err) {
+  if (!prob) return hexi_fail(err, HEXI_EINPUT, "no problem given");
+  int fits = prob->m == ws->m && prob->n == ws->n && prob->col_start && prob->col_start[prob->n] == ws->nnz;
+#ifndef NDEBUG
+  fits = fits && !memcmp(prob->col_start, ws->pat_col_start, sizeof(int) * (size_t)(ws->n + 1)) &&
+         !memcmp(prob->row, ws->pat_row, sizeof(int) * (size_t)ws->nnz) &&
+         !memcmp(prob->kind, ws->pat_kind, sizeof(int) * (size_t)ws->n);
+#endif
+  if (!fits)
+    return hexi_fail(err, HEXI_EINPUT,
+                     "the problem (m %d, n %d, %d entries) does not have the pattern of the workspace (m %d, n %d, %d "
+                     "entries); a workspace solves the problems of the pattern it was created for",
+                     prob->m, prob->n, prob->col_start ? prob->col_start[prob->n] : 0, ws->m, ws->n, ws->nnz);
+  return HEXI_OK;
+}
+
+/* Check prob and opt, and point res at the workspace's arrays. */
+static hexi_status solve_begin(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                               solver_options *opt, solver_result *res, hexi_error *err) {
+  *opt = opt_in ? *opt_in : solver_options_default();
   memset(res, 0, sizeof *res);
   res->status = SOLVER_ERROR;
   if (!ws) return hexi_fail(err, HEXI_EINPUT, "no solver workspace given");
-  hexi_status st = solver_problem_check(prob, err);
+  hexi_status st = check_fits(prob, ws, err);
+  if (!st) st = solver_problem_check_values(prob, err);
   if (st) return st;
-  int nfree = 0;
-  for (int i = 0; i < prob->n; i++) nfree += prob->kind[i] == SOLVER_FREE;
-  if (prob->m != ws->m || prob->n != ws->n || prob->col_start[prob->n] > ws->nnz || nfree > ws->nfree_max)
-    return hexi_fail(err, HEXI_EINPUT,
-                     "problem (m %d, n %d, %d entries, %d free) does not fit the workspace (m %d, n %d, %d entries, "
-                     "%d free); create a workspace for it",
-                     prob->m, prob->n, prob->col_start[prob->n], nfree, ws->m, ws->n, ws->nnz, ws->nfree_max);
-  if (opt.max_iter < 1) opt.max_iter = 1;
-  if (!(opt.tol > 0)) opt.tol = solver_options_default().tol;
+  if (opt->max_iter < 1) opt->max_iter = 1;
+  if (!(opt->tol > 0)) opt->tol = solver_options_default().tol;
   res->n = prob->n;
   res->m = prob->m;
   res->f = ws->f;
   res->activation = ws->activation;
   res->multiplier = ws->lambda;
   res->infeasible_row = ws->infeasible_row;
-  res->method = opt.method;
+  res->method = opt->method;
+  return HEXI_OK;
+}
+
+hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                         solver_result *res, hexi_error *err) {
+  solver_options opt;
+  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
+  if (st) return st;
   double t0 = hexi_now();
   if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, res, err);
   else if (prob->criterion.type == SOLVER_MINMAX) st = solver_lp_minmax(prob, ws, res, err);
