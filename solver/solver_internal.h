@@ -79,6 +79,9 @@ struct solver_workspace {
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
   int have_prev2;
   double *lambda_prev2; /* multipliers of the solve before, original units (m) */
+  /* the LPs' problems, laid out for the pattern with the workspace and built in GLPK at
+   * their first use (solver_lp.c) */
+  struct solver_lp_state *lp;
 };
 
 /* Powers of the polynomial criterion without pow() for the common integer p (pow is most
@@ -172,7 +175,11 @@ hexi_status solver_ipopt_solve(const solver_problem *prob, const solver_options 
                                solver_result *res, hexi_error *err);
 /* LP paths (solver_lp.c, GLPK): min/max, and the phase-1 LP that names the rows that
  * cannot be balanced (fills ws->infeasible_row, res->ninfeasible_row and, as the closest
- * admissible forces, ws->f). *feasible = 1 when C f = d can be met. */
+ * admissible forces, ws->f; adds its simplex iterations to res->iterations). *feasible = 1
+ * when C f = d can be met. Both LPs are laid out with the workspace (index arrays from its
+ * arena), created in GLPK at their first use and refilled by every later solve. */
+struct solver_lp_state *solver_lp_state_create(hexi_arena *arena, const solver_problem *prob);
+void solver_lp_state_destroy(struct solver_lp_state *state);
 hexi_status solver_lp_minmax(const solver_problem *prob, solver_workspace *ws, solver_result *res, hexi_error *err);
 hexi_status solver_lp_phase1(const solver_problem *prob, solver_workspace *ws, solver_result *res, int *feasible,
                              hexi_error *err);

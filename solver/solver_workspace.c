@@ -12,6 +12,7 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
+  solver_lp_state_destroy(ws->lp);
   hexi_arena_destroy(ws->arena);
   free(ws);
 }
@@ -88,7 +89,8 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
     ws->lwork = (int)fmax(fmax(q1, q2), 3.0 * (m + nf) + 1);
     ws->work = WS_DOUBLES(ws->lwork);
   }
-  if (hexi_arena_failed(a)) goto oom;
+  ws->lp = solver_lp_state_create(a, prob);
+  if (!ws->lp || hexi_arena_failed(a)) goto oom;
   memcpy(ws->pat_col_start, prob->col_start, sizeof(int) * (size_t)(n + 1));
   memcpy(ws->pat_row, prob->row, sizeof(int) * (size_t)nnz);
   memcpy(ws->pat_kind, prob->kind, sizeof(int) * (size_t)n);
