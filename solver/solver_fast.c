@@ -1196,7 +1196,7 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   /* Feasible but the dual Newton stalled (nearly square, ill-conditioned reduced problems):
    * fall back to Ipopt so that the caller still gets the optimum; res->method says so. */
   int fast_iter = it;
-  st = solver_ipopt_solve(p, opt, ws, res, err);
+  st = solver_ipopt_solve(p, opt, ws, 0, res, err); /* the LP found it feasible */
   if (st) return st;
   res->method = SOLVER_IPOPT;
   res->iterations += fast_iter;

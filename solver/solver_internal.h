@@ -79,8 +79,9 @@ struct solver_workspace {
   double *lambda_prev; /* multipliers of the last solve, original units (m) */
   int have_prev2;
   double *lambda_prev2; /* multipliers of the solve before, original units (m) */
-  /* the LPs' problems, laid out for the pattern with the workspace and built in GLPK at
-   * their first use (solver_lp.c) */
+  /* the other methods' problems, laid out for the pattern with the workspace and built in
+   * their library at their first use (solver_ipopt.c, solver_lp.c) */
+  struct solver_ipopt_state *ipopt;
   struct solver_lp_state *lp;
 };
 
@@ -170,9 +171,15 @@ void solver_fast_analyse(const solver_problem *prob, solver_workspace *ws, struc
 /* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err);
-/* Ipopt path (solver_ipopt.c), polynomial and min/max. */
+/* Ipopt path (solver_ipopt.c), polynomial and min/max. The state is laid out with the
+ * workspace (solver_ipopt_state_create, from its arena) and holds one IpoptProblem per
+ * criterion type, created at its first solve and reused; destroy frees those. diagnose: 1
+ * to run the phase-1 LP when Ipopt fails (INFEASIBLE with rows named, or MAX_ITER), 0 when
+ * the caller knows the problem is feasible (MAX_ITER). */
+struct solver_ipopt_state *solver_ipopt_state_create(hexi_arena *arena, const solver_problem *prob);
+void solver_ipopt_state_destroy(struct solver_ipopt_state *state);
 hexi_status solver_ipopt_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
-                               solver_result *res, hexi_error *err);
+                               int diagnose, solver_result *res, hexi_error *err);
 /* LP paths (solver_lp.c, GLPK): min/max, and the phase-1 LP that names the rows that
  * cannot be balanced (fills ws->infeasible_row, res->ninfeasible_row and, as the closest
  * admissible forces, ws->f; adds its simplex iterations to res->iterations). *feasible = 1

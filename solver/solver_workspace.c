@@ -12,6 +12,7 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
+  solver_ipopt_state_destroy(ws->ipopt);
   solver_lp_state_destroy(ws->lp);
   hexi_arena_destroy(ws->arena);
   free(ws);
@@ -89,8 +90,9 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
     ws->lwork = (int)fmax(fmax(q1, q2), 3.0 * (m + nf) + 1);
     ws->work = WS_DOUBLES(ws->lwork);
   }
+  ws->ipopt = solver_ipopt_state_create(a, prob);
   ws->lp = solver_lp_state_create(a, prob);
-  if (!ws->lp || hexi_arena_failed(a)) goto oom;
+  if (!ws->ipopt || !ws->lp || hexi_arena_failed(a)) goto oom;
   memcpy(ws->pat_col_start, prob->col_start, sizeof(int) * (size_t)(n + 1));
   memcpy(ws->pat_row, prob->row, sizeof(int) * (size_t)nnz);
   memcpy(ws->pat_kind, prob->kind, sizeof(int) * (size_t)n);
@@ -157,7 +159,7 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
   if (st) return st;
   double t0 = hexi_now();
-  if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, res, err);
+  if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, 1, res, err);
   else if (prob->criterion.type == SOLVER_MINMAX) st = solver_lp_minmax(prob, ws, res, err);
   else st = solver_fast_poly(prob, &opt, ws, res, err);
   if (st) {
