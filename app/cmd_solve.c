@@ -41,7 +41,8 @@ int cmd_solve(int argc, char **argv) {
   solver_result res;
   hexi_outfile out;
   int code = 0;
-  if (!ws || solver_solve(prob, &opt, ws, &res, &err)) goto fail;
+  /* the frame policy: the fast path, then the phase-1 LP or Ipopt when it does not finish */
+  if (!ws || solver_solve_frame(prob, &opt, ws, &res, NULL, &err)) goto fail;
   if (hexi_outfile_open(&out, out_path, &err)) goto fail;
   if (solver_result_write_json(&res, out.fp, &err)) {
     hexi_outfile_abort(&out);

@@ -86,17 +86,19 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
       r->ipopt_ms = 1e3 * (hexi_now() - t0);
       double obj_ipopt = res.objective;
       r->ipopt_iter = res.iterations;
-      /* fast, cold, frame 0 */
+      /* fast, cold, frame 0 (through the frame policy: a fast solve that does not finish goes
+       * to Ipopt, and is counted) */
       so.method = SOLVER_FAST;
       double obj_fast = 0;
       for (int rep = 0; !st && rep < opt.cold_reps; rep++) {
+        int fell_back = 0;
         solver_workspace_reset(ws);
         t0 = hexi_now();
-        st = solver_solve(p, &so, ws, &res, err);
+        st = solver_solve_frame(p, &so, ws, &res, &fell_back, err);
         times[rep] = 1e3 * (hexi_now() - t0);
         obj_fast = res.objective;
         r->fast_cold_iter = res.iterations;
-        r->cold_fallback = res.method == SOLVER_IPOPT;
+        r->cold_fallback = fell_back;
       }
       if (!st) r->fast_cold_ms = bench_median(times, opt.cold_reps);
       r->ratio = r->ipopt_ms / r->fast_cold_ms;
@@ -104,13 +106,14 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt_in, bench_recruit
       /* fast, warm, along the sequence */
       long iters = 0;
       for (int k = 1; !st && k <= opt.frames; k++) {
+        int fell_back = 0;
         make_frame(p, val0, f0, k, opt.frames);
         t0 = hexi_now();
-        st = solver_solve(p, &so, ws, &res, err);
+        st = solver_solve_frame(p, &so, ws, &res, &fell_back, err);
         times[k - 1] = 1e3 * (hexi_now() - t0);
         iters += res.iterations;
         r->warm_not_optimal += res.status != SOLVER_OPTIMAL;
-        r->warm_fallback += res.method == SOLVER_IPOPT;
+        r->warm_fallback += fell_back;
       }
       if (!st) {
         r->fast_warm_ms = bench_median(times, opt.frames);

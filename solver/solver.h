@@ -14,13 +14,17 @@
  * unknowns), strengths in the unit of their force, activations f_i/N_i dimensionless.
  *
  * Lifetime (MuJoCo style): fill a solver_problem (create it with its sizes, then write the
- * arrays), create one solver_workspace for it once, and call solver_solve frame after frame
- * with the same workspace; the fast polynomial solve allocates nothing. Every _destroy accepts
- * NULL. Two methods:
+ * pattern and the values), create one solver_workspace for it once — it analyses the pattern
+ * and lays out everything every method needs — and call solver_solve_frame (or solver_solve)
+ * frame after frame with the same workspace, changing only values. No path allocates per
+ * frame: the Ipopt and GLPK problems are built once per workspace and refilled. Every
+ * _destroy accepts NULL. Two methods:
  *   SOLVER_FAST  — Newton on the concave dual in the space of the equations, with the
  *                  cost-free reactions eliminated; warm-starts from the previous frame.
  *                  Min/max goes to an LP (GLPK). See docs/solver.md.
  *   SOLVER_IPOPT — Ipopt through its C interface on the primal problem: the reference.
+ * solver_solve runs the method asked for; solver_solve_frame adds the fallback policy (what
+ * follows when the fast path does not finish), the one place that decides it.
  */
 #ifndef HEXI_SOLVER_H
 #define HEXI_SOLVER_H
@@ -119,7 +123,7 @@ const char *solver_status_name(solver_status status);
  * next solve or its destruction. */
 typedef struct solver_result {
   solver_status status;
-  solver_method method;      /* which method produced it (SOLVER_IPOPT also when the fast path fell back to it) */
+  solver_method method;      /* which method produced it (SOLVER_IPOPT when solver_solve_frame handed the frame to it) */
   int n, m;                  /* sizes of the arrays below */
   double *f;                 /* unknowns, N (n) */
   double *activation;        /* f_i/N_i for unilateral unknowns, 0 for free ones and strength 0 (n) */
@@ -128,8 +132,9 @@ typedef struct solver_result {
   double kkt_primal;         /* ||C f - d||_2 / max(1, ||d||_2) */
   double kkt_stationarity;   /* max relative violation of grad objective - C^T lambda - z = 0 (see docs) */
   double kkt_complementarity;/* max over unilateral of bound multiplier x distance to the bound, activations */
-  double reaction_residual;  /* fast path: ||least-squares residual|| of the reaction recovery, N; else 0 */
-  int iterations;            /* Newton and chord steps (fast), Ipopt or simplex iterations (a fallback adds both) */
+  double reaction_residual;  /* fast method: ||least-squares residual|| of the reaction recovery, N; Ipopt: 0 */
+  int iterations;            /* Newton and chord steps (fast), Ipopt or simplex iterations (a fallback to Ipopt
+                              * adds the fast path's; an infeasible diagnosis adds the phase-1 LP's) */
   int ninfeasible_row;       /* when INFEASIBLE: how many rows cannot be balanced */
   int *infeasible_row;       /* their indices, 0-based, ascending (ninfeasible_row) */
   double solve_ms;           /* wall time of the solve alone, ms (for reports, never for tests) */
@@ -140,12 +145,15 @@ typedef struct solver_result {
  * was created for; the values — val, d, strength, upper, criterion — may change every frame.
  * Creation checks the pattern (solver_problem_check's checks of sizes, column pointers, rows
  * and kinds) and analyses it once: the groups of columns with the same rows, the free
- * columns, the pattern of the Newton matrix; those are not re-checked per solve. A solve
- * checks the values (finite, strengths >= 0, upper bounds > 0) and, as a guard, m, n and the
- * number of entries (debug builds compare the whole pattern). The workspace keeps the last
- * multipliers for warm starts and the factorisation of the reaction columns while they do not
- * change. One workspace per worker. NULL with err filled: HEXI_EINPUT for a bad pattern,
- * HEXI_ECOMPUTE when out of memory. */
+ * columns, the pattern of the Newton matrix, the layout of the Ipopt and GLPK problems and
+ * every array they read or fill; those are not re-checked per solve. A solve checks the
+ * values (finite, strengths >= 0, upper bounds > 0) and, as a guard, m, n and the number of
+ * entries (debug builds compare the whole pattern). The workspace keeps the last
+ * multipliers for warm starts, the factorisation of the reaction columns while they do not
+ * change, and the Ipopt and GLPK problems, which are created in their library at their first
+ * use and refilled by every later solve (Ipopt's is created again only when upper changes:
+ * docs/solver.md). One workspace per worker. NULL with err filled: HEXI_EINPUT for a bad
+ * pattern, HEXI_ECOMPUTE when out of memory. */
 typedef struct solver_workspace solver_workspace;
 solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err);
 /* Free a workspace. Accepts NULL. */
@@ -153,20 +161,37 @@ void solver_workspace_destroy(solver_workspace *ws);
 /* Forget the previous multipliers and the kept factorisation (the next fast solve starts cold). */
 void solver_workspace_reset(solver_workspace *ws);
 
-/* Solve prob with opt (NULL: defaults) in ws; fills *res (arrays owned by ws).
+/* Solve prob with opt (NULL: defaults) in ws by exactly the method asked for; fills *res
+ * (arrays owned by ws). Its status is that method's own:
+ *   fast, polynomial — OPTIMAL, or MAX_ITER whenever the dual Newton stops short (the
+ *     iteration limit, a stall, or multipliers diverging as on an infeasible problem: it
+ *     cannot tell these apart, and it never diagnoses infeasibility nor calls another method);
+ *   fast, min/max (GLPK LP) — OPTIMAL, or INFEASIBLE with the rows the phase-1 LP cannot
+ *     balance when GLPK finds no feasible point;
+ *   Ipopt — OPTIMAL; when Ipopt fails, the phase-1 LP says INFEASIBLE (rows named) or MAX_ITER.
  * Returns HEXI_OK whenever res is filled — also for INFEASIBLE and MAX_ITER, which the
  * caller reads from res->status; HEXI_EINPUT when prob's values fail the checks of
- * solver_problem_check or prob does not have ws's pattern; HEXI_ECOMPUTE (and status SOLVER_ERROR) on a numerical or library failure.
- * The fast polynomial path allocates nothing; min/max, Ipopt and the infeasibility
- * diagnosis (an LP) allocate. Deterministic: same input, same workspace history, same bits. */
+ * solver_problem_check or prob does not have ws's pattern; HEXI_ECOMPUTE (and status
+ * SOLVER_ERROR) on a numerical or library failure. Allocates nothing (calls into Ipopt and
+ * GLPK allocate their own working memory inside the call, bracketed by
+ * hexi_library_call_begin/end; the first Ipopt or LP solve of a workspace creates that
+ * library's problem). Deterministic: same input, same workspace history, same bits. */
 hexi_status solver_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                          solver_result *res, hexi_error *err);
 
-/* solver_solve for a sequence of frames: when opt asks for the fast path and it does not
- * finish (a numerical failure, or a status other than optimal), solve the frame again with
- * Ipopt and forget the warm start (the next frame starts cold). *fell_back (may be NULL) is
- * 1 when the result came from Ipopt although the fast path was asked for — after this retry
- * or inside the fast solve — and 0 otherwise. Returns as solver_solve. */
+/* The frame policy, for a sequence of frames and for single problems alike (hexi solve,
+ * hexi id, studies): solver_solve's method, then, when opt asks for the fast path and it does
+ * not finish,
+ *   - polynomial, MAX_ITER: the phase-1 LP decides: rows it cannot balance make the result
+ *     INFEASIBLE (rows named in res->infeasible_row, forces the LP's closest admissible ones,
+ *     iterations the fast path's plus the LP's, method fast); a feasible frame is solved by
+ *     Ipopt;
+ *   - a numerical failure (of the fast path, the phase-1 LP or the min/max LP): Ipopt;
+ *   - the min/max LP's INFEASIBLE stands.
+ * A frame solved by Ipopt says method ipopt and its iterations add the fast path's;
+ * *fell_back (may be NULL) is 1 exactly then. After any frame the fast path did not finish
+ * the warm start is forgotten (the next frame starts cold). With opt->method SOLVER_IPOPT it
+ * is solver_solve. Returns as solver_solve; allocates nothing either. */
 hexi_status solver_solve_frame(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                                solver_result *res, int *fell_back, hexi_error *err);
 

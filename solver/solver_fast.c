@@ -28,8 +28,9 @@
  * ascent is a maximiser of the concave dual (Bertsekas, Nonlinear Programming, Prop. 1.2.1).
  * Between Newton steps, chord steps reuse the last factorisation (kept across frames) while
  * they cut the residual tenfold. A dual that grows without bound along a ray means no
- * admissible f balances d: the iteration stops when lambda diverges and the phase-1 LP
- * names the rows; a feasible problem on which the iteration stalls goes to Ipopt. Where the
+ * admissible f balances d: the iteration stops when lambda diverges. Whatever stopped it
+ * short of convergence, the result is max_iter; the frame policy (solver_solve_frame in
+ * solver_workspace.c) then lets the phase-1 LP name the rows or hands the frame to Ipopt. Where the
  * rounding of t = B^T lambda (large multipliers) keeps the residual above opt->tol, it is
  * accepted at its estimated floor and then polished in the primal (resid_floor, polish).
  *
@@ -1181,24 +1182,9 @@ hexi_status solver_fast_poly(const solver_problem *p, const solver_options *opt,
   for (int i = 0; i < n; i++) ws->f[i] = p->kind[i] == SOLVER_UNILATERAL ? act[i] * p->strength[i] : 0.0;
   recover_reactions(p, ws);
   for (int j = 0; j < m; j++) ws->lambda[j] = lam[j] * ws->rscale[j];
-  if (converged) {
-    res->status = SOLVER_OPTIMAL;
-    return HEXI_OK;
-  }
-  /* Not converged: an LP decides whether the problem is infeasible (and which rows). */
-  int feasible = 1;
-  st = solver_lp_phase1(p, ws, res, &feasible, err);
-  if (st) return st;
-  if (!feasible) {
-    res->status = SOLVER_INFEASIBLE;
-    return HEXI_OK;
-  }
-  /* Feasible but the dual Newton stalled (nearly square, ill-conditioned reduced problems):
-   * fall back to Ipopt so that the caller still gets the optimum; res->method says so. */
-  int fast_iter = it;
-  st = solver_ipopt_solve(p, opt, ws, 0, res, err); /* the LP found it feasible */
-  if (st) return st;
-  res->method = SOLVER_IPOPT;
-  res->iterations += fast_iter;
+  /* Not converged (the iteration limit, a stall, no ascent, or multipliers diverging as on
+   * an infeasible problem): the fast path cannot tell these apart by itself, and says
+   * max_iter; solver_solve_frame decides what follows (the phase-1 LP, Ipopt). */
+  res->status = converged ? SOLVER_OPTIMAL : SOLVER_MAX_ITER;
   return HEXI_OK;
 }

@@ -168,9 +168,12 @@ struct solver_colkey {
 void solver_fast_analyse(const solver_problem *prob, solver_workspace *ws, struct solver_colkey *keys,
                          unsigned char *hmark);
 
-/* Fast polynomial path (solver_fast.c): fills ws->f, activation, lambda and res. */
+/* Fast polynomial path (solver_fast.c): the dual Newton alone. Fills ws->f, activation,
+ * lambda and res->status (SOLVER_OPTIMAL when converged, else SOLVER_MAX_ITER: it never
+ * diagnoses infeasibility nor hands the frame to another method) and res->iterations. */
 hexi_status solver_fast_poly(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                              solver_result *res, hexi_error *err);
+
 /* Ipopt path (solver_ipopt.c), polynomial and min/max. The state is laid out with the
  * workspace (solver_ipopt_state_create, from its arena) and holds one IpoptProblem per
  * criterion type, created at its first solve and reused; destroy frees those. diagnose: 1
@@ -180,6 +183,7 @@ struct solver_ipopt_state *solver_ipopt_state_create(hexi_arena *arena, const so
 void solver_ipopt_state_destroy(struct solver_ipopt_state *state);
 hexi_status solver_ipopt_solve(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
                                int diagnose, solver_result *res, hexi_error *err);
+
 /* LP paths (solver_lp.c, GLPK): min/max, and the phase-1 LP that names the rows that
  * cannot be balanced (fills ws->infeasible_row, res->ninfeasible_row and, as the closest
  * admissible forces, ws->f; adds its simplex iterations to res->iterations). *feasible = 1

@@ -1,5 +1,7 @@
-/* Workspaces and the solve entry point: dispatch to the fast path, Ipopt or the LP, then
- * fill the KKT residuals the same way for every method. */
+/* Workspaces, the solve of one method, and the frame policy (which method follows which):
+ * solver_solve runs the method asked for; solver_solve_frame is the one place that decides
+ * what happens when the fast path does not finish. Both fill the KKT residuals the same way
+ * for every method. */
 #include "solver/solver_internal.h"
 
 #include <stdlib.h>
@@ -153,20 +155,18 @@ static hexi_status solve_begin(const solver_problem *prob, const solver_options 
   return HEXI_OK;
 }
 
-hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
-                         solver_result *res, hexi_error *err) {
-  solver_options opt;
-  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
-  if (st) return st;
-  double t0 = hexi_now();
-  if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, 1, res, err);
-  else if (prob->criterion.type == SOLVER_MINMAX) st = solver_lp_minmax(prob, ws, res, err);
-  else st = solver_fast_poly(prob, &opt, ws, res, err);
-  if (st) {
-    res->status = SOLVER_ERROR;
-    ws->have_prev = ws->have_prev2 = 0;
-    return st;
-  }
+/* The method opt asks for, alone: Ipopt, the min/max LP, or the fast polynomial path. */
+static hexi_status run_method(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                              solver_result *res, hexi_error *err) {
+  res->method = opt->method;
+  if (opt->method == SOLVER_IPOPT) return solver_ipopt_solve(prob, opt, ws, 1, res, err);
+  if (prob->criterion.type == SOLVER_MINMAX) return solver_lp_minmax(prob, ws, res, err);
+  return solver_fast_poly(prob, opt, ws, res, err);
+}
+
+/* After the method(s): activations, KKT residuals, time, and the warm start for the next
+ * solve (the multipliers of an optimal result; none after any other). */
+static void solve_end(const solver_problem *prob, solver_workspace *ws, solver_result *res, double t0) {
   for (int i = 0; i < prob->n; i++)
     ws->activation[i] =
         prob->kind[i] == SOLVER_UNILATERAL && prob->strength[i] > 0 ? ws->f[i] / prob->strength[i] : 0.0;
@@ -174,7 +174,7 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
              &res->kkt_complementarity);
   double dn = 0;
   for (int j = 0; j < prob->m; j++) dn += prob->d[j] * prob->d[j];
-  res->reaction_residual = opt.method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
+  res->reaction_residual = res->method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
   res->solve_ms = 1e3 * (hexi_now() - t0);
   if (res->status == SOLVER_OPTIMAL) {
     ws->have_prev2 = ws->have_prev;
@@ -184,22 +184,72 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   } else {
     ws->have_prev = ws->have_prev2 = 0;
   }
+}
+
+hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                         solver_result *res, hexi_error *err) {
+  solver_options opt;
+  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
+  if (st) return st;
+  double t0 = hexi_now();
+  st = run_method(prob, &opt, ws, res, err);
+  if (st) {
+    res->status = SOLVER_ERROR;
+    ws->have_prev = ws->have_prev2 = 0;
+    return st;
+  }
+  solve_end(prob, ws, res, t0);
   return HEXI_OK;
 }
 
+/* The frame policy. The method asked for runs first. When it is the fast path and it does
+ * not finish:
+ *   - the polynomial dual Newton stopped short (max_iter): the phase-1 LP decides — rows it
+ *     cannot balance make the result infeasible (named, with the LP's closest forces and the
+ *     fast path's multipliers; iterations of both); a feasible frame goes to Ipopt;
+ *   - a numerical failure of the fast path, of the phase-1 LP or of the min/max LP: Ipopt
+ *     (which then runs its own infeasibility diagnosis if it fails);
+ *   - the min/max LP's own diagnosis (infeasible) stands.
+ * A frame that went to Ipopt says method ipopt, its iterations add the fast path's (not the
+ * phase-1 LP's) to Ipopt's, and *fell_back = 1. After any frame the fast path did not finish
+ * the warm start is forgotten: the next frame starts cold. */
 hexi_status solver_solve_frame(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
                                solver_result *res, int *fell_back, hexi_error *err) {
-  solver_options opt = opt_in ? *opt_in : solver_options_default();
-  hexi_status st = solver_solve(prob, &opt, ws, res, err);
-  int fast = opt.method == SOLVER_FAST;
-  if (fast && (st == HEXI_ECOMPUTE || (!st && res->status != SOLVER_OPTIMAL))) {
-    /* the reference solver for the frames the fast path does not finish */
-    solver_options ref = opt;
-    ref.method = SOLVER_IPOPT;
-    hexi_error_clear(err);
-    st = solver_solve(prob, &ref, ws, res, err);
-    solver_workspace_reset(ws);
+  solver_options opt;
+  if (fell_back) *fell_back = 0;
+  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
+  if (st) return st;
+  double t0 = hexi_now();
+  st = run_method(prob, &opt, ws, res, err);
+  int fast = opt.method == SOLVER_FAST, to_ipopt = 0, unfinished = 0;
+  if (fast) {
+    int method_iter = res->iterations, diagnose = 1;
+    to_ipopt = st == HEXI_ECOMPUTE;
+    if (!st && res->status == SOLVER_MAX_ITER && prob->criterion.type == SOLVER_POLYNOMIAL) {
+      int feasible = 1;
+      st = solver_lp_phase1(prob, ws, res, &feasible, err);
+      if (!st && !feasible) res->status = SOLVER_INFEASIBLE;
+      to_ipopt = st == HEXI_ECOMPUTE || (!st && feasible);
+      diagnose = st != HEXI_OK; /* the LP found the frame feasible: Ipopt need not ask again */
+    }
+    if (to_ipopt) {
+      solver_options ref = opt;
+      ref.method = SOLVER_IPOPT;
+      hexi_error_clear(err);
+      res->method = SOLVER_IPOPT;
+      res->ninfeasible_row = 0;
+      st = solver_ipopt_solve(prob, &ref, ws, diagnose, res, err);
+      res->iterations += method_iter;
+    }
+    unfinished = to_ipopt || st || res->status != SOLVER_OPTIMAL;
   }
-  if (fell_back) *fell_back = !st && fast && res->method == SOLVER_IPOPT;
+  if (st) {
+    res->status = SOLVER_ERROR;
+    ws->have_prev = ws->have_prev2 = 0;
+  } else {
+    solve_end(prob, ws, res, t0);
+  }
+  if (unfinished) solver_workspace_reset(ws);
+  if (fell_back) *fell_back = !st && to_ipopt;
   return st;
 }

@@ -461,8 +461,8 @@ static hexi_status net_frame(solver_study *s, int f, hexi_error *err) {
   return HEXI_OK;
 }
 
-/* Recruitment of frame f through eq (filled), with the fast -> Ipopt fallback (counted also
- * when the fast solve handed the frame to Ipopt itself). */
+/* Recruitment of frame f through eq (filled), by the solver's frame policy
+ * (solver_solve_frame: fast, then the phase-1 LP or Ipopt; the Ipopt frames counted). */
 static hexi_status recruit_frame(solver_study *s, int f, hexi_error *err) {
   const solver_model *m = s->model;
   solver_result res;

@@ -276,14 +276,15 @@ static void free_fall(void **state) {
   unload(&f);
 }
 
-/* Solve C f = d with the fast solver; returns the result (arrays in ws). */
+/* Solve C f = d with the fast solver (and the frame policy's fallback); returns the result
+ * (arrays in ws). */
 static solver_result solve(solver_eq *eq, solver_workspace **ws) {
   hexi_error err;
   hexi_error_clear(&err);
   if (!*ws) *ws = solver_workspace_create(eq->prob, &err);
   assert_non_null(*ws);
   solver_result res;
-  if (solver_solve(eq->prob, NULL, *ws, &res, &err)) fail_msg("%s", err.msg);
+  if (solver_solve_frame(eq->prob, NULL, *ws, &res, NULL, &err)) fail_msg("%s", err.msg);
   assert_int_equal(res.status, SOLVER_OPTIMAL);
   return res;
 }

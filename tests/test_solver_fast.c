@@ -19,7 +19,8 @@ typedef struct solved {
   int rows[8]; /* first infeasible rows */
 } solved;
 
-/* Solve with a fresh workspace and keep copies of the arrays. */
+/* Solve with a fresh workspace through the frame policy (solver_solve_frame, as hexi's
+ * commands do) and keep copies of the arrays. */
 static solved solve_copy(const solver_problem *p, solver_method method) {
   hexi_error err;
   hexi_error_clear(&err);
@@ -28,7 +29,7 @@ static solved solve_copy(const solver_problem *p, solver_method method) {
   solver_options opt = solver_options_default();
   opt.method = method;
   solved s;
-  assert_int_equal(solver_solve(p, &opt, ws, &s.res, &err), HEXI_OK);
+  assert_int_equal(solver_solve_frame(p, &opt, ws, &s.res, NULL, &err), HEXI_OK);
   s.f = malloc(sizeof(double) * (size_t)p->n);
   s.act = malloc(sizeof(double) * (size_t)p->n);
   s.lambda = malloc(sizeof(double) * (size_t)p->m);
@@ -351,8 +352,20 @@ static void infeasible_rows(void **state) {
     assert_int_equal(s.res.ninfeasible_row, 2);
     assert_int_equal(s.res.infeasible_row[0], p->m);
     assert_int_equal(s.res.infeasible_row[1], p->m + 1);
+    assert_int_equal(s.res.method, (solver_method)method); /* the policy's diagnosis, not an Ipopt fallback */
     solved_free(&s);
   }
+  /* the fast path alone does not diagnose: it stops short and says so */
+  hexi_error err;
+  hexi_error_clear(&err);
+  solver_workspace *ws = solver_workspace_create(q, &err);
+  assert_non_null(ws);
+  solver_result r;
+  assert_int_equal(solver_solve(q, NULL, ws, &r, &err), HEXI_OK);
+  assert_int_equal(r.status, SOLVER_MAX_ITER);
+  assert_int_equal(r.method, SOLVER_FAST);
+  assert_int_equal(r.ninfeasible_row, 0);
+  solver_workspace_destroy(ws);
   solver_problem_destroy(q);
   solver_problem_destroy(p);
 }

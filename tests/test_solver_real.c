@@ -6,8 +6,9 @@
  * carry the load at strength and the weak residuals carry the rest, with activations of 7
  * to 18. The fast path used to stall on them, and GLPK's scaled LPs called them infeasible or
  * failed; they are kept as problem JSON under tests/data/ (dumped with
- * solver_problem_write_json). Checks: fast == Ipopt and both optimal, cold and warm; the
- * phase-1 LP finds them feasible; the min/max LP meets the equations and is no larger than
+ * solver_problem_write_json). Checks: fast == Ipopt and both optimal, cold and warm; cut
+ * off, the fast path alone says max_iter and the frame policy's phase-1 LP finds them
+ * feasible; the min/max LP meets the equations and is no larger than
  * the largest activation of any admissible point, and Ipopt finds the same min/max optimum.
  * A fourth frame comes from the balanced squat bundled now (t = 1.6 s, every activation
  * below 0.42): the fast path used to reach a scaled residual of 2e-11, just above its
@@ -56,7 +57,8 @@ static void assert_kkt(const solver_result *r) {
   assert_true(r->kkt_complementarity <= KKT_TOL);
 }
 
-/* Solve p with method in ws; copy activations into act (n) and return the result. */
+/* Solve p with method in ws through the frame policy (solver_solve_frame, as hexi id and
+ * studies do); copy activations into act (n) and return the result. */
 static solver_result solve(const solver_problem *p, solver_workspace *ws, solver_method method, int max_iter,
                            double *act) {
   solver_options opt = solver_options_default();
@@ -65,7 +67,7 @@ static solver_result solve(const solver_problem *p, solver_workspace *ws, solver
   solver_result r;
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_solve(p, &opt, ws, &r, &err), HEXI_OK);
+  assert_int_equal(solver_solve_frame(p, &opt, ws, &r, NULL, &err), HEXI_OK);
   if (act) memcpy(act, r.activation, sizeof(double) * (size_t)p->n);
   return r;
 }
@@ -111,9 +113,25 @@ static void phase1_finds_feasible(void **state) {
   for (int k = 0; k < NFRAME; k++) {
     solver_problem *p = load(k);
     solver_workspace *ws = workspace(p);
-    solver_result r = solve(p, ws, SOLVER_FAST, CUT_OFF_ITER, NULL);
+    /* the fast path alone stops short and says so */
+    solver_options opt = solver_options_default();
+    opt.max_iter = CUT_OFF_ITER;
+    solver_result r;
+    hexi_error err;
+    hexi_error_clear(&err);
+    assert_int_equal(solver_solve(p, &opt, ws, &r, &err), HEXI_OK);
+    assert_int_equal(r.status, SOLVER_MAX_ITER);
+    assert_int_equal(r.method, SOLVER_FAST);
+    assert_int_equal(r.iterations, CUT_OFF_ITER);
+    /* the policy, from the same cold start: the phase-1 LP finds the frame feasible, Ipopt
+     * solves it, and the iterations add both counts */
+    solver_workspace_reset(ws);
+    int fell_back = 0;
+    assert_int_equal(solver_solve_frame(p, &opt, ws, &r, &fell_back, &err), HEXI_OK);
+    assert_int_equal(fell_back, 1);
     assert_int_equal(r.status, SOLVER_OPTIMAL);
     assert_int_equal(r.method, SOLVER_IPOPT);
+    assert_true(r.iterations > CUT_OFF_ITER);
     assert_int_equal(r.ninfeasible_row, 0);
     assert_true(r.kkt_primal <= KKT_TOL);
     solver_workspace_destroy(ws);
