@@ -4,9 +4,17 @@
 file(GLOB test_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
 set(HEXI_TEST_TMP "${CMAKE_BINARY_DIR}/test-tmp")
 file(MAKE_DIRECTORY "${HEXI_TEST_TMP}")
+# Tests that audit allocations link alloc_count.c, which interposes malloc and friends (or
+# uses ASan's allocation hooks): only these, since it replaces the allocator of the whole
+# executable.
+set(HEXI_ALLOC_COUNT_TESTS test_solver_alloc)
+set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/alloc_count.c" PROPERTIES COMPILE_OPTIONS -fno-builtin)
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} "${CMAKE_CURRENT_SOURCE_DIR}/support.c")
+  if(name IN_LIST HEXI_ALLOC_COUNT_TESTS)
+    target_sources(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/alloc_count.c")
+  endif()
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE ${HEXI_LIBS} PkgConfig::CMOCKA)
   target_compile_definitions(${name} PRIVATE
