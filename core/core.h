@@ -208,7 +208,7 @@ void hexi_arena_destroy(hexi_arena *arena); /* accepts NULL */
 /* ---------------------------------------------------------------- library calls
  *
  * Calls into third-party numerical libraries (Ipopt, GLPK) are bracketed by these, so an
- * allocation audit (tests/solver/test_study_alloc.c interposes malloc) can tell what hexi
+ * allocation audit (tests/alloc_count.c interposes malloc) can tell what hexi
  * allocates from the working memory a library allocates inside one call. Per thread. */
 void hexi_library_call_begin(void);
 void hexi_library_call_end(void);

@@ -1,5 +1,7 @@
-/* Workspaces and the solve entry point: dispatch to the fast path, Ipopt or the LP, then
- * fill the KKT residuals the same way for every method. */
+/* Workspaces, the solve of one method, and the frame policy (which method follows which):
+ * solver_solve runs the method asked for; solver_solve_frame is the one place that decides
+ * what happens when the fast path does not finish. Both fill the KKT residuals the same way
+ * for every method. */
 #include "solver/solver_internal.h"
 
 #include <stdlib.h>
@@ -12,103 +14,75 @@ void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda
 
 void solver_workspace_destroy(solver_workspace *ws) {
   if (!ws) return;
-  double *dbl[] = {ws->f,     ws->activation, ws->lambda, ws->rscale, ws->rowmax,  ws->dsc,     ws->bval,  ws->lam,
-                   ws->lam_try, ws->dlam,     ws->grad,   ws->grad_try, ws->zg,     ws->x,     ws->rhs,
-                   ws->tval,  ws->act_try,    ws->H, ws->Zt, ws->bt, ws->gt, ws->ga,      ws->Hk,      ws->HZ,      ws->A,     ws->A_prev, ws->AR,
-                   ws->tau,   ws->Q,          ws->work,   ws->lambda_prev, ws->lambda_prev2};
-  for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++) free(dbl[i]);
-  free(ws->infeasible_row);
-  free(ws->group_start);
-  free(ws->group_col);
-  free(ws->keys);
-  free(ws->pat_col_start);
-  free(ws->pat_kind);
-  free(ws->pat_row);
-  free(ws->gbuf);
-  free(ws->hmark);
-  free(ws->bt_off);
-  free(ws->gidx);
-  free(ws->colpos);
-  free(ws->other_col);
-  free(ws->hpat_start);
-  free(ws->hpat_row);
-  free(ws->free_col);
-  free(ws->jpvt);
+  solver_ipopt_state_destroy(ws->ipopt);
+  solver_lp_state_destroy(ws->lp);
+  hexi_arena_destroy(ws->arena);
   free(ws);
 }
 
-static double *dalloc(size_t count, int *ok) {
-  double *p = calloc(count ? count : 1, sizeof *p);
-  if (!p) *ok = 0;
-  return p;
-}
+/* count doubles or ints from the workspace's arena a (zeroed; count 0 gives a valid pointer) */
+#define WS_DOUBLES(count) hexi_arena_alloc(a, (size_t)(count), sizeof(double))
+#define WS_INTS(count) hexi_arena_alloc(a, (size_t)(count), sizeof(int))
 
 solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error *err) {
-  if (!prob || prob->m < 1 || prob->n < 1) {
-    hexi_fail(err, HEXI_EINPUT, "a workspace needs a problem with m >= 1 equations and n >= 1 unknowns");
+  if (!prob) {
+    hexi_fail(err, HEXI_EINPUT, "a workspace needs a problem");
     return NULL;
   }
+  if (solver_problem_check_pattern(prob, err)) return NULL;
+  int m = prob->m, n = prob->n, nnz = prob->col_start[n];
+  struct solver_colkey *keys = malloc(sizeof *keys * (size_t)n); /* scratch of the pattern analysis */
+  unsigned char *hmark = malloc((size_t)m * m);
   solver_workspace *ws = calloc(1, sizeof *ws);
-  if (!ws) goto oom;
-  int m = prob->m, n = prob->n, nnz = prob->nnz, ok = 1;
-  int nfree = 0;
-  for (int i = 0; i < n; i++) nfree += prob->kind[i] == SOLVER_FREE;
+  hexi_arena *a = ws ? hexi_arena_create(0) : NULL;
+  if (!keys || !hmark || !a) goto oom;
+  ws->arena = a;
   ws->m = m;
   ws->n = n;
   ws->nnz = nnz;
-  ws->nfree_max = nfree;
-  size_t mm = (size_t)m * m, mf = (size_t)m * (nfree ? nfree : 1);
-  ws->f = dalloc(n, &ok);
-  ws->activation = dalloc(n, &ok);
-  ws->lambda = dalloc(m, &ok);
-  ws->rscale = dalloc(m, &ok);
-  ws->rowmax = dalloc((size_t)SOLVER_ROWMAX_COPIES * m, &ok);
-  ws->dsc = dalloc(m, &ok);
-  ws->bval = dalloc(nnz, &ok);
-  ws->lam = dalloc(m, &ok);
-  ws->lam_try = dalloc(m, &ok);
-  ws->dlam = dalloc(m, &ok);
-  ws->grad = dalloc(m, &ok);
-  ws->grad_try = dalloc(m, &ok);
-  ws->zg = dalloc(m, &ok);
-  ws->x = dalloc(m, &ok);
-  ws->rhs = dalloc(m, &ok);
-  ws->tval = dalloc(n, &ok);
-  ws->act_try = dalloc(n, &ok);
-  ws->H = dalloc(mm, &ok);
-  ws->Hk = dalloc(mm, &ok);
-  ws->HZ = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
-  ws->Zt = dalloc((size_t)m * (m + SOLVER_PAD4), &ok);
-  ws->bt = dalloc(nnz, &ok);
-  ws->gt = dalloc(n, &ok);
-  ws->ga = dalloc((size_t)n + SOLVER_PAD4, &ok);
-  ws->bt_off = calloc((size_t)n + 1, sizeof(int));
-  ws->gidx = calloc((size_t)n, sizeof(int));
-  ws->colpos = calloc((size_t)n, sizeof(int));
-  ws->other_col = calloc((size_t)n, sizeof(int));
-  ws->hmark = calloc(mm, 1);
-  ws->hpat_start = calloc((size_t)m + 1, sizeof(int));
-  ws->hpat_row = calloc(mm, sizeof(int));
-  ws->A = dalloc(mf, &ok);
-  ws->A_prev = dalloc(mf, &ok);
-  ws->AR = dalloc(mf, &ok);
-  ws->tau = dalloc(m, &ok);
-  ws->Q = dalloc(mm, &ok);
-  ws->lambda_prev = dalloc(m, &ok);
-  ws->lambda_prev2 = dalloc(m, &ok);
-  ws->infeasible_row = calloc((size_t)m, sizeof *ws->infeasible_row);
-  ws->free_col = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->free_col);
-  ws->jpvt = calloc((size_t)(nfree ? nfree : 1), sizeof *ws->jpvt);
-  ws->group_start = calloc((size_t)n + 1, sizeof(int));
-  ws->group_col = calloc((size_t)n, sizeof(int));
-  ws->keys = calloc((size_t)n, sizeof *ws->keys);
-  ws->pat_col_start = calloc((size_t)n + 1, sizeof(int));
-  ws->pat_kind = calloc((size_t)n, sizeof(int));
-  ws->pat_row = calloc((size_t)nnz + 1, sizeof(int));
-  ws->gbuf = dalloc((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2), &ok);
-  if (!ok || !ws->infeasible_row || !ws->free_col || !ws->jpvt || !ws->group_start || !ws->group_col || !ws->keys ||
-      !ws->pat_col_start || !ws->pat_kind || !ws->pat_row || !ws->hmark || !ws->bt_off || !ws->gidx || !ws->colpos || !ws->other_col || !ws->hpat_start || !ws->hpat_row)
-    goto oom;
+  int nfree = 0;
+  for (int i = 0; i < n; i++) nfree += prob->kind[i] == SOLVER_FREE && prob->col_start[i + 1] > prob->col_start[i];
+  size_t mm = (size_t)m * m, mf = (size_t)m * (nfree ? nfree : 1), mp = (size_t)m * (m + SOLVER_PAD4);
+  ws->pat_col_start = WS_INTS(n + 1);
+  ws->pat_row = WS_INTS(nnz);
+  ws->pat_kind = WS_INTS(n);
+  ws->f = WS_DOUBLES(n);
+  ws->activation = WS_DOUBLES(n);
+  ws->lambda = WS_DOUBLES(m);
+  ws->infeasible_row = WS_INTS(m);
+  ws->rscale = WS_DOUBLES(m);
+  ws->rowmax = WS_DOUBLES((size_t)SOLVER_ROWMAX_COPIES * m);
+  ws->dsc = WS_DOUBLES(m);
+  ws->bval = WS_DOUBLES(nnz);
+  ws->free_col = WS_INTS(nfree);
+  ws->empty_unil = WS_INTS(n);
+  double **mvec[] = {&ws->lam, &ws->lam_try, &ws->dlam, &ws->grad, &ws->grad_try, &ws->zg, &ws->x, &ws->rhs,
+                     &ws->tau, &ws->lambda_prev, &ws->lambda_prev2};
+  for (size_t k = 0; k < sizeof mvec / sizeof mvec[0]; k++) *mvec[k] = WS_DOUBLES(m);
+  ws->tval = WS_DOUBLES(n);
+  ws->act_try = WS_DOUBLES(n);
+  ws->H = WS_DOUBLES(mm);
+  ws->Hk = WS_DOUBLES(mm);
+  ws->HZ = WS_DOUBLES(mp);
+  ws->Zt = WS_DOUBLES(mp);
+  ws->A = WS_DOUBLES(mf);
+  ws->A_prev = WS_DOUBLES(mf);
+  ws->AR = WS_DOUBLES(mf);
+  ws->jpvt = WS_INTS(nfree);
+  ws->Q = WS_DOUBLES(mm);
+  ws->group_start = WS_INTS(n + 1);
+  ws->group_col = WS_INTS(n);
+  ws->bt = WS_DOUBLES(nnz);
+  ws->bt_off = WS_INTS(n + 1);
+  ws->gt = WS_DOUBLES(n);
+  ws->ga = WS_DOUBLES((size_t)n + SOLVER_PAD4);
+  ws->gidx = WS_INTS(n);
+  ws->colpos = WS_INTS(n);
+  ws->other_col = WS_INTS(n);
+  ws->gbuf = WS_DOUBLES((size_t)SOLVER_GROUP_MAX_LEN * (SOLVER_GROUP_MAX_LEN + 2));
+  ws->hpat_start = WS_INTS(m + 1);
+  ws->hpat_row = WS_INTS(mm);
+  if (hexi_arena_failed(a)) goto oom;
   /* LAPACK work size: the larger of the queries for dgeqp3 (m x nfree) and dorgqr (m x m). */
   {
     int info, lq = -1, nf = nfree ? nfree : 1;
@@ -116,11 +90,21 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
     dgeqp3_(&m, &nf, ws->A, &m, ws->jpvt, ws->tau, &q1, &lq, &info);
     dorgqr_(&m, &m, &m, ws->Q, &m, ws->tau, &q2, &lq, &info);
     ws->lwork = (int)fmax(fmax(q1, q2), 3.0 * (m + nf) + 1);
-    ws->work = dalloc((size_t)ws->lwork, &ok);
-    if (!ok) goto oom;
+    ws->work = WS_DOUBLES(ws->lwork);
   }
+  ws->ipopt = solver_ipopt_state_create(a, prob);
+  ws->lp = solver_lp_state_create(a, prob);
+  if (!ws->ipopt || !ws->lp || hexi_arena_failed(a)) goto oom;
+  memcpy(ws->pat_col_start, prob->col_start, sizeof(int) * (size_t)(n + 1));
+  memcpy(ws->pat_row, prob->row, sizeof(int) * (size_t)nnz);
+  memcpy(ws->pat_kind, prob->kind, sizeof(int) * (size_t)n);
+  solver_fast_analyse(prob, ws, keys, hmark);
+  free(keys);
+  free(hmark);
   return ws;
 oom:
+  free(keys);
+  free(hmark);
   solver_workspace_destroy(ws);
   hexi_fail(err, HEXI_ECOMPUTE, "out of memory creating a solver workspace for %d equations and %d unknowns",
             prob->m, prob->n);
@@ -131,39 +115,58 @@ void solver_workspace_reset(solver_workspace *ws) {
   if (ws) ws->have_prev = ws->have_prev2 = ws->chol_valid = 0;
 }
 
-hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
-                         solver_result *res, hexi_error *err) {
-  solver_options opt = opt_in ? *opt_in : solver_options_default();
+/* Whether prob has the pattern ws was made for: sizes and the number of entries on every
+ * solve (cheap), the whole pattern only in debug builds. */
+static hexi_status check_fits(const solver_problem *prob, const solver_workspace *ws, hexi_error *err) {
+  if (!prob) return hexi_fail(err, HEXI_EINPUT, "no problem given");
+  int fits = prob->m == ws->m && prob->n == ws->n && prob->col_start && prob->col_start[prob->n] == ws->nnz;
+#ifndef NDEBUG
+  fits = fits && !memcmp(prob->col_start, ws->pat_col_start, sizeof(int) * (size_t)(ws->n + 1)) &&
+         !memcmp(prob->row, ws->pat_row, sizeof(int) * (size_t)ws->nnz) &&
+         !memcmp(prob->kind, ws->pat_kind, sizeof(int) * (size_t)ws->n);
+#endif
+  if (!fits)
+    return hexi_fail(err, HEXI_EINPUT,
+                     "the problem (m %d, n %d, %d entries) does not have the pattern of the workspace (m %d, n %d, %d "
+                     "entries); a workspace solves the problems of the pattern it was created for",
+                     prob->m, prob->n, prob->col_start ? prob->col_start[prob->n] : 0, ws->m, ws->n, ws->nnz);
+  return HEXI_OK;
+}
+
+/* Check prob and opt, and point res at the workspace's arrays. */
+static hexi_status solve_begin(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                               solver_options *opt, solver_result *res, hexi_error *err) {
+  *opt = opt_in ? *opt_in : solver_options_default();
   memset(res, 0, sizeof *res);
   res->status = SOLVER_ERROR;
   if (!ws) return hexi_fail(err, HEXI_EINPUT, "no solver workspace given");
-  hexi_status st = solver_problem_check(prob, err);
+  hexi_status st = check_fits(prob, ws, err);
+  if (!st) st = solver_problem_check_values(prob, err);
   if (st) return st;
-  int nfree = 0;
-  for (int i = 0; i < prob->n; i++) nfree += prob->kind[i] == SOLVER_FREE;
-  if (prob->m != ws->m || prob->n != ws->n || prob->col_start[prob->n] > ws->nnz || nfree > ws->nfree_max)
-    return hexi_fail(err, HEXI_EINPUT,
-                     "problem (m %d, n %d, %d entries, %d free) does not fit the workspace (m %d, n %d, %d entries, "
-                     "%d free); create a workspace for it",
-                     prob->m, prob->n, prob->col_start[prob->n], nfree, ws->m, ws->n, ws->nnz, ws->nfree_max);
-  if (opt.max_iter < 1) opt.max_iter = 1;
-  if (!(opt.tol > 0)) opt.tol = solver_options_default().tol;
+  if (opt->max_iter < 1) opt->max_iter = 1;
+  if (!(opt->tol > 0)) opt->tol = solver_options_default().tol;
   res->n = prob->n;
   res->m = prob->m;
   res->f = ws->f;
   res->activation = ws->activation;
   res->multiplier = ws->lambda;
   res->infeasible_row = ws->infeasible_row;
-  res->method = opt.method;
-  double t0 = hexi_now();
-  if (opt.method == SOLVER_IPOPT) st = solver_ipopt_solve(prob, &opt, ws, res, err);
-  else if (prob->criterion.type == SOLVER_MINMAX) st = solver_lp_minmax(prob, ws, res, err);
-  else st = solver_fast_poly(prob, &opt, ws, res, err);
-  if (st) {
-    res->status = SOLVER_ERROR;
-    ws->have_prev = ws->have_prev2 = 0;
-    return st;
-  }
+  res->method = opt->method;
+  return HEXI_OK;
+}
+
+/* The method opt asks for, alone: Ipopt, the min/max LP, or the fast polynomial path. */
+static hexi_status run_method(const solver_problem *prob, const solver_options *opt, solver_workspace *ws,
+                              solver_result *res, hexi_error *err) {
+  res->method = opt->method;
+  if (opt->method == SOLVER_IPOPT) return solver_ipopt_solve(prob, opt, ws, 1, res, err);
+  if (prob->criterion.type == SOLVER_MINMAX) return solver_lp_minmax(prob, ws, res, err);
+  return solver_fast_poly(prob, opt, ws, res, err);
+}
+
+/* After the method(s): activations, KKT residuals, time, and the warm start for the next
+ * solve (the multipliers of an optimal result; none after any other). */
+static void solve_end(const solver_problem *prob, solver_workspace *ws, solver_result *res, double t0) {
   for (int i = 0; i < prob->n; i++)
     ws->activation[i] =
         prob->kind[i] == SOLVER_UNILATERAL && prob->strength[i] > 0 ? ws->f[i] / prob->strength[i] : 0.0;
@@ -171,7 +174,7 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
              &res->kkt_complementarity);
   double dn = 0;
   for (int j = 0; j < prob->m; j++) dn += prob->d[j] * prob->d[j];
-  res->reaction_residual = opt.method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
+  res->reaction_residual = res->method == SOLVER_FAST ? res->kkt_primal * fmax(1.0, sqrt(dn)) : 0.0;
   res->solve_ms = 1e3 * (hexi_now() - t0);
   if (res->status == SOLVER_OPTIMAL) {
     ws->have_prev2 = ws->have_prev;
@@ -181,22 +184,72 @@ hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_i
   } else {
     ws->have_prev = ws->have_prev2 = 0;
   }
+}
+
+hexi_status solver_solve(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
+                         solver_result *res, hexi_error *err) {
+  solver_options opt;
+  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
+  if (st) return st;
+  double t0 = hexi_now();
+  st = run_method(prob, &opt, ws, res, err);
+  if (st) {
+    res->status = SOLVER_ERROR;
+    ws->have_prev = ws->have_prev2 = 0;
+    return st;
+  }
+  solve_end(prob, ws, res, t0);
   return HEXI_OK;
 }
 
+/* The frame policy. The method asked for runs first. When it is the fast path and it does
+ * not finish:
+ *   - the polynomial dual Newton stopped short (max_iter): the phase-1 LP decides — rows it
+ *     cannot balance make the result infeasible (named, with the LP's closest forces and the
+ *     fast path's multipliers; iterations of both); a feasible frame goes to Ipopt;
+ *   - a numerical failure of the fast path, of the phase-1 LP or of the min/max LP: Ipopt
+ *     (which then runs its own infeasibility diagnosis if it fails);
+ *   - the min/max LP's own diagnosis (infeasible) stands.
+ * A frame that went to Ipopt says method ipopt, its iterations add the fast path's (not the
+ * phase-1 LP's) to Ipopt's, and *fell_back = 1. After any frame the fast path did not finish
+ * the warm start is forgotten: the next frame starts cold. */
 hexi_status solver_solve_frame(const solver_problem *prob, const solver_options *opt_in, solver_workspace *ws,
                                solver_result *res, int *fell_back, hexi_error *err) {
-  solver_options opt = opt_in ? *opt_in : solver_options_default();
-  hexi_status st = solver_solve(prob, &opt, ws, res, err);
-  int fast = opt.method == SOLVER_FAST;
-  if (fast && (st == HEXI_ECOMPUTE || (!st && res->status != SOLVER_OPTIMAL))) {
-    /* the reference solver for the frames the fast path does not finish */
-    solver_options ref = opt;
-    ref.method = SOLVER_IPOPT;
-    hexi_error_clear(err);
-    st = solver_solve(prob, &ref, ws, res, err);
-    solver_workspace_reset(ws);
+  solver_options opt;
+  if (fell_back) *fell_back = 0;
+  hexi_status st = solve_begin(prob, opt_in, ws, &opt, res, err);
+  if (st) return st;
+  double t0 = hexi_now();
+  st = run_method(prob, &opt, ws, res, err);
+  int fast = opt.method == SOLVER_FAST, to_ipopt = 0, unfinished = 0;
+  if (fast) {
+    int method_iter = res->iterations, diagnose = 1;
+    to_ipopt = st == HEXI_ECOMPUTE;
+    if (!st && res->status == SOLVER_MAX_ITER && prob->criterion.type == SOLVER_POLYNOMIAL) {
+      int feasible = 1;
+      st = solver_lp_phase1(prob, ws, res, &feasible, err);
+      if (!st && !feasible) res->status = SOLVER_INFEASIBLE;
+      to_ipopt = st == HEXI_ECOMPUTE || (!st && feasible);
+      diagnose = st != HEXI_OK; /* the LP found the frame feasible: Ipopt need not ask again */
+    }
+    if (to_ipopt) {
+      solver_options ref = opt;
+      ref.method = SOLVER_IPOPT;
+      hexi_error_clear(err);
+      res->method = SOLVER_IPOPT;
+      res->ninfeasible_row = 0;
+      st = solver_ipopt_solve(prob, &ref, ws, diagnose, res, err);
+      res->iterations += method_iter;
+    }
+    unfinished = to_ipopt || st || res->status != SOLVER_OPTIMAL;
   }
-  if (fell_back) *fell_back = !st && fast && res->method == SOLVER_IPOPT;
+  if (st) {
+    res->status = SOLVER_ERROR;
+    ws->have_prev = ws->have_prev2 = 0;
+  } else {
+    solve_end(prob, ws, res, t0);
+  }
+  if (unfinished) solver_workspace_reset(ws);
+  if (fell_back) *fell_back = !st && to_ipopt;
   return st;
 }

@@ -508,8 +508,8 @@ static hexi_status net_frame(study *s, int f, hexi_error *err) {
   return HEXI_OK;
 }
 
-/* Recruitment of frame f through eq (filled), with the fast -> Ipopt fallback of
- * solver_solve_frame (counted also when the fast solve handed the frame to Ipopt itself). */
+/* Recruitment of frame f through eq (filled), by the solver's frame policy
+ * (solver_solve_frame: fast, then the phase-1 LP or Ipopt; the Ipopt frames counted). */
 static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
   const body_model *m = s->model;
   study_frame *w = s->frame;

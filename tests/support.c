@@ -161,7 +161,7 @@ solver_result test_solve_eq(const body_eq *eq, solver_problem **prob, solver_wor
   if (!*ws) *ws = solver_workspace_create(*prob, &err);
   assert_non_null(*ws);
   solver_result res;
-  if (solver_solve(*prob, NULL, *ws, &res, &err)) fail_msg("%s", err.msg);
+  if (solver_solve_frame(*prob, NULL, *ws, &res, NULL, &err)) fail_msg("%s", err.msg);
   assert_int_equal(res.status, SOLVER_OPTIMAL);
   return res;
 }

@@ -45,7 +45,8 @@ double test_csv_first(const char *path, const char *name);
  * dynamics. */
 void test_tree_inverse_dynamics(const struct body_model *m, const struct body_kin *k, struct body_dyn *d, int nload,
                                 const struct body_load *load, double *tau, double *joint_force, double *joint_moment);
-/* Solve the recruitment of filled equations eq with the fast path (polynomial p = 3); the
+/* Solve the recruitment of filled equations eq with the fast path and the frame policy's
+ * fallback (solver_solve_frame; polynomial p = 3); the
  * solver problem and workspace are made on first use (*prob, *ws NULL) and reused; fails the
  * test unless optimal. The result's arrays belong to *ws. */
 solver_result test_solve_eq(const struct body_eq *eq, solver_problem **prob, solver_workspace **ws);
