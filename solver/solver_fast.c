@@ -44,6 +44,11 @@
 
 void dgeqp3_(const int *m, const int *n, double *a, const int *lda, int *jpvt, double *tau, double *work,
              const int *lwork, int *info);
+void dtzrzf_(const int *m, const int *n, double *a, const int *lda, double *tau, double *work, const int *lwork,
+             int *info);
+void dormrz_(const char *side, const char *trans, const int *m, const int *n, const int *k, const int *l,
+             const double *a, const int *lda, const double *tau, double *c, const int *ldc, double *work,
+             const int *lwork, int *info);
 void dorgqr_(const int *m, const int *n, const int *k, double *a, const int *lda, const double *tau, double *work,
              const int *lwork, int *info);
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info);
@@ -559,14 +564,24 @@ static hexi_status prepare(const solver_problem *p, solver_workspace *ws, hexi_e
     for (int j = c + 1; j < m; j++) ws->Q[(size_t)c * m + j] = ws->AR[(size_t)c * m + j];
   dorgqr_(&m, &m, &kref, ws->Q, &m, ws->tau, ws->work, &ws->lwork, &info);
   if (info) return hexi_fail(err, HEXI_ECOMPUTE, "forming Q of the reaction columns failed (LAPACK info %d)", info);
+  /* Redundant reaction columns (a closed loop of rigid joints): [R11 R12] = [T 0] Z, so that
+   * the reactions can be the minimum-norm ones (recover_reactions), which do not jump between
+   * frames as the pivots change; R12 and the reflectors below the diagonal are no longer needed. */
+  if (rank > 0 && rank < nf) {
+    dtzrzf_(&rank, &nf, ws->AR, &m, ws->tau_z, ws->work, &ws->lwork, &info);
+    if (info) return hexi_fail(err, HEXI_ECOMPUTE, "RZ factorisation of the reaction columns failed (LAPACK info %d)", info);
+  }
   ws->rank = rank;
   ws->nfree_qr = nf;
   ws->qr_valid = 1;
   return HEXI_OK;
 }
 
-/* Reactions by least squares: A f_r = d - B a with the pivoted QR (basic solution: redundant
- * columns, beyond the numerical rank, carry 0). */
+/* Reactions by least squares: A f_r = d - B a with the pivoted QR A P = Q R. With full column
+ * rank that is the one solution; with redundant columns (rank < nfree: a loop of rigid joints,
+ * whose internal forces the equations leave free) the minimum-norm one, y = Z^T [T^-1 c; 0]
+ * with the RZ factors of [R11 R12] — continuous in the coefficients, where a basic solution
+ * would hand the load to whichever columns the pivoting picks. */
 static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   int m = p->m, nf = ws->nfree, r = ws->rank, one = 1;
   for (int i = 0; i < p->n; i++)
@@ -575,7 +590,12 @@ static void recover_reactions(const solver_problem *p, solver_workspace *ws) {
   /* ws->grad = d - B a at the final activations: what the reactions must balance */
   zt_mul(ws->Q, m, r, ws->grad, ws->x);
   dtrsv_("U", "N", "N", &r, ws->AR, &m, ws->x, &one);
-  for (int c = 0; c < r; c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
+  if (r < nf) {
+    int l = nf - r, info = 0;
+    for (int c = r; c < nf; c++) ws->x[c] = 0.0;
+    dormrz_("L", "T", &nf, &one, &r, &l, ws->AR, &m, ws->tau_z, ws->x, &nf, ws->work, &ws->lwork, &info);
+  }
+  for (int c = 0; c < (r < nf ? nf : r); c++) ws->f[ws->free_col[ws->jpvt[c] - 1]] = ws->x[c];
 }
 
 /* The curvature w~ of element i in the Newton matrix: da/dt at max(a, afloor), 0 when the

@@ -38,7 +38,7 @@ struct solver_workspace {
   int *empty_unil;     /* ids of the unilateral unknowns without entries (nempty_unil of n) */
   int nempty_unil;
   /* dual Newton iteration, scaled units */
-  double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m) */
+  double *lam, *lam_try, *dlam, *grad, *grad_try, *zg, *x, *rhs; /* (m; x: max(m, nfree_max)) */
   double *tval, *act_try;                                       /* (n) */
   double *H, *Hk, *HZ;  /* Hessian of the dual in row space (H), reduced (Hk, kd x kd), and (H Z)^T
                          * (HZ, kd x m with rows padded to whole 4-vectors; H itself when there are no
@@ -48,6 +48,8 @@ struct solver_workspace {
   double *AR;          /* dgeqp3 output for A_prev: R above the diagonal, reflectors below (m x nfree) */
   int nfree_qr;        /* number of columns of A_prev */
   double *tau;         /* Householder scalars (m) */
+  double *tau_z;       /* when rank < nfree: scalars of the RZ factorisation [R11 R12] = [T 0] Z that dtzrzf
+                        * leaves in the top rank rows of AR, for the minimum-norm reactions (m) */
   int *jpvt;           /* column pivots, 1-based as LAPACK returns them (nfree) */
   double *Q;           /* orthogonal factor, m x m column-major; columns rank..m-1 span null(A^T) */
   double *work;        /* LAPACK work (lwork) */

@@ -56,9 +56,10 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   ws->bval = WS_DOUBLES(nnz);
   ws->free_col = WS_INTS(nfree);
   ws->empty_unil = WS_INTS(n);
-  double **mvec[] = {&ws->lam, &ws->lam_try, &ws->dlam, &ws->grad, &ws->grad_try, &ws->zg, &ws->x, &ws->rhs,
-                     &ws->tau, &ws->lambda_prev, &ws->lambda_prev2};
+  double **mvec[] = {&ws->lam, &ws->lam_try, &ws->dlam, &ws->grad, &ws->grad_try, &ws->zg, &ws->rhs,
+                     &ws->tau, &ws->tau_z, &ws->lambda_prev, &ws->lambda_prev2};
   for (size_t k = 0; k < sizeof mvec / sizeof mvec[0]; k++) *mvec[k] = WS_DOUBLES(m);
+  ws->x = WS_DOUBLES(m > nfree ? m : nfree); /* also the minimum-norm reactions (nfree) */
   ws->tval = WS_DOUBLES(n);
   ws->act_try = WS_DOUBLES(n);
   ws->H = WS_DOUBLES(mm);

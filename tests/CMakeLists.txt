@@ -7,7 +7,7 @@ file(MAKE_DIRECTORY "${HEXI_TEST_TMP}")
 # Tests that audit allocations link alloc_count.c, which interposes malloc and friends (or
 # uses ASan's allocation hooks): only these, since it replaces the allocator of the whole
 # executable.
-set(HEXI_ALLOC_COUNT_TESTS test_solver_alloc)
+set(HEXI_ALLOC_COUNT_TESTS test_solver_alloc test_study_alloc)
 set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/alloc_count.c" PROPERTIES COMPILE_OPTIONS -fno-builtin)
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)

@@ -350,7 +350,6 @@ static void study(const char *cmd, const char *name, const char *const *files, d
 }
 
 static void run_crouch(void **state) { study("run", "crouch", RUN_FILES, RTOL); }
-static void run_crouch_knee_exo(void **state) { study("run", "crouch_knee_exo", RUN_FILES, RTOL); }
 static void run_squat(void **state) { study("run", "squat", RUN_FILES, RTOL); }
 static void id_crouch(void **state) { study("id", "crouch", ID_FILES, RTOL); }
 static void id_crouch_knee_exo(void **state) { study("id", "crouch_knee_exo", ID_FILES, RTOL); }
@@ -365,13 +364,20 @@ static void id_squat(void **state) { study("id", "squat", ID_FILES, RTOL); }
  * within 2.7e-3 of max(column's largest value, 1 N or N m) (pelvis_tx_force 2.65e-3 N, hip
  * flexion 1.5e-3 of 54 N m), muscle forces within 4.1e-4 of their column's largest. */
 #define MOVED_EXO_PLACEMENT 5e-3
-/* Not comparable: the loop human knee - thigh strap - exoskeleton hinge - rail - shank strap
+/* Moved on purpose: the loop human knee - thigh strap - exoskeleton hinge - rail - shank strap
  * is closed by rigid attachments whose reactions cost nothing, so the equations leave a
- * lateral squeeze around it undetermined: the recruitment's reactions there are one of many
- * (they jumped by up to 215 N between neighbouring frames before and after the move). The
- * tibia compression columns are compared (they do not depend on it). */
+ * lateral squeeze around it undetermined. The recruitment now returns the minimum-norm
+ * reactions (solver_fast.c, recover_reactions), which vary smoothly from frame to frame (at
+ * most 2 N between neighbouring frames of the squat); before, a basic solution put the
+ * squeeze wherever the pivoting of the QR put it (jumps of up to 215 N). Those reactions are
+ * not compared; the tibia compression columns are (they do not depend on the squeeze). */
 static const char *const MOVED_LOOP_REACTIONS[] = {"knee_r", "knee", "shank_rail", "thigh_strap", "shank_strap", NULL};
 
+static void run_crouch_knee_exo(void **state) {
+  undetermined = MOVED_LOOP_REACTIONS;
+  study("run", "crouch_knee_exo", RUN_FILES, RTOL);
+  undetermined = NULL;
+}
 static void run_squat_knee_exo(void **state) {
   undetermined = MOVED_LOOP_REACTIONS;
   study("run", "squat_knee_exo", RUN_FILES, MOVED_EXO_PLACEMENT);

@@ -271,7 +271,9 @@ static void strength_zero_and_untouched(void **state) {
 }
 
 /* Reactions by least squares: unique reactions equal Ipopt's; a duplicated reaction column
- * (redundant) leaves the total the same, and C f = d still holds. */
+ * (redundant, as in a closed loop of rigid joints) leaves the total the same, C f = d still
+ * holds, and the two take the minimum-norm split: half each; a column duplicated at twice the
+ * size (x1 u + x2 (2 u) = t) takes 1/5 and 2/5 of it. */
 static void reactions_least_squares(void **state) {
   solver_example_shape sh = {36, 60, 200, 20, 10, 5000, 0.3};
   solver_problem *p = solver_example_random(&sh, 71);
@@ -291,6 +293,15 @@ static void reactions_least_squares(void **state) {
   assert_true(c.res.reaction_residual < 1e-8 * fmax(1, fabs(p->d[0])) + 1e-7);
   assert_true(fabs(c.f[last] + c.f[n] - a.f[last]) <= 1e-6 * fmax(1, fabs(a.f[last])));
   assert_true(fabs(c.res.objective - a.res.objective) <= 1e-9 * a.res.objective);
+  assert_true(fabs(a.f[last]) > 1e-3); /* the reaction carries something to split */
+  assert_true(fabs(c.f[last] - 0.5 * a.f[last]) <= 1e-6 * fmax(1, fabs(a.f[last])));
+  assert_true(fabs(c.f[n] - 0.5 * a.f[last]) <= 1e-6 * fmax(1, fabs(a.f[last])));
+  for (int e = 0; e < len; e++) q->val[p->col_start[n] + e] *= 2.0;
+  solved d = solve_copy(q, SOLVER_FAST);
+  assert_int_equal(d.res.status, SOLVER_OPTIMAL);
+  assert_true(fabs(d.f[last] - 0.2 * a.f[last]) <= 1e-6 * fmax(1, fabs(a.f[last])));
+  assert_true(fabs(d.f[n] - 0.4 * a.f[last]) <= 1e-6 * fmax(1, fabs(a.f[last])));
+  solved_free(&d);
   solved_free(&a);
   solved_free(&b);
   solved_free(&c);
