@@ -72,6 +72,7 @@ typedef struct solver_problem {
   double *upper;     /* upper bound on activation f_i/N_i, INFINITY when none; ignored for free (n) */
   char **name;       /* name of each unknown, malloc'd by the caller or NULL (n); freed by destroy */
   solver_criterion criterion; /* default polynomial, p = 3 */
+  hexi_arena *arena;         /* owns the arrays above (not the names) */
 } solver_problem;
 
 /* A problem with m equations, n unknowns and room for nnz entries; every array zeroed

@@ -7,21 +7,26 @@
 
 solver_problem *solver_problem_create(int m, int n, int nnz) {
   if (m < 0 || n < 0 || nnz < 0) return NULL;
-  solver_problem *p = calloc(1, sizeof *p);
-  if (!p) return NULL;
+  hexi_arena *a = hexi_arena_create(0);
+  solver_problem *p = hexi_arena_alloc(a, 1, sizeof *p);
+  if (!p) {
+    hexi_arena_destroy(a);
+    return NULL;
+  }
+  p->arena = a;
   p->m = m;
   p->n = n;
   p->nnz = nnz;
-  p->col_start = calloc((size_t)n + 1, sizeof *p->col_start);
-  p->row = calloc((size_t)nnz + 1, sizeof *p->row);
-  p->val = calloc((size_t)nnz + 1, sizeof *p->val);
-  p->d = calloc((size_t)m + 1, sizeof *p->d);
-  p->kind = calloc((size_t)n + 1, sizeof *p->kind);
-  p->strength = calloc((size_t)n + 1, sizeof *p->strength);
-  p->upper = calloc((size_t)n + 1, sizeof *p->upper);
-  p->name = calloc((size_t)n + 1, sizeof *p->name);
-  if (!p->col_start || !p->row || !p->val || !p->d || !p->kind || !p->strength || !p->upper || !p->name) {
-    solver_problem_destroy(p);
+  p->col_start = hexi_arena_alloc(a, (size_t)n + 1, sizeof *p->col_start);
+  p->row = hexi_arena_alloc(a, (size_t)nnz, sizeof *p->row);
+  p->val = hexi_arena_alloc(a, (size_t)nnz, sizeof *p->val);
+  p->d = hexi_arena_alloc(a, (size_t)m, sizeof *p->d);
+  p->kind = hexi_arena_alloc(a, (size_t)n, sizeof *p->kind);
+  p->strength = hexi_arena_alloc(a, (size_t)n, sizeof *p->strength);
+  p->upper = hexi_arena_alloc(a, (size_t)n, sizeof *p->upper);
+  p->name = hexi_arena_alloc(a, (size_t)n, sizeof *p->name);
+  if (hexi_arena_failed(a)) {
+    hexi_arena_destroy(a);
     return NULL;
   }
   for (int i = 0; i < n; i++) {
@@ -36,17 +41,8 @@ solver_problem *solver_problem_create(int m, int n, int nnz) {
 
 void solver_problem_destroy(solver_problem *p) {
   if (!p) return;
-  if (p->name)
-    for (int i = 0; i < p->n; i++) free(p->name[i]);
-  free(p->name);
-  free(p->col_start);
-  free(p->row);
-  free(p->val);
-  free(p->d);
-  free(p->kind);
-  free(p->strength);
-  free(p->upper);
-  free(p);
+  for (int i = 0; i < p->n; i++) free(p->name[i]);
+  hexi_arena_destroy(p->arena);
 }
 
 static const char *unknown_name(const solver_problem *p, int i) {

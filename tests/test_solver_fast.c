@@ -154,16 +154,11 @@ static void strength_range(void **state) {
  * f1 + f2 = 10: f_i = 10 N_i^2 / (N1^2 + N2^2) = (2, 8) N, r = 5 - 8 + 2 = -1 N, and the
  * multiplier of row 1 is d(objective)/d(d1) = 2 d1 / (N1^2 + N2^2) = 0.04 per N. */
 static solver_problem *hand_problem(void) {
-  solver_problem *p = solver_problem_create(2, 3, 4);
+  solver_problem *p = solver_problem_create(2, 3, 5);
   int cs[] = {0, 2, 4, 5};
   int rows[] = {0, 1, 0, 1, 1};
   double vals[] = {1, -1, 1, 1, 1};
   memcpy(p->col_start, cs, sizeof cs);
-  p->nnz = 5;
-  free(p->row);
-  free(p->val);
-  p->row = malloc(sizeof rows);
-  p->val = malloc(sizeof vals);
   memcpy(p->row, rows, sizeof rows);
   memcpy(p->val, vals, sizeof vals);
   p->d[0] = 10;
