@@ -9,12 +9,6 @@
 
 #define CM2_PER_M2 1e4
 
-static cJSON *json_v3(const double v[3]) {
-  cJSON *a = cJSON_CreateArray();
-  for (int k = 0; k < 3; k++) cJSON_AddItemToArray(a, cJSON_CreateNumber(v[k]));
-  return a;
-}
-
 static int print_json(FILE *fp, const char *path, const hexi_mesh *m, const int *count, const double lo[3], const double hi[3],
                       const geom_mesh_stats *s, const geom_repair_report *r, const char *repair) {
   double ext[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
@@ -29,9 +23,9 @@ static int print_json(FILE *fp, const char *path, const hexi_mesh *m, const int 
     cJSON_AddNumberToObject(part, "triangles", count[p]);
     cJSON_AddItemToArray(parts, part);
   }
-  cJSON_AddItemToObject(o, "extents_m", json_v3(ext));
-  cJSON_AddItemToObject(o, "min_m", json_v3(lo));
-  cJSON_AddItemToObject(o, "max_m", json_v3(hi));
+  cJSON_AddItemToObject(o, "extents_m", cJSON_CreateDoubleArray(ext, 3));
+  cJSON_AddItemToObject(o, "min_m", cJSON_CreateDoubleArray(lo, 3));
+  cJSON_AddItemToObject(o, "max_m", cJSON_CreateDoubleArray(hi, 3));
   cJSON_AddNumberToObject(o, "triangles", s->ntri);
   cJSON_AddNumberToObject(o, "vertices", s->nvert);
   cJSON_AddNumberToObject(o, "components", s->ncomponent);

@@ -37,12 +37,6 @@ static void joint_coords(const body_model *m, int j, char *buf, size_t size) {
     }
 }
 
-static cJSON *json_array(const double *v, int n) {
-  cJSON *a = cJSON_CreateArray();
-  for (int k = 0; k < n; k++) cJSON_AddItemToArray(a, cJSON_CreateNumber(v[k]));
-  return a;
-}
-
 static cJSON *json_scaling(const body_subject *s, const body_scale_report *r, const char *sex) {
   cJSON *e = cJSON_CreateObject();
   cJSON_AddStringToObject(e, "law", "length-mass-fat");
@@ -103,7 +97,7 @@ static int print_json(FILE *fp, const char *path, const body_model *m, const bod
       }
     cJSON_AddItemToObject(o, "scaling", e);
   }
-  cJSON_AddItemToObject(o, "gravity_m_s2", json_array(m->gravity, 3));
+  cJSON_AddItemToObject(o, "gravity_m_s2", cJSON_CreateDoubleArray(m->gravity, 3));
   cJSON_AddNumberToObject(o, "skipped_elements", nskipped);
   cJSON *counts = cJSON_AddObjectToObject(o, "counts");
   cJSON_AddNumberToObject(counts, "bodies", m->nbody - 1);
@@ -119,9 +113,9 @@ static int print_json(FILE *fp, const char *path, const body_model *m, const bod
                    m->body_inertia[9 * b + 1], m->body_inertia[9 * b + 2], m->body_inertia[9 * b + 5]};
     cJSON_AddStringToObject(e, "name", m->body_name[b]);
     cJSON_AddNumberToObject(e, "mass_kg", m->body_mass[b]);
-    cJSON_AddItemToObject(e, "mass_center_m", json_array(m->body_com + 3 * b, 3));
-    cJSON_AddItemToObject(e, "inertia_kg_m2", json_array(I, 6));
-    cJSON_AddItemToObject(e, "default_origin_m", json_array(kin->body_p + 3 * b, 3));
+    cJSON_AddItemToObject(e, "mass_center_m", cJSON_CreateDoubleArray(m->body_com + 3 * b, 3));
+    cJSON_AddItemToObject(e, "inertia_kg_m2", cJSON_CreateDoubleArray(I, 6));
+    cJSON_AddItemToObject(e, "default_origin_m", cJSON_CreateDoubleArray(kin->body_p + 3 * b, 3));
     cJSON_AddItemToArray(bodies, e);
   }
   cJSON *joints = cJSON_AddArrayToObject(o, "joints");
@@ -143,7 +137,7 @@ static int print_json(FILE *fp, const char *path, const body_model *m, const bod
     cJSON_AddStringToObject(e, "motion", motion_name(m->coord_motion[c]));
     cJSON_AddStringToObject(e, "unit", m->coord_motion[c] == BODY_TRANSLATIONAL ? "m" : "rad");
     cJSON_AddNumberToObject(e, "default", m->coord_default[c]);
-    cJSON_AddItemToObject(e, "range", json_array(m->coord_range + 2 * c, 2));
+    cJSON_AddItemToObject(e, "range", cJSON_CreateDoubleArray(m->coord_range + 2 * c, 2));
     cJSON_AddBoolToObject(e, "locked", m->coord_locked[c]);
     cJSON_AddBoolToObject(e, "clamped", m->coord_clamped[c]);
     if (m->coord_coupler[c] >= 0)

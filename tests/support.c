@@ -165,3 +165,16 @@ solver_result test_solve_eq(const body_eq *eq, solver_problem **prob, solver_wor
   assert_int_equal(res.status, SOLVER_OPTIMAL);
   return res;
 }
+
+cadin_study *test_read_study(const char *name, const char *text) {
+  const char *path = test_tmp(name);
+  test_write_text(path, text);
+  cadin_study *s = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = cadin_study_read(path, &s, &err);
+  if (st) fprintf(stderr, "%s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+  assert_non_null(s);
+  return s;
+}

@@ -12,7 +12,16 @@
 #include "core/core.h"
 #include "solver/solver.h"
 
+/* Bundled files the tests read (data/ ships them with their licences). */
+#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
+#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
+#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
+#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
+#define STUDIES HEXI_DATA_DIR "/examples/studies"
+#define PIN_SLIDER HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
+
 struct body_model;
+struct cadin_study;
 struct body_kin;
 struct body_dyn;
 struct body_load;
@@ -33,6 +42,9 @@ int test_file_exists(const char *path);
 /* An OpenSim model compiled from path, or from text (named path in messages) when text is
  * not NULL; fails the test on any error. Free with body_model_destroy. */
 struct body_model *test_load_model(const char *path, const char *text);
+/* The study text written to the scratch file name and read (cadin_study_read); fails the test on
+ * any error. Free with cadin_study_free. */
+struct cadin_study *test_read_study(const char *name, const char *text);
 /* Write text to path (replacing it); fails the test when it cannot. */
 void test_write_text(const char *path, const char *text);
 /* Value in the first data row of a CSV file under column name (text columns skipped);

@@ -16,12 +16,8 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define PIN_SLIDER HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define FD_STEP 1e-4     /* s, central differences of positions along a quadratic coordinate path */
 #define FD_VEL_TOL 1e-7  /* m/s or rad/s */
 #define FD_ACC_TOL 2e-5  /* m/s^2 or rad/s^2: h^2 truncation plus eps/h^2 rounding */

@@ -13,10 +13,8 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define EXACT_M 1e-9      /* m: an attachment the exoskeleton can meet exactly */
 #define EXACT_RAD 1e-9    /* rad */
 #define MG_RTOL 1e-9      /* relative: vertical load against the total weight */

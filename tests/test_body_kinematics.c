@@ -15,10 +15,9 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define FIXTURE HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define FIXTURE PIN_SLIDER
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define EXACT 1e-12
 #define FD_STEP 1e-6 /* rad, central differences */
 #define FD_TOL 1e-8  /* m, central-difference error of a smooth length at FD_STEP */

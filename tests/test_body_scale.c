@@ -14,7 +14,6 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 #define EXACT 1e-12 /* relative: a product of a few doubles */
 #define SUBJECT_HEIGHT 1.63 /* m, the thesis' subject */
 #define SUBJECT_MASS 73.8   /* kg */

@@ -11,10 +11,9 @@
 #include "body/body.h"
 #include "cad_in/cad_in.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define FIXTURE HEXI_DATA_DIR "/../tests/data/pin_slider.osim"
+#define FIXTURE PIN_SLIDER
 #define EXACT 1e-12
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG HEXI_DEG
 
 static cadin_osim_model *read_ok(const char *path) {
   hexi_error err;

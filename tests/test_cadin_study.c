@@ -9,32 +9,14 @@
 
 #include "cad_in/cad_in.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
-#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
-#define STUDIES HEXI_DATA_DIR "/examples/studies"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define EXACT 1e-12     /* relative: numbers that are only converted */
 #define STO_RTOL 1e-6   /* relative (of max(|value|, 1 N or N m)): study .sto against the --model form */
 #define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */
 #define BALANCE_TOL 1e-6 /* N or N m: ||C f - d||_inf after a solve */
 #define FIT_TOL 1e-9    /* m or rad: misfit of an exoskeleton that can meet its attachments */
 #define FILTER_FIT_TOL 1e-5 /* rad: filtered exoskeleton coordinates against a placement on the filtered human */
-
-static cadin_study *read_ok(const char *name, const char *text) {
-  const char *path = test_tmp(name);
-  test_write_text(path, text);
-  cadin_study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  hexi_status st = cadin_study_read(path, &s, &err);
-  if (st) fprintf(stderr, "%s\n", err.msg);
-  assert_int_equal(st, HEXI_OK);
-  assert_non_null(s);
-  return s;
-}
 
 /* Read text as a study and expect HEXI_EINPUT with "<file>:<line>:" and want in the message. */
 static void read_bad(const char *text, int line, const char *want) {
@@ -91,7 +73,7 @@ static void reader_every_key(void **state) {
            "  actuator_strength: 250\n"
            "  residuals: {force: 5, moment: 7, body: torso}\n",
            GAIT2392, SQUAT, SQUAT_LOADS, KNEE_EXO, exo_motion);
-  cadin_study *s = read_ok("every.yaml", text);
+  cadin_study *s = test_read_study("every.yaml", text);
   assert_string_equal(s->name, "every_key");
   assert_string_equal(s->model, GAIT2392);
   assert_true(s->has_subject && s->female);
@@ -159,7 +141,7 @@ static void reader_every_key(void **state) {
 /* An empty map: every value unset (the study applies the defaults: test_study.c). */
 static void reader_defaults(void **state) {
   (void)state;
-  cadin_study *s = read_ok("my_study.yml", "{}\n");
+  cadin_study *s = test_read_study("my_study.yml", "{}\n");
   assert_string_equal(s->name, "test_cadin_study-my_study");
   assert_string_equal(s->model, "");
   assert_false(s->has_subject);
@@ -188,7 +170,7 @@ static void reader_defaults(void **state) {
            "loads:\n  - {body: torso, force: [0, -10, 0]}\n"
            "exoskeleton:\n  file: %s\n  attachments:\n    - {name: a, frame: knee_axis, body: femur_r}\n",
            KNEE_EXO);
-  s = read_ok("attach_defaults.yaml", text);
+  s = test_read_study("attach_defaults.yaml", text);
   assert_int_equal(s->load[0].in_ground, 1);
   for (int d = 0; d < 6; d++) assert_int_equal(s->attach[0].constrain[d], 1);
   assert_close(s->attach[0].pose.R[0], 1.0, 0);

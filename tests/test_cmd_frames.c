@@ -7,7 +7,7 @@
 
 #include "cad_in/cad_in.h"
 
-#define PI 3.14159265358979323846
+#define PI HEXI_PI
 
 /* A scratch path that stays valid (test_tmp rotates through a few buffers). */
 static const char *tmp_keep(char buf[4096], const char *name) {

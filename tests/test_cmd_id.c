@@ -13,9 +13,6 @@
 
 #include "body/body.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
 
 /* An ExternalLoads file with only the right plate of the bundled squat, at path: the
  * motion is then out of balance by the left foot's load, which the pelvis residuals carry. */

@@ -10,13 +10,8 @@
 
 #include <cjson/cJSON.h>
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
-#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
-#define STUDIES HEXI_DATA_DIR "/examples/studies"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define EXACT 1e-12     /* relative: numbers that are only converted */
 #define STO_RTOL 1e-6   /* relative (of max(|value|, 1 N or N m)): study .sto against the --model form */
 #define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */

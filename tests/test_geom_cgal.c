@@ -8,7 +8,7 @@
 
 #include "geom/geom.h"
 
-#define PI 3.14159265358979323846
+#define PI HEXI_PI
 #define EXACT 1e-12 /* relative round-off allowed on sums of a few dozen exact terms */
 
 /* ------------------------------------------------------------------ meshes made here */

@@ -9,8 +9,8 @@
 #include "geom/geom.h"
 #include "reports/reports.h"
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 
 static const double R = 0.12, LEN = 0.20;
 

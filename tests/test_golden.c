@@ -21,9 +21,7 @@
 #include <cjson/cJSON.h>
 
 #define GOLDEN HEXI_DATA_DIR "/../tests/data/golden"
-#define STUDIES HEXI_DATA_DIR "/examples/studies"
 #define MOTION HEXI_DATA_DIR "/examples/motion"
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
 
 #define RTOL 1e-9 /* relative, as above: inverse dynamics, kinematics, model data */
 /* Recruitment results (muscle forces, activations, reactions with muscles, objective): the

@@ -12,13 +12,8 @@
 #include "cad_in/cad_in.h"
 #include "study/study.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
-#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
-#define STUDIES HEXI_DATA_DIR "/examples/studies"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
+#define PI HEXI_PI
+#define DEG HEXI_DEG
 #define EXACT 1e-12     /* relative: numbers that are only converted */
 #define STO_RTOL 1e-6   /* relative (of max(|value|, 1 N or N m)): study .sto against the --model form */
 #define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */
@@ -27,23 +22,10 @@
 #define PATH_STEP_S 4e-3   /* s: along the frame's path q + t qd + t^2/2 qdd (not the placement's own step) */
 #define PATH_GAP_TOL_M 1e-8 /* m: the rates keep the weld shut to third order in t (t^3 = 6.4e-8 s^3; measured 1.8e-9 m) */
 
-static cadin_study *read_ok(const char *name, const char *text) {
-  const char *path = test_tmp(name);
-  test_write_text(path, text);
-  cadin_study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  hexi_status st = cadin_study_read(path, &s, &err);
-  if (st) fprintf(stderr, "%s\n", err.msg);
-  assert_int_equal(st, HEXI_OK);
-  assert_non_null(s);
-  return s;
-}
-
 /* The study given as text, compiled for mode and run; the specification is freed at once
  * (the study owns what it needs). */
 static study *run_mode(const char *name, const char *text, study_mode mode) {
-  cadin_study *spec = read_ok(name, text);
+  cadin_study *spec = test_read_study(name, text);
   study *s = NULL;
   hexi_error err;
   hexi_error_clear(&err);
@@ -211,7 +193,7 @@ static void study_defaults(void **state) {
       {"posture: {knee_angle_r: -30}\nrecruitment:\n  criterion: maxmin\n", 3, "maxmin"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    cadin_study *spec = read_ok("bad_recruitment.yaml", bad[i].text);
+    cadin_study *spec = test_read_study("bad_recruitment.yaml", bad[i].text);
     study *t = NULL;
     hexi_error err;
     hexi_error_clear(&err);

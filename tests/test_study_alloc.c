@@ -15,10 +15,6 @@
 #include "cad_in/cad_in.h"
 #include "study/study.h"
 
-#define GAIT2392 HEXI_DATA_DIR "/models/gait2392_thelen2003muscle.osim"
-#define SQUAT HEXI_DATA_DIR "/examples/motion/squat.mot"
-#define SQUAT_LOADS HEXI_DATA_DIR "/examples/motion/squat_external_loads.xml"
-#define KNEE_EXO HEXI_DATA_DIR "/examples/exo/knee_exo.yaml"
 /* N or N m: ||C f - d||_inf of the recruitment and the net forces; the fast path may stop at its
  * roundoff floor (docs/solver.md), 1.75e-5 N on the exoskeleton's frames, 2e-8 of body weight */
 #define BALANCE_TOL 1e-4
