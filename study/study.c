@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* One worker's frame data: created with the study, reused frame after frame. */
-struct study_frame {
+/* One worker's time-frame data: created with the study, reused frame after frame. */
+struct study_worker {
   body_kin *kin;
   body_dyn *dyn;
   body_eq *eq_net;              /* net_forces = 1 */
@@ -22,7 +22,7 @@ struct study_frame {
   int warnings_start;           /* the equations' degenerate-frame count when the run began */
 };
 
-static void frame_destroy(study_frame *w) {
+static void worker_destroy(study_worker *w) {
   if (!w) return;
   body_kin_destroy(w->kin);
   body_dyn_destroy(w->dyn);
@@ -35,7 +35,7 @@ static void frame_destroy(study_frame *w) {
 
 void study_destroy(study *s) {
   if (!s) return;
-  frame_destroy(s->frame);
+  worker_destroy(s->worker);
   body_exo_destroy(s->exo);
   body_external_destroy(s->external);
   body_model_destroy(s->model);
@@ -367,7 +367,7 @@ void study_problem_update(const body_eq *eq, solver_problem *p) {
 
 static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
   const body_model *m = s->model;
-  study_frame *w = s->frame = alloc(s, 1, sizeof *s->frame);
+  study_worker *w = s->worker = alloc(s, 1, sizeof *s->worker);
   if (!w) return oom(s, err);
   w->kin = body_kin_create(m);
   w->dyn = body_dyn_create(m);
@@ -465,7 +465,7 @@ hexi_status study_create(const cadin_study *spec, study_mode mode, const char *d
 /* Place the exoskeleton at frame f (its fitted coordinates and their rates written into the
  * frame's q, qd, qdd; kin left at the frame's kinematics); keeps the worst misfit. */
 static hexi_status place(study *s, int f, double *q, double *qd, double *qdd, hexi_error *err) {
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   body_exo_fit fit;
   hexi_error e;
   hexi_error_clear(&e);
@@ -488,7 +488,7 @@ static hexi_status place(study *s, int f, double *q, double *qd, double *qdd, he
 /* Inverse dynamics of frame f through eq_net (filled): net forces, residual, joint loads. */
 static hexi_status net_frame(study *s, int f, hexi_error *err) {
   const body_model *m = s->model;
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   size_t nj = (size_t)m->njoint;
   double *tau = s->tau + (size_t)f * (size_t)m->ncoord, residual = 0.0;
   hexi_status st = body_eq_net_forces(w->eq_net, w->f_net, tau, &residual, err);
@@ -512,7 +512,7 @@ static hexi_status net_frame(study *s, int f, hexi_error *err) {
  * (solver_solve_frame: fast, then the phase-1 LP or Ipopt; the Ipopt frames counted). */
 static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
   const body_model *m = s->model;
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   study_problem_update(w->eq, w->prob);
   solver_result res;
   int fell_back = 0;
@@ -552,7 +552,7 @@ static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
 
 /* Origins and mass centres of every body at frame f. */
 static void body_positions(study *s, int f) {
-  const study_frame *w = s->frame;
+  const study_worker *w = s->worker;
   size_t nb = (size_t)s->model->nbody;
   memcpy(s->body_origin + 3 * nb * (size_t)f, w->kin->body_p, 3 * nb * sizeof *s->body_origin);
   memcpy(s->body_com + 3 * nb * (size_t)f, w->dyn->com_pos, 3 * nb * sizeof *s->body_com);
@@ -560,7 +560,7 @@ static void body_positions(study *s, int f) {
 
 /* The known loads of frame f, in the order external forces, fixed loads, cable points. */
 static void frame_loads(study *s, int f) {
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   int next = s->external ? s->external->nforce : 0;
   if (next) body_external_at(s->external, w->kin, s->time[f], w->load);
   body_fixed_loads_at(s->model, w->kin, w->dyn, s->nfixed, s->fixed, w->load + next);
@@ -568,7 +568,7 @@ static void frame_loads(study *s, int f) {
 }
 
 void study_run_begin(study *s) {
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   s->nfallback = s->nnot_optimal = s->nplaced = 0;
   s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = 0.0;
   s->worst_eq_frame = -1;
@@ -581,7 +581,7 @@ void study_run_begin(study *s) {
 
 hexi_status study_run_frame(study *s, int f, hexi_error *err) {
   const body_model *m = s->model;
-  study_frame *w = s->frame;
+  study_worker *w = s->worker;
   size_t nc = (size_t)m->ncoord;
   if (f < 0 || f >= s->nframe)
     return hexi_fail(err, HEXI_EINPUT, "%s: time frame %d does not exist (0 .. %d)", s->in.source, f, s->nframe - 1);

@@ -79,8 +79,8 @@ typedef struct study_inputs {
   double residual_moment;        /* N m */
 } study_inputs;
 
-/* One worker's frame data: everything a time frame writes, created once (private). */
-typedef struct study_frame study_frame;
+/* One worker's time-frame data: everything a time frame writes, created once (private). */
+typedef struct study_worker study_worker;
 
 /* A compiled study and, after study_run, its results. Per-frame arrays are frame-major:
  * entry (f, i) of an (nframe x k) array is [f k + i]. */
@@ -109,7 +109,7 @@ typedef struct study {
   double lowpass_hz;            /* coordinate filter cut-off used, Hz (0: none; static: 0) */
   double *time;                 /* frame times, s (nframe) */
   double *q, *qd, *qdd;         /* coordinates, rad or m, and their rates (nframe x ncoord) */
-  study_frame *frame;           /* the worker */
+  study_worker *worker;          /* one worker's frame data, created once */
   /* results: inverse dynamics (both modes) */
   double *tau;                  /* net generalized force of every coordinate, N·m (rotational) or N (nframe x ncoord);
                                    coordinates without a net-force column (locked, dependent of a coupler,
