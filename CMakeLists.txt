@@ -103,7 +103,6 @@ add_executable(hexi ${app_srcs})
 foreach(dep ${HEXI_APP_DEPENDS})
   target_link_libraries(hexi PRIVATE hexi_${dep})
 endforeach()
-target_link_libraries(hexi PRIVATE PkgConfig::CJSON)
 target_compile_definitions(hexi PRIVATE HEXI_VERSION="${PROJECT_VERSION}" HEXI_DATA_DIR="${HEXI_DATA_DIR}")
 set_target_properties(hexi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 

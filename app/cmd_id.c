@@ -21,15 +21,16 @@ static hexi_status spec_of(cadin_study *sp, const char *model, const char *motio
   sp->lowpass_hz = lowpass;
   sp->t_from = t0;
   sp->t_to = t1;
-  snprintf(sp->solver, sizeof sp->solver, "%s", method);
+  if (snprintf(sp->solver, sizeof sp->solver, "%s", method) >= (int)sizeof sp->solver)
+    return hexi_fail(err, HEXI_EINPUT, "--solver '%s' is not fast or ipopt", method);
   return HEXI_OK;
 }
 
 int cmd_id(int argc, char **argv) {
   if (cli_study_form(argc, argv)) return cmd_id_study(argc, argv);
   const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
-             *body_path = NULL, *muscle_path = NULL, *reaction_path = NULL, *method_text = STUDY_DEFAULT_SOLVER;
-  double lowpass = BODY_MOTION_LOWPASS_HZ, t0 = -INFINITY, t1 = INFINITY;
+             *body_path = NULL, *muscle_path = NULL, *reaction_path = NULL, *method_text = "";
+  double lowpass = NAN, t0 = -INFINITY, t1 = INFINITY; /* unset: the study applies its defaults */
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   const cli_opt opts[] = {
@@ -106,7 +107,7 @@ int cmd_id(int argc, char **argv) {
   if (!st) st = report_study_outputs(s, nout, what, path, &err);
   if (!st)
     hexi_note("%s: %d frames of %d coordinates, %g .. %g s, coordinates low-passed at %g Hz%s", out_path, s->nframe,
-              s->model->ncoord, s->time[0], s->time[s->nframe - 1], lowpass, lowpass > 0 ? "" : " (no filter)");
+              s->model->ncoord, s->time[0], s->time[s->nframe - 1], s->lowpass_hz, s->lowpass_hz > 0 ? "" : " (no filter)");
   if (!st && s->nfallback)
     hexi_note("%s: %d of %d frames solved by Ipopt after the fast path did not finish", muscle_path, s->nfallback,
               s->nframe);

@@ -28,33 +28,13 @@ int cmd_mesh_info(int argc, char **argv) {
   cadin_mesh_options mo = {unit, part};
   hexi_mesh *mesh = NULL;
   if (cadin_mesh_load(pos[0], &mo, &mesh, &err)) return cli_report("mesh-info", &err);
-  geom_mesh_stats stats;
-  geom_repair_report report;
+  /* everything printed describes the mesh as given; the repair only says what hexi would fix */
+  geom_mesh_inspection in;
   int *count = calloc((size_t)mesh->npart, sizeof *count);
-  if (!count) {
-    hexi_fail(&err, HEXI_ECOMPUTE, "%s: out of memory", pos[0]);
-    goto done;
-  }
-  /* stages: analysis (self-intersections take the time), repair */
-  hexi_progress pr = {0};
-  if (mesh->ntri >= CLI_PROGRESS_MIN_TRIANGLES) {
-    hexi_progress_begin(&pr, pos[0], 2);
-    hexi_progress_update(&pr, 0);
-  }
-  hexi_mesh_part_triangles(mesh, count);
-  if (!geom_mesh_analyse(mesh, &stats, &err)) {
-    if (pr.label) hexi_progress_update(&pr, 1);
-    /* Everything printed describes the mesh as given; the repair (which changes
-     * the mesh, its parts and unit excepted) only says what hexi would fix. */
-    double lo[3], hi[3];
-    hexi_mesh_bounds(mesh, lo, hi);
-    if (!geom_mesh_repair(mesh, &report, &err)) {
-      if (pr.label) hexi_progress_end(&pr);
-      report_mesh_info(stdout, pos[0], mesh, count, lo, hi, &stats, &report, json, &err);
-    }
-  }
-  if (pr.label && err.status && pr.tty && !hexi_log_quiet()) fputc('\n', stderr); /* end the bar */
-done:
+  if (!count) hexi_fail(&err, HEXI_ECOMPUTE, "%s: out of memory", pos[0]);
+  else hexi_mesh_part_triangles(mesh, count);
+  if (count && !geom_mesh_inspect(mesh, pos[0], CLI_PROGRESS_MIN_TRIANGLES, &in, &err))
+    report_mesh_info(stdout, pos[0], mesh, count, in.lo, in.hi, &in.stats, &in.repair, json, &err);
   free(count);
   hexi_mesh_free(mesh);
   if (err.status) return cli_report("mesh-info", &err);

@@ -53,28 +53,17 @@ int cmd_model_info(int argc, char **argv) {
   if (npos == 0) pos[0] = cli_default_model(default_path, sizeof default_path);
   hexi_error err;
   hexi_error_clear(&err);
-  cadin_osim_model *spec = NULL;
   body_model *model = NULL;
   body_kin *kin = NULL;
-  double *q = NULL;
   body_scale_report scaling;
-  if (cadin_osim_read(pos[0], &spec, &err) || (scale && body_scale_subject(spec, &subject, &ref, &scaling, &err)) ||
-      body_model_compile(spec, &model, &err))
-    goto done;
-  kin = body_kin_create(model);
-  q = calloc((size_t)model->ncoord + 1, sizeof *q);
-  if (!kin || !q) {
+  body_model_recipe recipe = {pos[0], scale ? &subject : NULL, &ref, NULL, NULL};
+  body_model_built built = {0, 0, &scaling};
+  if (!body_model_build(&recipe, &model, &built, &err) && !(kin = body_kin_create(model)))
     hexi_fail(&err, HEXI_ECOMPUTE, "out of memory");
-    goto done;
-  }
-  body_model_default_q(model, q);
-  if (body_kinematics(model, q, kin, &err)) goto done;
-  report_model_info(stdout, pos[0], model, kin, spec->nskipped, &subject, scale ? &scaling : NULL, json, &err);
-done:
+  if (!err.status && !body_kinematics_default(model, kin, &err))
+    report_model_info(stdout, pos[0], model, kin, built.nskipped, &subject, built.scaled ? &scaling : NULL, json, &err);
   if (err.status) rc = cli_report("model-info", &err);
-  free(q);
   body_kin_destroy(kin);
   body_model_destroy(model);
-  cadin_osim_free(spec);
   return rc;
 }

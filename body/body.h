@@ -173,6 +173,28 @@ int body_model_muscle(const body_model *model, const char *name);
 /* Default coordinate values into q (ncoord), rad or m. */
 void body_model_default_q(const body_model *model, double *q);
 
+/* What body_model_build makes a model from. */
+typedef struct body_model_recipe {
+  const char *osim_path;                  /* the OpenSim model file */
+  const struct body_subject *subject;     /* scale to this subject (body_scale_subject); NULL: unscaled */
+  const struct body_scale_reference *ref; /* the reference the unscaled model stands for; NULL: the defaults */
+  const cadin_exo *exo;                   /* join this exoskeleton to the human (body_exo_add); NULL: none */
+  const char *subject_source;             /* named before a scaling error ("study.yaml: subject: ..."); NULL: none */
+} body_model_recipe;
+
+/* What body_model_build did. */
+typedef struct body_model_built {
+  int nskipped;                        /* elements of the file skipped (no effect on mechanics) */
+  int scaled;                          /* 1 when scaled */
+  struct body_scale_report *scale;     /* the caller's record of the scaling, filled when scaled; may be NULL */
+} body_model_built;
+
+/* Read the model file, scale it, join the exoskeleton, compile: the steps every command and
+ * study takes, in that order. Errors as cadin_osim_read, body_scale_subject, body_exo_add and
+ * body_model_compile give them. *model is NULL on error. */
+hexi_status body_model_build(const body_model_recipe *recipe, body_model **model, body_model_built *built,
+                             hexi_error *err);
+
 /* Kinematic state for one set of coordinate values: filled by body_kinematics. */
 typedef struct body_kin {
   double *q;             /* coordinate values used, couplers applied, rad or m (ncoord) */
@@ -197,6 +219,8 @@ void body_kin_destroy(body_kin *kin);
  * independent ones in kin->q). Locked coordinates take the given value (the caller sets
  * it). Allocates nothing. HEXI_EINPUT when a value is not finite. */
 hexi_status body_kinematics(const body_model *model, const double *q, body_kin *kin, hexi_error *err);
+/* body_kinematics at the model's default pose (every coordinate at its default value). */
+hexi_status body_kinematics_default(const body_model *model, body_kin *kin, hexi_error *err);
 /* Moment arms r_i = -dL_i/dq of every muscle about coordinate coord (m for a rotational
  * coordinate, dimensionless for a translational one) into arm (nmuscle), analytically from
  * the joint axes (a coordinate that drives couplers moves their dependents too; moving path
@@ -288,8 +312,9 @@ hexi_status body_scale_subject(cadin_osim_model *spec, const body_subject *subje
 /* ================================================================ dynamics
  *
  * Velocities and accelerations of every body from q, qd, qdd through the joint tree
- * (body_dynamics), net generalized forces and joint loads (body_inverse_dynamics), and
- * the Newton–Euler equations C f = d of every segment (solver_eq_*). docs/inverse-dynamics.md.
+ * (body_dynamics), the known loads of a frame, and the Newton–Euler equations C f = d of
+ * every segment (body_eq_*), whose net-force form (body_eq_net_forces) is hexi's inverse
+ * dynamics. docs/inverse-dynamics.md.
  * All vectors in ground components, SI units. */
 
 /* A known load on a body: a force acting at a point plus a free moment (force plates,
@@ -519,7 +544,7 @@ void body_eq_set_extra(body_eq *eq, const body_dyn *dyn, int k, const double for
  * force (N) and moment (N·m, about the joint's child-frame origin) that the parent exerts
  * on the child through the joint's reaction columns, ground axes. Muscles, actuators and
  * couplers are not included: this is the load on the joint's surfaces (with
- * body_joint_compression's sign convention, -force . tibia axis is the compression). */
+ * body_axial_compression's sign convention, -force . tibia axis is the compression). */
 void body_eq_joint_reaction(const body_eq *eq, const double *f, int joint, double force[3], double moment[3]);
 /* Solve equations created with net_forces = 1 (every unknown free): f (n) = the minimum-norm
  * least-squares solution of C f = d (LAPACK dgelsy: complete orthogonal factorisation with
@@ -723,7 +748,7 @@ void body_motion_frames_free(body_motion_frames *frames); /* accepts NULL and ze
 
 /* Zero-lag low-pass of one uniformly sampled signal x (n samples at sample_hz)
  * into y (n; may equal x), as in step 2 above. Errors: cut-off <= 0 or not below
- * Nyquist, n < 1. Exposed for tests and for force-plate data. */
+ * Nyquist, n < 1. Exposed for tests (force plates are used unfiltered, as OpenSim's ID). */
 hexi_status body_lowpass_filtfilt(const double *x, int n, double sample_hz, double cutoff_hz, double *y,
                                    hexi_error *err);
 

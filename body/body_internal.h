@@ -16,6 +16,7 @@ double body_coord_rate(const body_model *model, const body_kin *kin, int other, 
 /* Compile function src into slot f of m (function.c): func_start[f] must be set; sets
  * func_start[f + 1]. func_data must have room for body_func_data_size(src) numbers there. */
 void body_func_compile(body_model *model, int f, const cadin_osim_function *src);
+/* Numbers function src needs in func_data (its innermost function's, multipliers folded). */
 int body_func_data_size(const cadin_osim_function *src);
 
 #endif

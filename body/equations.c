@@ -231,7 +231,6 @@ body_eq *body_eq_create(const body_model *m, const body_eq_options *opt_in, hexi
   eq->col_name = hexi_arena_alloc(arena, (size_t)n, sizeof *eq->col_name);
   eq->block_body = hexi_arena_alloc(arena, (size_t)nblock, sizeof *eq->block_body);
   if (hexi_arena_failed(arena)) goto oom;
-  body_eq *p = eq;
   for (i = 0; i < n; i++) {
     eq->col_kind[i] = BODY_UNILATERAL;
     eq->col_strength[i] = 1.0;
@@ -239,60 +238,60 @@ body_eq *body_eq_create(const body_model *m, const body_eq_options *opt_in, hexi
   }
   int blk = 0;
   for (i = 0; i < n; i++) {
-    p->col_start[i] = 6 * blk;
+    eq->col_start[i] = 6 * blk;
     int nb = column_bodies(m, eq, opt.extra, eq->col_type[i], eq->col_ref[i], list);
     for (int k = 0; k < nb; k++, blk++) {
       eq->block_body[blk] = list[k];
-      for (int r = 0; r < 6; r++) p->row[6 * blk + r] = 6 * (list[k] - 1) + r;
+      for (int r = 0; r < 6; r++) eq->row[6 * blk + r] = 6 * (list[k] - 1) + r;
     }
     int type = eq->col_type[i], ref = eq->col_ref[i], sign = eq->col_sign[i];
     static const char *axis_name[] = {"FX", "FY", "FZ", "MX", "MY", "MZ"};
     char buf[32];
     switch (type) {
     case BODY_COL_MUSCLE:
-      p->col_strength[i] = m->muscle_max_isometric_force[ref];
-      p->col_name[i] = name_of(eq->arena, "%s%s", m->muscle_name[ref], "");
+      eq->col_strength[i] = m->muscle_max_isometric_force[ref];
+      eq->col_name[i] = name_of(eq->arena, "%s%s", m->muscle_name[ref], "");
       break;
     case BODY_COL_ACTUATOR:
       if (eq->net_forces) {
-        p->col_kind[i] = BODY_FREE;
-        p->col_name[i] = name_of(eq->arena, "%s_%s", m->coord_name[ref],
+        eq->col_kind[i] = BODY_FREE;
+        eq->col_name[i] = name_of(eq->arena, "%s_%s", m->coord_name[ref],
                              m->coord_motion[ref] == BODY_TRANSLATIONAL ? "force" : "moment");
         break;
       }
-      p->col_strength[i] = opt.actuator_strength;
-      p->col_name[i] = name_of(eq->arena, "%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
+      eq->col_strength[i] = opt.actuator_strength;
+      eq->col_name[i] = name_of(eq->arena, "%s_actuator%s", m->coord_name[ref], sign > 0 ? "+" : "-");
       break;
     case BODY_COL_RESIDUAL:
-      p->col_strength[i] = ref < 3 ? opt.residual_force : opt.residual_moment;
+      eq->col_strength[i] = ref < 3 ? opt.residual_force : opt.residual_moment;
       snprintf(buf, sizeof buf, "%s%s", axis_name[ref], sign > 0 ? "+" : "-");
-      p->col_name[i] = name_of(eq->arena, "residual_%s_%s", m->body_name[eq->residual_body], buf);
+      eq->col_name[i] = name_of(eq->arena, "residual_%s_%s", m->body_name[eq->residual_body], buf);
       break;
     case BODY_COL_COUPLER:
-      p->col_kind[i] = BODY_FREE;
-      p->col_name[i] = name_of(eq->arena, "coupler_%s%s", m->coupler_name[ref], "");
+      eq->col_kind[i] = BODY_FREE;
+      eq->col_name[i] = name_of(eq->arena, "coupler_%s%s", m->coupler_name[ref], "");
       break;
     case BODY_COL_REACTION:
-      p->col_kind[i] = BODY_FREE;
+      eq->col_kind[i] = BODY_FREE;
       snprintf(buf, sizeof buf, "%d", sign);
-      p->col_name[i] = name_of(eq->arena, "reaction_%s_%s", m->joint_name[ref], buf);
+      eq->col_name[i] = name_of(eq->arena, "reaction_%s_%s", m->joint_name[ref], buf);
       break;
     default: {
       const body_extra_column *x = &opt.extra[ref];
-      p->col_kind[i] = x->kind;
-      p->col_strength[i] = x->strength;
-      p->col_upper[i] = x->upper;
-      p->col_name[i] = name_of(eq->arena, "%s%s", x->name ? x->name : "extra", "");
+      eq->col_kind[i] = x->kind;
+      eq->col_strength[i] = x->strength;
+      eq->col_upper[i] = x->upper;
+      eq->col_name[i] = name_of(eq->arena, "%s%s", x->name ? x->name : "extra", "");
     }
     }
-    if (!p->col_name[i]) goto oom;
+    if (!eq->col_name[i]) goto oom;
   }
-  p->col_start[n] = 6 * blk;
-  eq->row_work = hexi_arena_alloc(arena, (size_t)p->m, sizeof *eq->row_work);
+  eq->col_start[n] = 6 * blk;
+  eq->row_work = hexi_arena_alloc(arena, (size_t)eq->m, sizeof *eq->row_work);
   if (hexi_arena_failed(arena)) goto oom;
   if (eq->net_forces) {
     /* dense C, the right-hand side and dgelsy's work, sized once by a workspace query */
-    int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
+    int rows = eq->m, cols = eq->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
         info = 0, query = -1;
     ldb = ldb > 1 ? ldb : 1;
     double size = 0.0, rcond = NET_RCOND;
@@ -315,15 +314,14 @@ oom:
 static void add_load(body_eq *eq, const body_dyn *d, int col, int b, const double F[3], const double x[3],
                      const double M[3]) {
   if (b <= BODY_GROUND) return;
-  body_eq *p = eq;
-  for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
+  for (int e = eq->col_start[col]; e < eq->col_start[col + 1]; e += 6) {
     if (eq->block_body[e / 6] != b) continue;
     double r[3], t[3];
     hexi_v3_sub(r, x, d->com_pos + 3 * b);
     hexi_v3_cross(t, r, F);
     for (int k = 0; k < 3; k++) {
-      p->val[e + k] += F[k];
-      p->val[e + 3 + k] += t[k] + M[k];
+      eq->val[e + k] += F[k];
+      eq->val[e + 3 + k] += t[k] + M[k];
     }
     return;
   }
@@ -518,14 +516,13 @@ static void fill_muscle(body_eq *eq, const body_kin *k, const body_dyn *d, int c
 
 void body_eq_fill(body_eq *eq, const body_kin *k, body_dyn *d, int nload, const body_load *load) {
   const body_model *m = eq->model;
-  body_eq *p = eq;
   body_net_loads(m, k, d, nload, load);
   for (int b = 1; b < m->nbody; b++)
     for (int r = 0; r < 3; r++) {
-      p->d[6 * (b - 1) + r] = d->body_force[3 * b + r];
-      p->d[6 * (b - 1) + 3 + r] = d->body_moment[3 * b + r];
+      eq->d[6 * (b - 1) + r] = d->body_force[3 * b + r];
+      eq->d[6 * (b - 1) + 3 + r] = d->body_moment[3 * b + r];
     }
-  memset(p->val, 0, (size_t)p->col_start[p->n] * sizeof *p->val);
+  memset(eq->val, 0, (size_t)eq->col_start[eq->n] * sizeof *eq->val);
   int degenerate = 0;
   for (int j = 0; j < m->njoint; j++) degenerate |= !joint_frames(eq, k, j);
   eq->warnings += degenerate;
@@ -559,9 +556,8 @@ void body_eq_fill(body_eq *eq, const body_kin *k, body_dyn *d, int nload, const 
 
 void body_eq_set_extra(body_eq *eq, const body_dyn *d, int x, const double force[3], const double point[3],
                          const double moment[3]) {
-  body_eq *p = eq;
   int col = eq->col_extra + x;
-  memset(p->val + p->col_start[col], 0, (size_t)(p->col_start[col + 1] - p->col_start[col]) * sizeof *p->val);
+  memset(eq->val + eq->col_start[col], 0, (size_t)(eq->col_start[col + 1] - eq->col_start[col]) * sizeof *eq->val);
   double Fn[3], Mn[3];
   hexi_v3_scale(Fn, force, -1.0);
   hexi_v3_scale(Mn, moment, -1.0);
@@ -581,34 +577,32 @@ void body_eq_joint_reaction(const body_eq *eq, const double *f, int joint, doubl
 }
 
 double body_eq_residual(body_eq *eq, const double *f) {
-  const body_eq *p = eq; /* writes only its scratch row_work */
   double *r = eq->row_work, worst = 0.0;
-  for (int j = 0; j < p->m; j++) r[j] = -p->d[j];
-  for (int i = 0; i < p->n; i++)
-    for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++) r[p->row[e]] += p->val[e] * f[i];
-  for (int j = 0; j < p->m; j++) worst = fmax(worst, fabs(r[j]));
+  for (int j = 0; j < eq->m; j++) r[j] = -eq->d[j];
+  for (int i = 0; i < eq->n; i++)
+    for (int e = eq->col_start[i]; e < eq->col_start[i + 1]; e++) r[eq->row[e]] += eq->val[e] * f[i];
+  for (int j = 0; j < eq->m; j++) worst = fmax(worst, fabs(r[j]));
   return worst;
 }
 
 hexi_status body_eq_net_forces(body_eq *eq, double *f, double *tau, double *residual, hexi_error *err) {
-  const body_eq *p = eq;
   const body_model *m = eq->model;
   if (!eq->net_forces)
     return hexi_fail(err, HEXI_EINPUT, "body_eq_net_forces: the equations of model '%s' were not created with "
                      "net_forces = 1", m->name);
-  for (int i = 0; i < p->n; i++)
-    if (p->col_kind[i] != BODY_FREE)
+  for (int i = 0; i < eq->n; i++)
+    if (eq->col_kind[i] != BODY_FREE)
       return hexi_fail(err, HEXI_EINPUT, "body_eq_net_forces: unknown %d ('%s') is not free; inverse dynamics "
-                       "through the equations takes free unknowns only", i, p->col_name[i] ? p->col_name[i] : "");
-  int rows = p->m, cols = p->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
+                       "through the equations takes free unknowns only", i, eq->col_name[i] ? eq->col_name[i] : "");
+  int rows = eq->m, cols = eq->n, lda = rows > 1 ? rows : 1, ldb = rows > cols ? rows : cols, nrhs = 1, rank = 0,
       info = 0;
   ldb = ldb > 1 ? ldb : 1;
   double rcond = NET_RCOND, *A = eq->net_work, *b = A + (size_t)rows * (size_t)cols, *work = b + ldb;
   memset(A, 0, (size_t)rows * (size_t)cols * sizeof *A);
   for (int i = 0; i < cols; i++)
-    for (int e = p->col_start[i]; e < p->col_start[i + 1]; e++) A[(size_t)i * rows + p->row[e]] += p->val[e];
+    for (int e = eq->col_start[i]; e < eq->col_start[i + 1]; e++) A[(size_t)i * rows + eq->row[e]] += eq->val[e];
   memset(b, 0, (size_t)ldb * sizeof *b);
-  memcpy(b, p->d, (size_t)rows * sizeof *b);
+  memcpy(b, eq->d, (size_t)rows * sizeof *b);
   memset(eq->net_jpvt, 0, (size_t)cols * sizeof *eq->net_jpvt);
   if (rows > 0 && cols > 0)
     dgelsy_(&rows, &cols, &nrhs, A, &lda, b, &ldb, eq->net_jpvt, &rcond, &rank, work, &eq->net_lwork, &info);

@@ -854,17 +854,16 @@ void body_exo_reaction(const body_exo *x, const body_eq *eq, const double *f, in
   /* A force column along u at E's origin puts (u, (E - com) x u) on the exoskeleton body's
    * block, a moment column (0, u): the forces sum to the reaction force, and the moment
    * about E's origin is the sum of the moment columns' entries alone. */
-  const body_eq *p = eq;
   hexi_v3_set(force, 0, 0, 0);
   hexi_v3_set(moment, 0, 0, 0);
   int body = x->attach_exo_body[k];
   for (int i = 0; i < x->nextra; i++) {
     if (x->extra_attach[i] != k) continue;
     int col = eq->col_extra + first_extra + i, d = x->extra_dir[i];
-    for (int e = p->col_start[col]; e < p->col_start[col + 1]; e += 6) {
+    for (int e = eq->col_start[col]; e < eq->col_start[col + 1]; e += 6) {
       if (eq->block_body[e / 6] != body) continue;
-      if (d < 3) hexi_v3_axpy(force, force, f[col], p->val + e);
-      else hexi_v3_axpy(moment, moment, f[col], p->val + e + 3);
+      if (d < 3) hexi_v3_axpy(force, force, f[col], eq->val + e);
+      else hexi_v3_axpy(moment, moment, f[col], eq->val + e + 3);
     }
   }
 }

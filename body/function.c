@@ -110,8 +110,7 @@ void body_func_eval(const body_model *m, int f, double x, double out[3]) {
     for (int k = 0; k < 3; k++) out[k] *= s;
 }
 
-/* Numbers function src needs in func_data (its innermost function's, multipliers folded). */
-static int data_size(const cadin_osim_function *src) {
+int body_func_data_size(const cadin_osim_function *src) {
   while (src->type == CADIN_OSIM_MULTIPLIER) src = src->inner;
   switch (src->type) {
   case CADIN_OSIM_CONSTANT: return 1;
@@ -119,8 +118,6 @@ static int data_size(const cadin_osim_function *src) {
   default: return 5 * src->npoint;
   }
 }
-
-int body_func_data_size(const cadin_osim_function *src) { return data_size(src); }
 
 void body_func_compile(body_model *m, int f, const cadin_osim_function *src) {
   double scale = 1.0;
@@ -131,7 +128,7 @@ void body_func_compile(body_model *m, int f, const cadin_osim_function *src) {
   double *D = m->func_data + m->func_start[f];
   m->func_scale[f] = scale;
   m->func_npoint[f] = 0;
-  m->func_start[f + 1] = m->func_start[f] + data_size(src);
+  m->func_start[f + 1] = m->func_start[f] + body_func_data_size(src);
   switch (src->type) {
   case CADIN_OSIM_CONSTANT:
     m->func_type[f] = BODY_FUNC_CONSTANT;

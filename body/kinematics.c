@@ -69,12 +69,17 @@ static void joint_transform(const body_model *m, int j, const double *q, double 
   }
 }
 
+hexi_status body_kinematics_default(const body_model *m, body_kin *k, hexi_error *err) {
+  body_model_default_q(m, k->q);
+  return body_kinematics(m, k->q, k, err);
+}
+
 hexi_status body_kinematics(const body_model *m, const double *q, body_kin *k, hexi_error *err) {
   for (int c = 0; c < m->ncoord; c++)
     if (!isfinite(q[c]))
       return hexi_fail(err, HEXI_EINPUT, "coordinate '%s' has the value %g; give a finite value", m->coord_name[c],
                        q[c]);
-  memcpy(k->q, q, (size_t)m->ncoord * sizeof *q);
+  if (k->q != q) memcpy(k->q, q, (size_t)m->ncoord * sizeof *q);
   for (int i = 0; i < m->ncoupler; i++)
     k->q[m->coupler_dep[i]] = func_eval(m, m->coupler_func[i], m->coupler_indep[i], k->q, &k->coupler_rate[i]);
   static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};

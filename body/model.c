@@ -57,12 +57,12 @@ void body_model_destroy(body_model *m) {
   if (m) hexi_arena_destroy(m->arena);
 }
 
-/* Compile function f of the specification into the model's next function slot; its id in *id. */
-static hexi_status add_func(compiler *c, const cadin_osim_function *f, int *id) {
+/* Compile function f of the specification into the model's next function slot; its id in *id
+ * (the room for it was counted by count_funcs). */
+static void add_func(compiler *c, const cadin_osim_function *f, int *id) {
   body_model *m = c->m;
   body_func_compile(m, m->nfunc, f);
   *id = m->nfunc++;
-  return HEXI_OK;
 }
 
 static char *dup_name(compiler *c, const char *s) { return hexi_arena_strdup(c->m->arena, s); }
@@ -210,8 +210,7 @@ static hexi_status compile_joint(compiler *c, const cadin_osim_joint *sj, int j)
       return fail_line(c, ax->function.line, "joint '%s': axis %d has a function but no coordinate", sj->name, a + 1);
     }
     m->joint_axis_coord[6 * j + a] = coord;
-    hexi_status st = add_func(c, &ax->function, &m->joint_axis_func[6 * j + a]);
-    if (st) return st;
+    add_func(c, &ax->function, &m->joint_axis_func[6 * j + a]);
   }
   return HEXI_OK;
 }
@@ -271,8 +270,7 @@ static hexi_status compile_couplers(compiler *c) {
     m->coupler_indep[i] = ind;
     m->coupler_dep[i] = dep;
     m->coord_coupler[dep] = i;
-    hexi_status st = add_func(c, &k->function, &m->coupler_func[i]);
-    if (st) return st;
+    add_func(c, &k->function, &m->coupler_func[i]);
   }
   return HEXI_OK;
 }
@@ -302,10 +300,7 @@ static hexi_status compile_point(compiler *c, const cadin_osim_muscle *mu, const
         return fail_line(c, sp->line, "muscle '%s' point '%s' depends on coordinate '%s', which the model lacks",
                          mu->name, sp->name, sp->coordinate[k]);
     }
-    if (sp->type == CADIN_OSIM_MOVING) {
-      hexi_status st = add_func(c, &sp->function[k], &m->point_func[3 * p + k]);
-      if (st) return st;
-    }
+    if (sp->type == CADIN_OSIM_MOVING) add_func(c, &sp->function[k], &m->point_func[3 * p + k]);
   }
   return HEXI_OK;
 }
@@ -332,6 +327,33 @@ static hexi_status compile_muscles(compiler *c) {
   }
   m->muscle_point_start[s->nmuscle] = p;
   return HEXI_OK;
+}
+
+hexi_status body_model_build(const body_model_recipe *r, body_model **model, body_model_built *built,
+                             hexi_error *err) {
+  *model = NULL;
+  cadin_osim_model *osim = NULL;
+  hexi_status st = cadin_osim_read(r->osim_path, &osim, err);
+  if (!st && built) {
+    built->nskipped = osim->nskipped;
+    built->scaled = 0;
+  }
+  if (!st && r->subject) {
+    body_scale_report report;
+    hexi_error e;
+    hexi_error_clear(&e);
+    if ((st = body_scale_subject(osim, r->subject, r->ref, &report, &e))) {
+      if (r->subject_source) hexi_fail(err, st, "%s: subject: %s", r->subject_source, e.msg);
+      else hexi_fail(err, st, "%s", e.msg);
+    } else if (built) {
+      built->scaled = 1;
+      if (built->scale) *built->scale = report;
+    }
+  }
+  if (!st && r->exo) st = body_exo_add(osim, r->exo, err);
+  if (!st) st = body_model_compile(osim, model, err);
+  cadin_osim_free(osim);
+  return st;
 }
 
 hexi_status body_model_compile(const cadin_osim_model *spec, body_model **model, hexi_error *err) {

@@ -1,5 +1,5 @@
 /* Helpers for commands that read recorded motions: coordinates to motion columns (with the
- * degree conversion), range warnings, and the tibia next to a joint (solver.h). */
+ * degree conversion), range warnings, and the tibia next to a joint (body.h). */
 #include "body/body_internal.h"
 
 #include <math.h>

@@ -4,7 +4,7 @@
  * Simulation in Biomechanics, Cleveland, 2005; AnyBody's ScalingLengthMassFat), with the
  * body fat fraction from BMI by Frankenfield DC, Rowe WA, Cooney RN, Smith JS, Becker D.
  * Limits of body mass index to detect obesity and predict body composition. Nutrition
- * 2001; 17(1): 26-30. Equations and their sources: solver/solver.h and docs/scaling.md.
+ * 2001; 17(1): 26-30. Equations and their sources: body/body.h and docs/scaling.md.
  *
  * Why the specification and not the compiled model: scaling is done once per subject,
  * before compiling, as OpenSim's scale tool writes a new model. The compiled body_model

@@ -84,7 +84,7 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
 
 /* An OpenSim 4 model as read from its .osim file: a specification (plain data,
  * names as in the file, SI units, line numbers for messages), no physics. It is
- * compiled into an immutable model by body_model_compile (solver.h), which
+ * compiled into an immutable model by body_model_compile (body/body.h), which
  * resolves the names to ids. What is read and what is skipped: docs/model.md. */
 
 #define CADIN_OSIM_NAME 128 /* longest name kept, including the NUL */
@@ -561,8 +561,8 @@ typedef struct cadin_study {
  * keys, both or neither of posture-only/motion where required, a file it names that
  * does not exist, a rail or attachment naming an exoskeleton joint or frame that the
  * exoskeleton lacks, a rail value outside the joint's limits, a non-positive mass.
- * Names of model bodies and coordinates are checked later, against the model
- * (solver). On failure *study is NULL. */
+ * Names of model bodies and coordinates, the solver and the criterion are checked later,
+ * against the model and the solver (study/study.h). On failure *study is NULL. */
 hexi_status cadin_study_read(const char *path, cadin_study **study, hexi_error *err);
 void cadin_study_free(cadin_study *study); /* accepts NULL (frees the exo too) */
 /* An empty study specification named after source (a file name or a description for

@@ -17,7 +17,6 @@ typedef struct arena_block {
 struct hexi_arena {
   arena_block *head;   /* the block allocations come from; older ones follow */
   size_t block_bytes;  /* size of the next new block (doubles each time, up to the request) */
-  size_t used;         /* bytes handed out */
   int failed;
 };
 
@@ -53,7 +52,8 @@ void *hexi_arena_alloc(hexi_arena *a, size_t count, size_t size) {
   size_t bytes = count * size, n = round_up(bytes ? bytes : 1);
   if (!a->head || a->head->cap - a->head->used < n) {
     size_t cap = a->block_bytes;
-    while (cap < n) cap *= 2;
+    while (cap < n && cap <= SIZE_MAX / 2) cap *= 2;
+    if (cap < n) cap = n; /* n is a multiple of ARENA_ALIGN, as aligned_alloc wants */
     arena_block *b = block_new(cap);
     if (!b) {
       a->failed = 1;
@@ -65,7 +65,6 @@ void *hexi_arena_alloc(hexi_arena *a, size_t count, size_t size) {
   }
   void *p = a->head->data + a->head->used;
   a->head->used += n;
-  a->used += n;
   memset(p, 0, n);
   return p;
 }
@@ -79,8 +78,6 @@ char *hexi_arena_strdup(hexi_arena *a, const char *s) {
 }
 
 int hexi_arena_failed(const hexi_arena *a) { return !a || a->failed; }
-
-size_t hexi_arena_used(const hexi_arena *a) { return a ? a->used : 0; }
 
 void hexi_arena_destroy(hexi_arena *a) {
   if (!a) return;

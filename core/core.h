@@ -201,8 +201,6 @@ void *hexi_arena_alloc(hexi_arena *arena, size_t count, size_t size);
 char *hexi_arena_strdup(hexi_arena *arena, const char *s);
 /* 1 when an allocation of this arena failed. */
 int hexi_arena_failed(const hexi_arena *arena);
-/* Bytes handed out so far (for reports of model sizes). */
-size_t hexi_arena_used(const hexi_arena *arena);
 void hexi_arena_destroy(hexi_arena *arena); /* accepts NULL */
 
 /* ---------------------------------------------------------------- library calls

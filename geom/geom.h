@@ -91,6 +91,20 @@ hexi_status geom_mesh_repair(hexi_mesh *mesh, geom_repair_report *report, hexi_e
  * removed 1 duplicate triangle"; "nothing" when nothing changed. Returns buf. */
 char *geom_repair_report_describe(const geom_repair_report *report, char *buf, size_t buf_size);
 
+/* What geom_mesh_inspect finds: the mesh as given, and what its repair changed. */
+typedef struct geom_mesh_inspection {
+  geom_mesh_stats stats;      /* geom_mesh_analyse of the mesh as given */
+  geom_repair_report repair;  /* what geom_mesh_repair changed */
+  double lo[3], hi[3];        /* bounds of the mesh as given, m */
+} geom_mesh_inspection;
+
+/* Analyse a mesh as given (bounds, geom_mesh_analyse), then repair it in place
+ * (geom_mesh_repair: the mesh is changed, its parts and unit excepted) and say what the
+ * repair did: what hexi mesh-info shows. A mesh of at least progress_min_triangles triangles
+ * (0: never) shows stage progress on stderr under label. */
+hexi_status geom_mesh_inspect(hexi_mesh *mesh, const char *label, int progress_min_triangles, geom_mesh_inspection *out,
+                              hexi_error *err);
+
 /* Make a mesh fit for sampling: geom_mesh_repair, and when anything was changed
  * one warning naming the mesh's source and saying what was repaired. Every
  * command that samples a mesh calls this once after loading it. */

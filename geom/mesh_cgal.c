@@ -279,6 +279,26 @@ done:
 
 /* ------------------------------------------------------------------ analysis */
 
+hexi_status geom_mesh_inspect(hexi_mesh *mesh, const char *label, int progress_min_triangles, geom_mesh_inspection *out,
+                              hexi_error *err) {
+  memset(out, 0, sizeof *out);
+  /* stages: analysis (self-intersections take the time), repair */
+  hexi_progress pr = {0};
+  if (progress_min_triangles > 0 && mesh->ntri >= progress_min_triangles) {
+    hexi_progress_begin(&pr, label, 2);
+    hexi_progress_update(&pr, 0);
+  }
+  hexi_mesh_bounds(mesh, out->lo, out->hi);
+  hexi_status st = geom_mesh_analyse(mesh, &out->stats, err);
+  if (!st) {
+    if (pr.label) hexi_progress_update(&pr, 1);
+    st = geom_mesh_repair(mesh, &out->repair, err);
+  }
+  if (pr.label && !st) hexi_progress_end(&pr);
+  if (pr.label && st && pr.tty && !hexi_log_quiet()) fputc('\n', stderr); /* end the bar */
+  return st;
+}
+
 hexi_status geom_mesh_analyse(const hexi_mesh *mesh, geom_mesh_stats *stats, hexi_error *err) {
   memset(stats, 0, sizeof *stats);
   hexi_status st = check_mesh(mesh, err);

@@ -132,7 +132,7 @@ hexi_status report_model_info(FILE *fp, const char *path, const struct body_mode
 /* ---------------------------------------------------------------- inverse dynamics and studies
  *
  * Writers of hexi id and hexi run (docs/inverse-dynamics.md, docs/study.md). They read the
- * model and the results of a study (solver.h) and never call the solver back. */
+ * model and the results of a study (study/study.h) and never call the computation back. */
 
 /* OpenSim's ID .sto header: "Inverse Dynamics Generalized Forces", nRows = nrow, inDegrees=no,
  * then the columns time, <coordinate>_moment (rotational, N·m) or <coordinate>_force

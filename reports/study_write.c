@@ -105,13 +105,13 @@ static int joint_moments_json(FILE *fp, const study *s) {
 static int is_recruited(const body_eq *eq, int i) { return eq->col_kind[i] == BODY_UNILATERAL; }
 
 static int muscles_csv(FILE *fp, const study *s) {
-  const body_eq *eq = s->eq, *p = eq;
+  const body_eq *eq = s->eq;
   fprintf(fp, "time_s,status,method,fallback,iterations,objective,kkt_primal,kkt_stationarity,kkt_complementarity,"
               "equation_residual_N_Nm");
-  for (int i = 0; i < p->n; i++)
-    if (is_recruited(eq, i)) fprintf(fp, ",%s_%s", p->col_name[i], unknown_unit(eq, i));
-  for (int i = 0; i < p->n; i++)
-    if (is_recruited(eq, i)) fprintf(fp, ",%s_activation", p->col_name[i]);
+  for (int i = 0; i < eq->n; i++)
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_%s", eq->col_name[i], unknown_unit(eq, i));
+  for (int i = 0; i < eq->n; i++)
+    if (is_recruited(eq, i)) fprintf(fp, ",%s_activation", eq->col_name[i]);
   fprintf(fp, "\n");
   for (int f = 0; f < s->nframe; f++) {
     const double *kkt = s->kkt + 3 * f, *force = s->force + (size_t)f * (size_t)s->neq_unknown,
@@ -119,9 +119,9 @@ static int muscles_csv(FILE *fp, const study *s) {
     fprintf(fp, "%.8f,%s,%s,%d,%d,%.10g,%.3g,%.3g,%.3g,%.6g", s->time[f], solver_status_name(s->status[f]),
             solver_method_name(s->method[f]), s->fallback[f], s->iterations[f], s->objective[f], kkt[0], kkt[1], kkt[2],
             s->eq_residual[f]);
-    for (int i = 0; i < p->n; i++)
+    for (int i = 0; i < eq->n; i++)
       if (is_recruited(eq, i)) fprintf(fp, ",%.10g", force[i]);
-    for (int i = 0; i < p->n; i++)
+    for (int i = 0; i < eq->n; i++)
       if (is_recruited(eq, i)) fprintf(fp, ",%.10g", act[i]);
     fprintf(fp, "\n");
   }
@@ -129,7 +129,7 @@ static int muscles_csv(FILE *fp, const study *s) {
 }
 
 static int muscles_json(FILE *fp, const study *s) {
-  const body_eq *eq = s->eq, *p = eq;
+  const body_eq *eq = s->eq;
   cJSON *o = json_head(s), *units = cJSON_AddObjectToObject(o, "units"), *unknowns = cJSON_AddArrayToObject(o, "unknowns"),
         *frames = cJSON_AddArrayToObject(o, "frames");
   cJSON_AddStringToObject(o, "criterion", s->in.criterion);
@@ -139,21 +139,27 @@ static int muscles_json(FILE *fp, const study *s) {
   cJSON_AddStringToObject(units, "activation", "force / strength, dimensionless");
   cJSON_AddStringToObject(units, "equation_residual", RESIDUAL_UNIT);
   int nrec = 0;
-  for (int i = 0; i < p->n; i++) {
+  for (int i = 0; i < eq->n; i++) {
     if (!is_recruited(eq, i)) continue;
     cJSON *e = cJSON_CreateObject();
-    cJSON_AddStringToObject(e, "name", p->col_name[i]);
+    cJSON_AddStringToObject(e, "name", eq->col_name[i]);
     cJSON_AddStringToObject(e, "type", unknown_type(eq, i));
     cJSON_AddStringToObject(e, "unit", strcmp(unknown_unit(eq, i), "N") ? "N m" : "N");
-    cJSON_AddNumberToObject(e, "strength", p->col_strength[i]);
+    cJSON_AddNumberToObject(e, "strength", eq->col_strength[i]);
     cJSON_AddItemToArray(unknowns, e);
     nrec++;
   }
   double *fv = malloc(((size_t)nrec + 1) * sizeof *fv), *av = malloc(((size_t)nrec + 1) * sizeof *av);
-  for (int f = 0; f < s->nframe && fv && av; f++) {
+  if (!fv || !av) {
+    free(fv);
+    free(av);
+    cJSON_Delete(o);
+    return -1;
+  }
+  for (int f = 0; f < s->nframe; f++) {
     const double *force = s->force + (size_t)f * (size_t)s->neq_unknown, *act = s->activation + (size_t)f * (size_t)s->neq_unknown;
     int k = 0;
-    for (int i = 0; i < p->n; i++)
+    for (int i = 0; i < eq->n; i++)
       if (is_recruited(eq, i)) {
         fv[k] = force[i];
         av[k++] = act[i];

@@ -9,7 +9,7 @@
  *   N_i = 0, so the objective drives its activation to 0 and f = N a = 0), and every free
  *   unknown with entries: the sizes and the Jacobian's pattern follow from the workspace's
  *   pattern alone;
- * - the activation bounds [0, upper_i] are bounds: hexi fixes upper per study (solver_eq
+ * - the activation bounds [0, upper_i] are bounds: hexi fixes upper per study (body_eq_create
  *   sets it when the columns are made), so a change of upper is rare, and then the problem
  *   is created again (bounds compared per Ipopt solve, n numbers; docs/solver.md).
  * One IpoptProblem per criterion type (their sizes and options differ), created at the first

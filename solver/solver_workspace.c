@@ -31,8 +31,8 @@ solver_workspace *solver_workspace_create(const solver_problem *prob, hexi_error
   }
   if (solver_problem_check_pattern(prob, err)) return NULL;
   int m = prob->m, n = prob->n, nnz = prob->col_start[n];
-  struct solver_colkey *keys = malloc(sizeof *keys * (size_t)n); /* scratch of the pattern analysis */
-  unsigned char *hmark = malloc((size_t)m * m);
+  struct solver_colkey *keys = malloc(sizeof *keys * (size_t)(n ? n : 1)); /* scratch of the pattern analysis */
+  unsigned char *hmark = malloc((size_t)m * m + 1);
   solver_workspace *ws = calloc(1, sizeof *ws);
   hexi_arena *a = ws ? hexi_arena_create(0) : NULL;
   if (!keys || !hmark || !a) goto oom;

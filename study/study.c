@@ -49,6 +49,18 @@ static hexi_status oom(const study *s, hexi_error *err) {
   return hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory", s->in.source);
 }
 
+/* "FILE:LINE" of a place in the study file, or "FILE" for a study built without one (line 0:
+ * hexi id --motion), into buf. */
+typedef struct where_buf {
+  char text[4200];
+} where_buf;
+
+static const char *where(const cadin_study *sp, int line, where_buf *w) {
+  if (line > 0) snprintf(w->text, sizeof w->text, "%s:%d", sp->source, line);
+  else snprintf(w->text, sizeof w->text, "%s", sp->source);
+  return w->text;
+}
+
 /* ------------------------------------------------------------ what the study was made from */
 
 static void inputs(study *s, const cadin_study *sp, const char *default_model) {
@@ -78,18 +90,11 @@ static void inputs(study *s, const cadin_study *sp, const char *default_model) {
 
 /* Model of the study (or the default), scaled to its subject, with the exoskeleton, compiled. */
 static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) {
-  cadin_osim_model *osim = NULL;
-  hexi_status st = cadin_osim_read(s->in.model_path, &osim, err);
-  if (!st && sp->has_subject) {
-    body_subject sub = {sp->height_m, sp->mass_kg, sp->fat_fraction, sp->female ? BODY_FEMALE : BODY_MALE};
-    hexi_error e;
-    hexi_error_clear(&e);
-    if ((st = body_scale_subject(osim, &sub, NULL, &s->scale, &e))) hexi_fail(err, st, "%s: subject: %s", sp->source, e.msg);
-    s->scaled = !st;
-  }
-  if (!st && sp->exo) st = body_exo_add(osim, sp->exo, err);
-  if (!st) st = body_model_compile(osim, &s->model, err);
-  cadin_osim_free(osim);
+  body_subject sub = {sp->height_m, sp->mass_kg, sp->fat_fraction, sp->female ? BODY_FEMALE : BODY_MALE};
+  body_model_recipe recipe = {s->in.model_path, sp->has_subject ? &sub : NULL, NULL, sp->exo, sp->source};
+  body_model_built built = {0, 0, &s->scale};
+  hexi_status st = body_model_build(&recipe, &s->model, &built, err);
+  s->scaled = built.scaled;
   if (!st && sp->exo) st = body_exo_create(s->model, sp->exo, sp->nattach, sp->attach, sp->source, &s->exo, err);
   if (st) return st;
   size_t nc = (size_t)s->model->ncoord;
@@ -105,26 +110,26 @@ static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) 
 /* Default coordinates with the posture on top (q0), and which coordinates it fixes. */
 static hexi_status posture(study *s, const cadin_study *sp, double *q0, int *fixed, hexi_error *err) {
   const body_model *m = s->model;
+  where_buf wb;
   body_model_default_q(m, q0);
   for (int i = 0; i < sp->nposture; i++) {
     const cadin_study_value *v = &sp->posture[i];
     int c = body_model_coord(m, v->name);
     if (c < 0)
-      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: model '%s' has no coordinate '%s' ('hexi model-info' lists them)",
-                       sp->source, v->line, m->name, v->name);
+      return hexi_fail(err, HEXI_EINPUT, "%s: posture: model '%s' has no coordinate '%s' ('hexi model-info' lists them)", where(sp, v->line, &wb), m->name, v->name);
     if (s->exo && s->exo->fitted[c])
-      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: '%s' is an exoskeleton coordinate, set by the placement; lock "
-                       "it with exoskeleton: rails: instead", sp->source, v->line, v->name);
+      return hexi_fail(err, HEXI_EINPUT, "%s: posture: '%s' is an exoskeleton coordinate, set by the placement; lock "
+                       "it with exoskeleton: rails: instead", where(sp, v->line, &wb), v->name);
     if (m->coord_coupler[c] >= 0)
-      return hexi_fail(err, HEXI_EINPUT, "%s:%d: posture: coordinate '%s' is set by a coupler from another coordinate; "
-                       "give that one instead", sp->source, v->line, v->name);
+      return hexi_fail(err, HEXI_EINPUT, "%s: posture: coordinate '%s' is set by a coupler from another coordinate; "
+                       "give that one instead", where(sp, v->line, &wb), v->name);
     int rot = m->coord_motion[c] != BODY_TRANSLATIONAL;
     q0[c] = rot ? v->value_rad : v->value_m;
     fixed[c] = 1;
     const double *r = m->coord_range + 2 * c;
     double shown = rot ? 1.0 / HEXI_DEG : 1.0;
     if (q0[c] < r[0] || q0[c] > r[1])
-      hexi_warn("%s:%d: posture: %s = %.4g %s is outside its range %.4g .. %.4g %s in the model", sp->source, v->line,
+      hexi_warn("%s: posture: %s = %.4g %s is outside its range %.4g .. %.4g %s in the model", where(sp, v->line, &wb),
                 v->name, q0[c] * shown, rot ? "deg" : "m", r[0] * shown, r[1] * shown, rot ? "deg" : "m");
   }
   return HEXI_OK;
@@ -141,6 +146,7 @@ static double motion_at(const cadin_motion *mo, int c, double t) {
  * column, -1 for the others), rotational ones converted to rad; those coordinates prescribed. */
 static hexi_status exo_motion(study *s, const cadin_study *sp, cadin_motion **xm, int *xcol, hexi_error *err) {
   const body_model *m = s->model;
+  where_buf wb;
   int *all = calloc((size_t)m->ncoord + 1, sizeof *all);
   if (!all) return oom(s, err);
   for (int c = 0; c < m->ncoord; c++) all[c] = 1;
@@ -152,8 +158,8 @@ static hexi_status exo_motion(study *s, const cadin_study *sp, cadin_motion **xm
     int c = body_model_coord(m, (*xm)->col_name[k]);
     if (c < 0 || !s->passive[c])
       return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is not a coordinate of the exoskeleton %s (the exoskeleton "
-                       "motion of %s:%d prescribes exoskeleton coordinates only)", sp->exo_motion, (*xm)->col_name[k],
-                       sp->exo->source, sp->source, sp->exo_line);
+                       "motion of %s prescribes exoskeleton coordinates only)", sp->exo_motion, (*xm)->col_name[k],
+                       sp->exo->source, where(sp, sp->exo_line, &wb));
     if (m->coord_locked[c])
       return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is a locked exoskeleton coordinate (a rail); remove the column "
                        "or the rail", sp->exo_motion, (*xm)->col_name[k]);
@@ -204,6 +210,9 @@ static hexi_status frame_arrays(study *s, int n, hexi_error *err) {
   size_t nc = (size_t)s->model->ncoord;
   s->nframe = n;
   s->time = alloc(s, (size_t)n, sizeof *s->time);
+  s->frame_q = alloc(s, (size_t)n * nc, sizeof *s->frame_q);
+  s->frame_qd = alloc(s, (size_t)n * nc, sizeof *s->frame_qd);
+  s->frame_qdd = alloc(s, (size_t)n * nc, sizeof *s->frame_qdd);
   s->q = alloc(s, (size_t)n * nc, sizeof *s->q);
   s->qd = alloc(s, (size_t)n * nc, sizeof *s->qd);
   s->qdd = alloc(s, (size_t)n * nc, sizeof *s->qdd);
@@ -215,6 +224,7 @@ static hexi_status frame_arrays(study *s, int n, hexi_error *err) {
  * are placed by study_run. */
 static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int *fixed, hexi_error *err) {
   const body_model *m = s->model;
+  where_buf wb;
   size_t nc = (size_t)m->ncoord;
   cadin_motion *mo = NULL, *xm = NULL;
   body_motion_frames fr;
@@ -228,7 +238,7 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
     s->static_posture = 1;
     for (size_t c = 0; xm && c < nc; c++)
       if (xcol[c] >= 0) q0[c] = motion_at(xm, xcol[c], 0.0);
-    if (!(st = frame_arrays(s, 1, err))) memcpy(s->q, q0, nc * sizeof *s->q);
+    if (!(st = frame_arrays(s, 1, err))) memcpy(s->frame_q, q0, nc * sizeof *s->frame_q);
     goto done;
   }
   for (size_t c = 0; !st && c < nc; c++) need[c] = fixed[c] || s->passive[c];
@@ -251,8 +261,7 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
     for (int i = 0; i < mo->nrow; i++)
       if (mo->time[i] >= sp->t_from && mo->time[i] <= sp->t_to) times[n++] = mo->time[i];
     if (n == 0)
-      st = hexi_fail(err, HEXI_EINPUT, "%s:%d: motion: no rows between from %g s and to %g s (%s runs %g .. %g s)",
-                     sp->source, sp->motion_line, sp->t_from, sp->t_to, sp->motion, mo->time[0], mo->time[mo->nrow - 1]);
+      st = hexi_fail(err, HEXI_EINPUT, "%s: motion: no rows between from %g s and to %g s (%s runs %g .. %g s)", where(sp, sp->motion_line, &wb), sp->t_from, sp->t_to, sp->motion, mo->time[0], mo->time[mo->nrow - 1]);
   }
   double lowpass = isnan(sp->lowpass_hz) ? BODY_MOTION_LOWPASS_HZ : sp->lowpass_hz;
   if (!st) st = body_motion_frames_make(mo, times, n, lowpass, &fr, err);
@@ -265,9 +274,9 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
     s->time[f] = fr.time[f];
     for (size_t c = 0; c < nc; c++) {
       size_t at = (size_t)f * (size_t)fr.ncol + (size_t)col[c], k = (size_t)f * nc + c;
-      s->q[k] = col[c] >= 0 ? fr.q[at] : q0[c];
-      s->qd[k] = col[c] >= 0 ? fr.qd[at] : 0.0;
-      s->qdd[k] = col[c] >= 0 ? fr.qdd[at] : 0.0;
+      s->frame_q[k] = col[c] >= 0 ? fr.q[at] : q0[c];
+      s->frame_qd[k] = col[c] >= 0 ? fr.qd[at] : 0.0;
+      s->frame_qdd[k] = col[c] >= 0 ? fr.qdd[at] : 0.0;
     }
   }
 done:
@@ -286,6 +295,7 @@ done:
 /* External forces and the loads fixed to bodies. */
 static hexi_status loads(study *s, const cadin_study *sp, hexi_error *err) {
   const body_model *m = s->model;
+  where_buf wb;
   if (sp->external_loads[0]) {
     cadin_external_loads *ext = NULL;
     hexi_status st = cadin_external_loads_read(sp->external_loads, &ext, err);
@@ -302,8 +312,7 @@ static hexi_status loads(study *s, const cadin_study *sp, hexi_error *err) {
     body_fixed_load *x = &s->fixed[i];
     x->body = body_model_body(m, l->body);
     if (x->body <= BODY_GROUND)
-      return hexi_fail(err, HEXI_EINPUT, "%s:%d: load '%s': %s '%s'; give a body of model '%s' (e.g. torso)", sp->source,
-                       l->line, l->name, x->body == BODY_GROUND ? "a load cannot act on the" : "the model has no body",
+      return hexi_fail(err, HEXI_EINPUT, "%s: load '%s': %s '%s'; give a body of model '%s' (e.g. torso)", where(sp, l->line, &wb), l->name, x->body == BODY_GROUND ? "a load cannot act on the" : "the model has no body",
                        l->body, m->name);
     x->point_mass = l->type == CADIN_LOAD_POINT_MASS;
     x->mass = l->mass;
@@ -323,21 +332,19 @@ static hexi_status loads(study *s, const cadin_study *sp, hexi_error *err) {
 /* The recruitment settings: solver, criterion, residual body, parsed with their lines. */
 static hexi_status recruitment(study *s, const cadin_study *sp, body_eq_options *opt, hexi_error *err) {
   const body_model *m = s->model;
+  where_buf wb;
   opt->actuator_strength = s->in.actuator_strength;
   opt->residual_force = s->in.residual_force;
   opt->residual_moment = s->in.residual_moment;
   if (sp->residual_body[0] && (opt->residual_body = body_model_body(m, sp->residual_body)) <= BODY_GROUND)
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: residuals body '%s' is not a body of model '%s'", sp->source,
-                     sp->recruitment_line, sp->residual_body, m->name);
+    return hexi_fail(err, HEXI_EINPUT, "%s: recruitment: residuals body '%s' is not a body of model '%s'", where(sp, sp->recruitment_line, &wb), sp->residual_body, m->name);
   hexi_error e;
   hexi_error_clear(&e);
   s->options = solver_options_default();
   if (solver_method_parse(s->in.solver, &s->options.method, &e))
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source,
-                     sp->solver_line ? sp->solver_line : sp->recruitment_line, e.msg);
+    return hexi_fail(err, HEXI_EINPUT, "%s: recruitment: %s", where(sp, sp->solver_line ? sp->solver_line : sp->recruitment_line, &wb), e.msg);
   if (solver_criterion_parse(s->in.criterion, &s->criterion, &e))
-    return hexi_fail(err, HEXI_EINPUT, "%s:%d: recruitment: %s", sp->source,
-                     sp->criterion_line ? sp->criterion_line : sp->recruitment_line, e.msg);
+    return hexi_fail(err, HEXI_EINPUT, "%s: recruitment: %s", where(sp, sp->criterion_line ? sp->criterion_line : sp->recruitment_line, &wb), e.msg);
   return HEXI_OK;
 }
 
@@ -388,10 +395,10 @@ static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
   for (int c = 0; c < m->ncoord; c++) w->coord_net_col[c] = -1;
   for (int i = w->eq_net->col_actuator; i < w->eq_net->col_actuator + w->eq_net->nactuator; i++)
     w->coord_net_col[w->eq_net->col_ref[i]] = i;
-  if (s->mode != STUDY_RUN) return HEXI_OK;
+  /* the recruitment settings are checked in both modes: a study is wrong or right whatever runs it */
   opt.net_forces = 0;
   hexi_status st = recruitment(s, sp, &opt, err);
-  if (st) return st;
+  if (st || s->mode != STUDY_RUN) return st;
   if (!(w->eq = body_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
   if (!(w->prob = study_problem_create(w->eq, s->criterion))) return oom(s, err);
   if (!(w->ws = solver_workspace_create(w->prob, err))) return err->status ? err->status : HEXI_ECOMPUTE;
@@ -472,7 +479,7 @@ static hexi_status place(study *s, int f, double *q, double *qd, double *qdd, he
   hexi_status st = s->static_posture
                        ? body_exo_place(s->exo, w->placement, s->exo_prescribed, q, w->kin, &fit, &e)
                        : body_exo_place_motion(s->exo, w->placement, s->exo_prescribed, q, qd, qdd, w->kin, &fit, &e);
-  if (st) return hexi_fail(err, st, "%s: placing the exoskeleton at t = %g s: %s", s->in.source, s->time[f], e.msg);
+  if (st) return hexi_fail(err, st, "%s: at t = %g s: %s", s->in.source, s->time[f], e.msg);
   double weighted = fit.max_translation_m + BODY_EXO_FIT_LENGTH_M * fit.max_rotation_rad;
   if (s->nplaced == 0 || weighted > s->fit_worst_weighted) {
     s->fit_worst_weighted = weighted;
@@ -585,18 +592,26 @@ hexi_status study_run_frame(study *s, int f, hexi_error *err) {
   size_t nc = (size_t)m->ncoord;
   if (f < 0 || f >= s->nframe)
     return hexi_fail(err, HEXI_EINPUT, "%s: time frame %d does not exist (0 .. %d)", s->in.source, f, s->nframe - 1);
-  double *q = s->q + (size_t)f * nc, *qd = s->qd + (size_t)f * nc, *qdd = s->qdd + (size_t)f * nc;
+  size_t at = (size_t)f * nc;
+  double *q = s->q + at, *qd = s->qd + at, *qdd = s->qdd + at;
+  /* the frame as compiled; the placement writes the exoskeleton's fitted coordinates here */
+  memcpy(q, s->frame_q + at, nc * sizeof *q);
+  memcpy(qd, s->frame_qd + at, nc * sizeof *qd);
+  memcpy(qdd, s->frame_qdd + at, nc * sizeof *qdd);
   hexi_status st = s->exo ? place(s, f, q, qd, qdd, err) : body_kinematics(m, q, w->kin, err);
   if (st || (st = body_dynamics(m, w->kin, qd, qdd, w->dyn, err))) return st;
   frame_loads(s, f);
   body_positions(s, f);
   body_eq_fill(w->eq_net, w->kin, w->dyn, s->nload, w->load);
   if (s->exo) body_exo_fill(s->exo, w->eq_net, w->kin, w->dyn, 0);
-  if ((st = net_frame(s, f, err)) || s->mode != STUDY_RUN) return st;
+  if ((st = net_frame(s, f, err)) || s->mode != STUDY_RUN) {
+    s->degenerate_frames = w->eq_net->warnings - w->warnings_start;
+    return st;
+  }
   body_eq_fill(w->eq, w->kin, w->dyn, s->nload, w->load);
   if (s->exo) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, 0);
   st = recruit_frame(s, f, err);
-  s->degenerate_frames = (w->eq ? w->eq->warnings : w->eq_net->warnings) - w->warnings_start;
+  s->degenerate_frames = w->eq->warnings - w->warnings_start;
   return st;
 }
 

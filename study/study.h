@@ -103,13 +103,18 @@ typedef struct study {
   solver_options options;       /* recruitment solver options */
   solver_criterion criterion;   /* recruitment criterion */
   int neq_unknown;              /* unknowns of the recruitment (RUN), 0 in ID mode */
-  /* the time frames (the exoskeleton's fitted coordinates and their rates are written by study_run) */
+  /* the time frames to run */
   int nframe;
   int static_posture;           /* 1: one frame from the posture (no motion) */
   double lowpass_hz;            /* coordinate filter cut-off used, Hz (0: none; static: 0) */
   double *time;                 /* frame times, s (nframe) */
-  double *q, *qd, *qdd;         /* coordinates, rad or m, and their rates (nframe x ncoord) */
+  double *frame_q, *frame_qd, *frame_qdd; /* coordinates, rad or m, and their rates as compiled: the human's
+                                   (filtered), the prescribed exoskeleton's; the fitted exoskeleton ones at their
+                                   first guess (nframe x ncoord) */
   study_worker *worker;          /* one worker's frame data, created once */
+  /* results: the coordinates run (frame_q.. with the exoskeleton's fitted coordinates and their rates
+   * from the placement), rad or m (nframe x ncoord) */
+  double *q, *qd, *qdd;
   /* results: inverse dynamics (both modes) */
   double *tau;                  /* net generalized force of every coordinate, N·m (rotational) or N (nframe x ncoord);
                                    coordinates without a net-force column (locked, dependent of a coupler,

@@ -116,14 +116,16 @@ int alloc_count_selftest(void) {
   void *(*volatile get)(size_t) = malloc; /* through a volatile pointer: no folding */
   alloc_count_reset();
   void *p = get(24);
+  int got = p != NULL;
   long seen = alloc_count_get();
   free(p);
   hexi_library_call_begin();
   p = get(24);
+  got &= p != NULL;
   long seen_library = alloc_count_library();
   free(p);
   hexi_library_call_end();
-  int ok = p && seen == 1 && seen_library == 1;
+  int ok = got && seen == 1 && seen_library == 1;
   alloc_count_reset();
   return ok;
 }

@@ -246,7 +246,7 @@ static void test_bundled_squat(void **state) {
   /* The plates as scripts/make-example-motion builds them: half the load on each foot, the
    * centres of pressure on the floor (y = 0) mirrored about the mid-sagittal plane, free
    * moments vertical. (That the loads balance the model's motion needs the model:
-   * tests/test_body_dynamics.c, id_squat_consistent.) */
+   * tests/test_cmd_id.c, id_squat_consistent.) */
   for (int r = 0; r < d->nrow; r++) {
     const double *row = d->value + (size_t)r * d->ncol;
     const cadin_external_force *a = &l->force[0], *b = &l->force[1];

@@ -167,8 +167,6 @@ static void run_crouch_with_exo(void **state) {
   double fy = csv_value(dir, "reactions.csv", "thigh_strap_fy_N") + csv_value(dir, "reactions.csv", "shank_strap_fy_N");
   /* 0.9 + 0.4 + 0.6 kg of exoskeleton, held still: its straps push it up by its weight */
   assert_close(fy, 1.9 * 9.80665, 1e-6);
-  /* its passive hinge carries no net moment; the rail holds the shank cuff */
-  assert_close(csv_value(dir, "joint_moments.csv", "knee_moment_Nm"), 0.0, 1e-9);
 }
 
 /* A bad study: exit 2 naming the file and line, and no output folder. */

@@ -121,7 +121,6 @@ static void arena(void **state) {
   for (int i = 0; i < 100000; i++) assert_int_equal(big[i], 0);
   big[99999] = 1; /* the whole array is writable (ASan would say otherwise) */
   assert_false(hexi_arena_failed(a));
-  assert_true(hexi_arena_used(a) >= 10 * sizeof *d + 100000 * sizeof *big);
   assert_null(hexi_arena_alloc(a, SIZE_MAX / 2, 4)); /* overflow: refused and remembered */
   assert_true(hexi_arena_failed(a));
   hexi_arena_destroy(a);

@@ -42,7 +42,6 @@ static int undetermined_column(const char *name) {
   static const char *const comp[] = {"fx_N", "fy_N", "fz_N", "mx_Nm", "my_Nm", "mz_Nm"};
   for (int i = 0; undetermined && undetermined[i]; i++) {
     size_t n = strlen(undetermined[i]);
-    if (strcmp(name, undetermined[i]) == 0) return 1; /* a JSON object */
     if (strncmp(name, undetermined[i], n) || name[n] != '_') continue;
     for (int c = 0; c < 6; c++)
       if (strcmp(name + n + 1, comp[c]) == 0) return 1;
@@ -50,11 +49,15 @@ static int undetermined_column(const char *name) {
   return 0;
 }
 
-/* Fields that report how a solve went rather than what it found. */
+/* Fields that report how a solve went rather than what it found (CSV columns and JSON keys). */
 static int diagnostic(const char *name) {
+  static const char *const names[] = {"kkt_primal", "kkt_stationarity", "kkt_complementarity", "kkt", "worst_kkt",
+                                      "equation_residual_N_Nm", "equation_residual", "worst_equation_residual",
+                                      "iterations", "max_iterations", NULL};
   if (undetermined_column(name)) return 1;
-  return strstr(name, "kkt") || strstr(name, "residual") || strstr(name, "iterations") || strcmp(name, "primal") == 0 ||
-         strcmp(name, "stationarity") == 0 || strcmp(name, "complementarity") == 0;
+  for (int i = 0; names[i]; i++)
+    if (strcmp(name, names[i]) == 0) return 1;
+  return 0;
 }
 
 static int close_enough(double a, double b, double scale, double rtol) {
@@ -254,9 +257,11 @@ static int compare_json(const cJSON *a, const cJSON *b, const char *where, doubl
       fprintf(stderr, "%s: not an object any more\n", where);
       return 1;
     }
-    int bad = 0;
+    int bad = 0, only_compression = 0;
+    for (int i = 0; key && undetermined && undetermined[i]; i++) only_compression |= strcmp(key, undetermined[i]) == 0;
     const cJSON *e;
     cJSON_ArrayForEach(e, a) {
+      if (only_compression && !strstr(e->string, "compression")) continue; /* the loop's reactions */
       char w[512];
       snprintf(w, sizeof w, "%s.%s", where, e->string);
       const cJSON *f = cJSON_GetObjectItemCaseSensitive(b, e->string);

@@ -25,14 +25,18 @@ static const char *EXO =
     "    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],\n"
     "       constrain: [tx, ty]}\n";
 
-/* The squat from `from` to `to` s, with extra study text, compiled for mode; max_iter > 0
- * overrides the recruitment's iteration limit (1 forces the fallback every frame). Runs it
- * frame by frame, counting hexi's allocations after the first frame; returns the study. */
+/* The squat from `from` to `to` s (a static crouch when from > to), with extra study text,
+ * compiled for mode; max_iter > 0 overrides the recruitment's iteration limit (1 forces the
+ * fallback every frame). Runs it frame by frame, counting hexi's allocations after the first
+ * frame; returns the study. */
 static study *audit(const char *name, const char *extra, double from, double to, study_mode mode, int max_iter,
                     long *after_first, long *library) {
   char text[4096];
-  snprintf(text, sizeof text, "motion: {file: %s, external_loads: %s, from: %g, to: %g}\n%s", SQUAT, SQUAT_LOADS,
-           from, to, extra);
+  if (from <= to)
+    snprintf(text, sizeof text, "motion: {file: %s, external_loads: %s, from: %g, to: %g}\n%s", SQUAT, SQUAT_LOADS,
+             from, to, extra);
+  else
+    snprintf(text, sizeof text, "posture: {knee_angle_r: -60, hip_flexion_r: 40, pelvis_ty: 0.85}\n%s", extra);
   const char *path = test_tmp(name);
   test_write_text(path, text);
   cadin_study *spec = NULL;
@@ -53,8 +57,8 @@ static study *audit(const char *name, const char *extra, double from, double to,
   *library = alloc_count_library();
   printf("%-22s %3d frames: %ld allocations of hexi's after the first frame, %ld inside Ipopt and GLPK\n", name,
          s->nframe, *after_first, *library);
-  assert_true(s->nframe > 2);
-  assert_true(s->worst_net_residual < BALANCE_TOL);
+  assert_true(s->nframe > 2 || s->static_posture);
+  if (from <= to) assert_true(s->worst_net_residual < BALANCE_TOL);
   if (mode == STUDY_RUN) {
     assert_int_equal(s->nnot_optimal, 0);
     assert_true(s->worst_eq_residual < BALANCE_TOL);
@@ -99,6 +103,24 @@ static void exoskeleton_placed(void **state) {
   study_destroy(s);
 }
 
+/* A static posture with the exoskeleton, inverse dynamics only: one frame, run again after the
+ * first run's frame (the frame loop of a second run allocates nothing either). The crouch has
+ * no floor under it here: its net forces are what the pelvis must carry, not balanced. */
+static void static_exoskeleton(void **state) {
+  skip_unless_counting();
+  long n, lib;
+  study *s = audit("static_exo.yaml", EXO, 1, 0, STUDY_ID, 0, &n, &lib);
+  assert_int_equal(s->nframe, 1);
+  hexi_error err;
+  hexi_error_clear(&err);
+  alloc_count_reset();
+  study_run_begin(s);
+  assert_int_equal(study_run_frame(s, 0, &err), HEXI_OK);
+  assert_int_equal(alloc_count_get(), 0);
+  assert_int_equal(s->nplaced, 1);
+  study_destroy(s);
+}
+
 static void ipopt(void **state) {
   skip_unless_counting();
   long n, lib;
@@ -130,7 +152,8 @@ static void fallback(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(fast_path), cmocka_unit_test(inverse_dynamics_only), cmocka_unit_test(exoskeleton_placed),
-      cmocka_unit_test(ipopt),     cmocka_unit_test(minmax),                cmocka_unit_test(fallback),
+      cmocka_unit_test(static_exoskeleton), cmocka_unit_test(ipopt), cmocka_unit_test(minmax),
+      cmocka_unit_test(fallback),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
