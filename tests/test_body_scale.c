@@ -3,8 +3,8 @@
  * every body where the reference puts it times the height ratio (also with the knee flexed,
  * which moves the tibia along the knee splines), inertias times m L^2 and muscle strengths
  * times the hand-computed factor; Frankenfield's fat for hand-computed BMIs; a subject of the
- * model's own size leaves it unchanged; bad subjects are HEXI_EINPUT and change nothing;
- * `hexi model-info --height --mass` prints the scaled model. */
+ * model's own size leaves it unchanged; bad subjects are HEXI_EINPUT and change nothing.
+ * (hexi model-info --height --mass: test_cmd_model_info.c.) */
 #include "support.h"
 
 #include <math.h>
@@ -242,33 +242,12 @@ static void test_bad_input(void **state) {
   cadin_osim_free(spec);
 }
 
-static void test_command(void **state) {
-  (void)state;
-  const char *out = test_tmp("scaled.txt");
-  assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63 --mass 73.8", out), 0);
-  char *text = test_read_file(out, NULL);
-  assert_non_null(text);
-  if (!strstr(text, "total mass   73.8 kg")) fail_msg("no scaled total mass in:\n%s", text);
-  if (!strstr(text, "strength factor")) fail_msg("no scaling section in:\n%s", text);
-  free(text);
-  assert_int_equal(test_run_hexi_split("model-info " GAIT2392 " --height 1.63 --mass 73.8 --fat 0.25 --json", out, NULL),
-                   0);
-  text = test_read_file(out, NULL);
-  assert_non_null(text);
-  if (!strstr(text, "\"strength_factor\"") || !strstr(text, "\"fat_fraction\":\t0.25"))
-    fail_msg("no scaling member with the given fat in:\n%.2000s", text);
-  free(text);
-  assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height -1 --mass 73.8", NULL), 2);
-  assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63 --mass 73.8 --fat 0.8", NULL), 2);
-  assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63", NULL), 2);
-  assert_int_equal(test_run_hexi("model-info " GAIT2392 " --height 1.63 --mass 73.8 --sex other", NULL), 2);
-}
 
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_total_mass), cmocka_unit_test(test_lengths),  cmocka_unit_test(test_inertia),
       cmocka_unit_test(test_strength),   cmocka_unit_test(test_frankenfield), cmocka_unit_test(test_own_size),
-      cmocka_unit_test(test_bad_input),  cmocka_unit_test(test_command),
+      cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

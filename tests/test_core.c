@@ -1,5 +1,5 @@
 /* core: error records, atomic output files, round-trip number formatting, rotations, interpolation,
- * the arena, CLI exit codes. */
+ * the arena. (The executable's exit codes: test_cmd_main.c.) */
 #include "support.h"
 
 #include <stdlib.h>
@@ -127,13 +127,6 @@ static void arena(void **state) {
   hexi_arena_destroy(NULL);
 }
 
-static void cli_exit_codes(void **state) {
-  assert_int_equal(test_run_hexi("--help", NULL), 0);
-  assert_int_equal(test_run_hexi("no-such-command", NULL), 2);
-  assert_int_equal(test_run_hexi("mesh-info", NULL), 2);
-  assert_int_equal(test_run_hexi("mesh-info --help", NULL), 0);
-  assert_int_equal(test_run_hexi("mesh-info /nonexistent.stl", NULL), 2);
-}
 
 int main(void) {
   const struct CMUnitTest tests[] = {
@@ -143,7 +136,6 @@ int main(void) {
       cmocka_unit_test(rotations),
       cmocka_unit_test(interpolation),
       cmocka_unit_test(arena),
-      cmocka_unit_test(cli_exit_codes),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
-/* geom, CGAL side: analysis, repair, closest points, normals, slicing, clipping,
- * and `hexi mesh-info`, on meshes made here whose answers are known in closed form. */
+/* geom, CGAL side: analysis, repair, closest points, normals, slicing, clipping, on meshes
+ * made here whose answers are known in closed form. (hexi mesh-info: test_cmd_mesh_info.c.) */
 #include "support.h"
 
 #include <cjson/cJSON.h>
@@ -562,71 +562,7 @@ static void bad_input(void **state) {
 
 /* ------------------------------------------------------------------ hexi mesh-info */
 
-/* A cube of edge 100 mm with one triangle reversed, as an OBJ file (in mm). */
-static const char *write_cube_obj(void) {
-  const char *path = test_tmp("cube.obj");
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  hexi_mesh *m = make_cube(100, origin, 0);
-  for (int v = 0; v < 8; v++) fprintf(f, "v %g %g %g\n", m->vert[3 * v], m->vert[3 * v + 1], m->vert[3 * v + 2]);
-  for (int t = 0; t < 12; t++)
-    fprintf(f, "f %d %d %d\n", m->tri[3 * t] + 1, m->tri[3 * t + (t == 4 ? 2 : 1)] + 1,
-            m->tri[3 * t + (t == 4 ? 1 : 2)] + 1);
-  fclose(f);
-  hexi_mesh_free(m);
-  return path;
-}
 
-static void mesh_info_command(void **state) {
-  const char *obj = write_cube_obj();
-  char args[8192];
-  const char *out = test_tmp("mesh-info.txt");
-  snprintf(args, sizeof args, "mesh-info '%s'", obj);
-  assert_int_equal(test_run_hexi(args, out), 0);
-  char *text = test_read_file(out, NULL);
-  assert_non_null(text);
-  assert_non_null(strstr(text, "unit                  mm"));
-  assert_non_null(strstr(text, "components            1\n"));
-  assert_non_null(strstr(text, "closed                yes"));
-  assert_non_null(strstr(text, "border loops          0\n"));
-  assert_non_null(strstr(text, "consistent            no"));
-  assert_non_null(strstr(text, "surface area          0.06 m^2 (600 cm^2)"));
-  assert_non_null(strstr(text, "1 triangle reversed"));
-  free(text);
-
-  snprintf(args, sizeof args, "mesh-info '%s' --json", obj);
-  assert_int_equal(test_run_hexi_split(args, out, NULL), 0);
-  text = test_read_file(out, NULL);
-  cJSON *o = cJSON_Parse(text);
-  assert_non_null(o);
-  assert_int_equal(cJSON_GetObjectItem(o, "triangles")->valueint, 12);
-  assert_int_equal(cJSON_GetObjectItem(o, "vertices")->valueint, 8);
-  assert_int_equal(cJSON_GetObjectItem(o, "components")->valueint, 1);
-  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(o, "closed")));
-  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(o, "consistent_orientation")));
-  assert_true(fabs(cJSON_GetObjectItem(o, "area_m2")->valuedouble - 0.06) < 1e-12);
-  assert_true(fabs(cJSON_GetObjectItem(o, "area_cm2")->valuedouble - 600) < 1e-9);
-  assert_true(fabs(cJSON_GetArrayItem(cJSON_GetObjectItem(o, "extents_m"), 2)->valuedouble - 0.1) < 1e-12);
-  assert_int_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(o, "repair"), "triangles_reversed")->valueint, 1);
-  cJSON_Delete(o);
-  free(text);
-
-  snprintf(args, sizeof args, "mesh-info '%s' --unit m --json", obj);
-  assert_int_equal(test_run_hexi_split(args, out, NULL), 0);
-  text = test_read_file(out, NULL);
-  o = cJSON_Parse(text);
-  assert_non_null(o);
-  assert_true(fabs(cJSON_GetObjectItem(o, "area_m2")->valuedouble - 60000) < 1e-6);
-  cJSON_Delete(o);
-  free(text);
-
-  assert_int_equal(test_run_hexi("mesh-info /nonexistent/cuff.stl", out), 2);
-  text = test_read_file(out, NULL);
-  assert_non_null(strstr(text, "/nonexistent/cuff.stl"));
-  free(text);
-  snprintf(args, sizeof args, "mesh-info '%s' --unit furlong", obj);
-  assert_int_equal(test_run_hexi(args, NULL), 2);
-}
 
 int main(void) {
   const struct CMUnitTest tests[] = {
@@ -645,7 +581,6 @@ int main(void) {
       cmocka_unit_test(slice_cylinder),
       cmocka_unit_test(clip_cube),
       cmocka_unit_test(bad_input),
-      cmocka_unit_test(mesh_info_command),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
