@@ -141,10 +141,8 @@ void body_net_loads(const body_model *m, const body_kin *k, body_dyn *d, int nlo
     for (int i = 0; i < 3; i++) F[i] = mass * (d->com_a[3 * b + i] - m->gravity[i]);
     /* I w and I alpha in ground through body components */
     double wb[3], ab[3], Iw[3], Ia[3], t[3];
-    for (int i = 0; i < 3; i++) {
-      wb[i] = R[i] * w[0] + R[3 + i] * w[1] + R[6 + i] * w[2];
-      ab[i] = R[i] * al[0] + R[3 + i] * al[1] + R[6 + i] * al[2];
-    }
+    hexi_m3_tvec(wb, R, w);
+    hexi_m3_tvec(ab, R, al);
     hexi_m3_vec(Iw, Ib, wb);
     hexi_m3_vec(Ia, Ib, ab);
     hexi_m3_vec(Iw, R, Iw);

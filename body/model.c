@@ -119,9 +119,7 @@ static int inertia_matrix(const double in[6], double I[9]) {
   if (in[0] * in[1] - in[3] * in[3] < -tol || in[0] * in[2] - in[4] * in[4] < -tol ||
       in[1] * in[2] - in[5] * in[5] < -tol)
     return 0;
-  double det = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) +
-               I[2] * (I[3] * I[7] - I[4] * I[6]);
-  return det >= -tol * tr;
+  return hexi_m3_det(I) >= -tol * tr;
 }
 
 static hexi_status compile_bodies(compiler *c) {

@@ -42,8 +42,7 @@ void cadin_sym3_eigenvalues(const double A[9], double ev[3]) {
     double p2 = (A[0] - q) * (A[0] - q) + (A[4] - q) * (A[4] - q) + (A[8] - q) * (A[8] - q) + 2.0 * p1;
     double p = sqrt(p2 / 6.0), B[9];
     for (int i = 0; i < 9; i++) B[i] = (A[i] - (i % 4 == 0 ? q : 0.0)) / p;
-    double detB = B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) + B[2] * (B[3] * B[7] - B[4] * B[6]);
-    double r = detB / 2.0, phi = r <= -1 ? HEXI_PI / 3 : r >= 1 ? 0.0 : acos(r) / 3.0;
+    double r = hexi_m3_det(B) / 2.0, phi = r <= -1 ? HEXI_PI / 3 : r >= 1 ? 0.0 : acos(r) / 3.0;
     ev[2] = q + 2 * p * cos(phi);
     ev[0] = q + 2 * p * cos(phi + 2 * HEXI_PI / 3);
     ev[1] = 3 * q - ev[0] - ev[2];
@@ -58,13 +57,10 @@ void cadin_sym3_eigenvalues(const double A[9], double ev[3]) {
 }
 
 double cadin_rotation_error(const double R[9]) {
-  double worst = 0;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      double d = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2] - (i == j);
-      worst = fmax(worst, fabs(d));
-    }
-  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) + R[2] * (R[3] * R[7] - R[4] * R[6]);
+  double RRt[9], worst = 0;
+  hexi_m3_mul_t(RRt, R, R);
+  for (int k = 0; k < 9; k++) worst = fmax(worst, fabs(RRt[k] - (k % 4 == 0)));
+  double det = hexi_m3_det(R);
   return det > 0 ? worst : fmax(worst, 1.0 - det);
 }
 

@@ -169,6 +169,10 @@ static inline void hexi_m3_tmul(double r[9], const double a[9], const double b[9
     for (int j = 0; j < 3; j++) t[3 * i + j] = a[i] * b[j] + a[3 + i] * b[3 + j] + a[6 + i] * b[6 + j];
   for (int i = 0; i < 9; i++) r[i] = t[i];
 }
+/* det A. */
+static inline double hexi_m3_det(const double A[9]) {
+  return A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) + A[2] * (A[3] * A[7] - A[4] * A[6]);
+}
 /* URDF roll-pitch-yaw (rad) to R = Rz(yaw) Ry(pitch) Rx(roll). */
 void hexi_m3_from_rpy(const double rpy[3], double R[9]);
 /* Body-fixed X-Y-Z Euler angles (rad; OpenSim's frame orientations) to R = Rx(a0) Ry(a1) Rz(a2). */

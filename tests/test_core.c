@@ -92,6 +92,11 @@ static void rotations(void **state) {
   hexi_m3_vec(v, R, w);
   hexi_m3_tvec(v, R, v);
   for (int k = 0; k < 3; k++) assert_close(v[k], w[k], 1e-14);
+  /* det: a rotation's is 1; a reflection's -1; (2 1 0; 1 3 1; 0 1 4) by cofactors is 18 */
+  assert_close(hexi_m3_det(R), 1, 1e-14);
+  const double F[9] = {1, 0, 0, 0, -1, 0, 0, 0, 1}, A[9] = {2, 1, 0, 1, 3, 1, 0, 1, 4};
+  assert_close(hexi_m3_det(F), -1, 0);
+  assert_close(hexi_m3_det(A), 18, 0);
 }
 
 static void interpolation(void **state) {
