@@ -1,6 +1,7 @@
 /* hexi mesh-info's text and JSON: what an engineer checks before sampling a CAD export
  * (docs/mesh-info.md). */
 #include "reports/reports.h"
+#include "reports/json_private.h"
 #include "geom/geom.h"
 
 #include <cjson/cJSON.h>
@@ -54,12 +55,7 @@ static int print_json(FILE *fp, const char *path, const hexi_mesh *m, const int 
   cJSON_AddNumberToObject(rep, "vertices_split", r->nvertex_split);
   cJSON_AddNumberToObject(rep, "triangles_reversed", r->nflipped);
   cJSON_AddNumberToObject(rep, "components_turned_outwards", r->ncomponent_reversed);
-  char *text = cJSON_Print(o);
-  cJSON_Delete(o);
-  if (!text) return 1;
-  fprintf(fp, "%s\n", text);
-  free(text);
-  return 0;
+  return report_put_json(fp, o);
 }
 
 static void print_text(FILE *fp, const char *path, const hexi_mesh *m, const int *count, const double lo[3], const double hi[3],

@@ -1,6 +1,7 @@
 /* hexi model-info's text and JSON: what hexi reads from an OpenSim model (docs/model.md),
  * and what scaling did (docs/scaling.md). */
 #include "reports/reports.h"
+#include "reports/json_private.h"
 #include "body/body.h"
 
 #include <cjson/cJSON.h>
@@ -161,12 +162,7 @@ static int print_json(FILE *fp, const char *path, const body_model *m, const bod
     cJSON_AddNumberToObject(e, "default_length_m", kin->muscle_length[i]);
     cJSON_AddItemToArray(muscles, e);
   }
-  char *text = cJSON_Print(o);
-  cJSON_Delete(o);
-  if (!text) return 1;
-  fprintf(fp, "%s\n", text);
-  free(text);
-  return 0;
+  return report_put_json(fp, o);
 }
 
 static void print_text(FILE *fp, const char *path, const body_model *m, const body_kin *kin, int nskipped,

@@ -2,6 +2,7 @@
  * (joint moments, muscles, reactions) in CSV and JSON, plus its summary (docs/study.md).
  * Every number carries its unit: CSV column names end in _N, _Nm, _s; JSON has units. */
 #include "reports/reports.h"
+#include "reports/json_private.h"
 #include "study/study.h"
 
 #include <cjson/cJSON.h>
@@ -40,15 +41,6 @@ static const char *unknown_unit(const body_eq *eq, int i) {
 static const char *unknown_type(const body_eq *eq, int i) {
   static const char *names[] = {"muscle", "actuator", "residual", "coupler", "reaction", "extra"};
   return names[eq->col_type[i]];
-}
-
-/* Write a cJSON tree to fp and free it; -1 when out of memory (nothing written). */
-static int put_json(FILE *fp, cJSON *root) {
-  char *text = cJSON_Print(root);
-  if (text) fprintf(fp, "%s\n", text);
-  free(text);
-  cJSON_Delete(root);
-  return text ? 0 : -1;
 }
 
 static cJSON *json_head(const study *s) {
@@ -97,7 +89,7 @@ static int joint_moments_json(FILE *fp, const study *s) {
     cJSON_AddNumberToObject(e, "equation_residual", s->net_residual[f]);
     cJSON_AddItemToArray(frames, e);
   }
-  return put_json(fp, o);
+  return report_put_json(fp, o);
 }
 
 /* ------------------------------------------------------------ muscles */
@@ -182,7 +174,7 @@ static int muscles_json(FILE *fp, const study *s) {
   }
   free(fv);
   free(av);
-  return put_json(fp, o);
+  return report_put_json(fp, o);
 }
 
 /* ------------------------------------------------------------ reactions */
@@ -257,7 +249,7 @@ static int reactions_json(FILE *fp, const study *s) {
     }
     cJSON_AddItemToArray(frames, e);
   }
-  return put_json(fp, o);
+  return report_put_json(fp, o);
 }
 
 /* ------------------------------------------------------------ summary */
@@ -375,7 +367,7 @@ static int summary_json(FILE *fp, const study *s) {
   } else {
     cJSON_AddNullToObject(o, "exoskeleton");
   }
-  return put_json(fp, o);
+  return report_put_json(fp, o);
 }
 
 /* ------------------------------------------------------------ net joint loads, body positions */
