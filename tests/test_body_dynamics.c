@@ -16,7 +16,6 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define PI HEXI_PI
 #define DEG HEXI_DEG
 #define FD_STEP 1e-4     /* s, central differences of positions along a quadratic coordinate path */
 #define FD_VEL_TOL 1e-7  /* m/s or rad/s */

@@ -13,7 +13,6 @@
 #include "cad_in/cad_in.h"
 #include "body/body.h"
 
-#define PI HEXI_PI
 #define DEG HEXI_DEG
 #define EXACT_M 1e-9      /* m: an attachment the exoskeleton can meet exactly */
 #define EXACT_RAD 1e-9    /* rad */

@@ -9,14 +9,8 @@
 
 #include "cad_in/cad_in.h"
 
-#define PI HEXI_PI
 #define DEG HEXI_DEG
 #define EXACT 1e-12     /* relative: numbers that are only converted */
-#define STO_RTOL 1e-6   /* relative (of max(|value|, 1 N or N m)): study .sto against the --model form */
-#define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */
-#define BALANCE_TOL 1e-6 /* N or N m: ||C f - d||_inf after a solve */
-#define FIT_TOL 1e-9    /* m or rad: misfit of an exoskeleton that can meet its attachments */
-#define FILTER_FIT_TOL 1e-5 /* rad: filtered exoskeleton coordinates against a placement on the filtered human */
 
 /* Read text as a study and expect HEXI_EINPUT with "<file>:<line>:" and want in the message. */
 static void read_bad(const char *text, int line, const char *want) {

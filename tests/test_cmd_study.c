@@ -10,14 +10,9 @@
 
 #include <cjson/cJSON.h>
 
-#define PI HEXI_PI
-#define DEG HEXI_DEG
-#define EXACT 1e-12     /* relative: numbers that are only converted */
 #define STO_RTOL 1e-6   /* relative (of max(|value|, 1 N or N m)): study .sto against the --model form */
-#define MG_RTOL 1e-9    /* relative: the point mass's weight at the pelvis */
 #define BALANCE_TOL 1e-6 /* N or N m: ||C f - d||_inf after a solve */
 #define FIT_TOL 1e-9    /* m or rad: misfit of an exoskeleton that can meet its attachments */
-#define FILTER_FIT_TOL 1e-5 /* rad: filtered exoskeleton coordinates against a placement on the filtered human */
 
 /* The squat as a study gives hexi id --model's .sto, column by column. */
 typedef struct sto {
