@@ -518,6 +518,187 @@ typedef enum cadin_exo_placement {
   CADIN_EXO_PRESCRIBED = 1  /* exoskeleton coordinates from its own motion file; attachments only carry loads */
 } cadin_exo_placement;
 
+/* ---------------------------------------------------------------- contact (docs/contact.md)
+ * The interfaces between exoskeleton and human, the ground zones and the interface models
+ * (variants) a study runs. Unset numbers are NAN, unset ints -1, unset strings "": the study
+ * applies the defaults (contact/contact.h). Lengths in m, angles in rad, speeds in m/s,
+ * forces in N, pressures in Pa. */
+
+typedef enum cadin_interface_kind {
+  CADIN_INTERFACE_CUFF = 0,  /* wraps a limb: frames on lines about the cuff axis */
+  CADIN_INTERFACE_SEAT = 1,  /* a seat under the thigh: a grid of rows (front -> rear) x columns */
+  CADIN_INTERFACE_STRAP = 2, /* a strap over a limb (foot strap): sampled as a cuff */
+  CADIN_INTERFACE_PLANE = 3  /* a plane of the segment (or the ground) with nodes given on the body */
+} cadin_interface_kind;
+
+typedef enum cadin_ramp {
+  CADIN_RAMP_UNSET = -1,
+  CADIN_RAMP_LINEAR = 0, /* strength factor falls linearly from 1 at the ramp start to 0 at the limit */
+  CADIN_RAMP_COSINE = 1  /* falls as (1 + cos(pi s)) / 2, s from 0 at the ramp start to 1 at the limit */
+} cadin_ramp;
+
+/* The detection window on the signed gap g along n (node minus frame origin, m; negative: the
+ * limb presses into the surface): full strength for -below*ramp_from <= g <= above*ramp_from,
+ * ramping to 0 at g = -below and g = above. */
+typedef struct cadin_detection {
+  double below_m;   /* > 0, m; NAN unset */
+  double above_m;   /* > 0, m; NAN unset */
+  double ramp_from; /* fraction of the limit where the ramp starts, in [0, 1); NAN unset */
+  int ramp;         /* cadin_ramp */
+  int line;
+} cadin_detection;
+
+/* The sliding-speed factor: full strength below limit*ramp_from, 0 at the limit (m/s). */
+typedef struct cadin_speed {
+  double limit_mps; /* > 0, m/s; NAN unset */
+  double ramp_from; /* in [0, 1); NAN unset */
+  int ramp;         /* cadin_ramp */
+  int line;
+} cadin_speed;
+
+typedef enum cadin_strength_kind {
+  CADIN_STRENGTH_UNSET = -1,
+  CADIN_STRENGTH_CONSTANT = 0,   /* every node s0 */
+  CADIN_STRENGTH_GRADIENT = 1,   /* seat rows i = 1..rows from the front: s0 (c1 + (i - 1)(c2 - c1)/(rows - 1)) (eq. 16) */
+  CADIN_STRENGTH_BW_FRACTION = 2 /* every node bw_fraction x body weight */
+} cadin_strength_kind;
+
+/* Nominal strength of an interface's nodes (N per element). */
+typedef struct cadin_strength {
+  int kind;            /* cadin_strength_kind */
+  double s0_n;         /* N (constant, gradient), > 0 */
+  double c1, c2;       /* gradient factors, >= 0 */
+  double bw_fraction;  /* > 0 */
+  int line;
+} cadin_strength;
+
+/* A pressure-mat export: a CSV grid of pressures that switches a seat's frames on (cell above
+ * threshold) or off (strength 0). Cell (r, c) of the file (r from its first data row, c from
+ * its first column) is the seat frame R<r>_C<c> (rows from the front), or the mirrored one when
+ * flip_rows / flip_columns. */
+typedef struct cadin_pressure_map {
+  char file[4096];        /* "" = none */
+  double threshold_pa;    /* cells with pressure > threshold are in contact, Pa; NAN unset (0) */
+  double unit_pa;         /* Pa per unit of the file's numbers (unit: Pa, kPa, mmHg, N/cm2); NAN unset (kPa) */
+  int flip_rows;          /* 1: the file's first row is the seat's rear row */
+  int flip_columns;       /* 1: the file's first column is the seat's last column */
+  int line;
+} cadin_pressure_map;
+
+/* A pressure-mat grid as read (cadin_pressure_map_read): rows x cols numbers in Pa. */
+typedef struct cadin_pressure_grid {
+  char source[4096];
+  int rows, cols;
+  double *pa;             /* row-major (rows x cols), Pa */
+} cadin_pressure_grid;
+
+/* Nodes on a human body given directly (plane interfaces, ground zones): count points evenly
+ * from `from` to `to` (a line), or a rows x cols grid over the box heel..toe of the given
+ * width (ground zones: 5 x 5 under a foot), or an explicit list; in the body's frame, m. */
+typedef struct cadin_node_set {
+  int has_line;              /* line: from, to, count */
+  double from[3], to[3];
+  int count;
+  int has_box;               /* box: heel, toe, width, rows, cols (the box is in the plane through heel and toe
+                                perpendicular to `up`) */
+  double heel[3], toe[3], width_m, up[3];
+  int rows, cols;
+  int npoint;                /* explicit points (npoint x 3), m */
+  double *point;
+  int line;
+} cadin_node_set;
+
+/* One interface between an exoskeleton segment (or the ground) and a human body. */
+typedef struct cadin_interface {
+  char name[CADIN_LABEL_MAX];
+  cadin_interface_kind kind;
+  char segment[CADIN_LABEL_MAX]; /* exoskeleton segment carrying the surface, or "ground" */
+  char body[CADIN_LABEL_MAX];    /* human body the nodes are on */
+  /* the surface: a mesh in the segment's frame sampled with hexi frames' options, or a frames CSV of
+   * hexi frames (in the segment's frame), or (plane) a plane of the segment */
+  char mesh[4096];
+  char mesh_unit[16];            /* "" = the format's own (STL: mm) */
+  cadin_pose mesh_pose;          /* mesh coordinates -> segment frame (identity by default) */
+  char frames_file[4096];
+  cadin_pose plane;              /* plane: origin and axes in the segment frame: x = n (into the body), y = t, z = b */
+  /* the limb the nodes are on: a mesh in the body's frame, a cone, or none (nodes at the frame origins) */
+  char limb_mesh[4096];
+  char limb_unit[16];
+  cadin_pose limb_pose;          /* limb mesh coordinates -> body frame */
+  int has_limb_cone;
+  double cone_proximal[3], cone_distal[3]; /* in the body's frame, m */
+  double cone_radius_proximal, cone_radius_distal, cone_aspect;
+  cadin_node_set nodes;          /* plane: the nodes on the body */
+  /* sampling (as hexi frames; NAN / 0 unset) */
+  double every_deg, from_deg, to_deg, spacing_m, max_gap_m;
+  int rows, cols;
+  int has_axis; double axis_point[3], axis_dir[3]; /* cuff axis in the segment frame */
+  int has_front; double front[3];                  /* 0 deg (cuff) / front (seat) direction, segment frame */
+  int has_up; double up[3];                        /* seat: towards the thigh, segment frame */
+  /* mechanics */
+  double friction;               /* mu > 0; NAN unset */
+  cadin_strength strength;
+  cadin_detection detection;
+  cadin_speed speed;
+  cadin_pressure_map pressure_map;
+  int line;
+} cadin_interface;
+
+/* A ground zone (GRF prediction): nodes on a human body (or an exoskeleton segment) against
+ * the floor plane. */
+typedef struct cadin_ground_zone {
+  char name[CADIN_LABEL_MAX];
+  char body[CADIN_LABEL_MAX];    /* human body or exoskeleton segment the nodes are on */
+  cadin_node_set nodes;          /* box (25 under a foot) or line (11 under an exoskeleton leg) or points */
+  double floor_point[3];         /* a point of the floor, ground, m; NAN unset (origin) */
+  double floor_normal[3];        /* floor normal, up, ground; NAN unset (0, 1, 0: OpenSim's y up) */
+  double friction;
+  cadin_strength strength;
+  cadin_detection detection;
+  cadin_speed speed;
+  int line;
+} cadin_ground_zone;
+
+/* How the exoskeleton's load reaches the human in one variant (thesis Table 5). */
+typedef enum cadin_kinetics {
+  CADIN_KINETICS_UNSET = -1,
+  CADIN_KINETICS_CONTACT = 0, /* contact elements at every interface; attachments carry no load */
+  CADIN_KINETICS_JOINTS = 1,  /* the attachments' constrained directions carry load, cost-free; no contact */
+  CADIN_KINETICS_BOTH = 2     /* contact elements and the attachments' reactions (CMKJDS) */
+} cadin_kinetics;
+
+/* One interface model of a study: CM, KJ, DS combinations, IA, or a custom combination. */
+typedef struct cadin_variant {
+  char name[CADIN_LABEL_MAX];    /* output folder name */
+  int kinetics;                  /* cadin_kinetics */
+  int placement;                 /* -1: the study's; else cadin_exo_placement */
+  int dummy_segments;            /* 1: dummy segments (DS) */
+  int ideal;                     /* 1: ideal assistance (IA): no exoskeleton mass, its cable forces and loads
+                                    straight on the human */
+  int line;
+} cadin_variant;
+
+/* Parse a variant shorthand: CM, KJ, CMDS, KJDS, CMKJDS, IA (case-sensitive) into *v (name set).
+ * Returns 0, or -1 when name is not one of them. */
+int cadin_variant_shorthand(const char *name, cadin_variant *v);
+
+/* Read a pressure-mat CSV (numbers separated by commas, semicolons, tabs or spaces; lines
+ * that hold no number, such as a header or a row label column, are skipped and noted; every row
+ * the same length) in unit_pa Pa per number. Errors name the file and line. *grid is freed with
+ * cadin_pressure_grid_free. */
+hexi_status cadin_pressure_map_read(const char *path, double unit_pa, cadin_pressure_grid *grid, hexi_error *err);
+void cadin_pressure_grid_free(cadin_pressure_grid *grid); /* accepts NULL and zeroed */
+
+/* A named static case of a study (a sitting height, a posture): its own posture values on top of
+ * the study's posture, and its own values of locked exoskeleton joints (rails). A study with cases
+ * runs one static time frame per case, in order (no motion). */
+typedef struct cadin_study_case {
+  char name[CADIN_LABEL_MAX];
+  int nposture; cadin_study_value *posture;  /* (nposture) */
+  int nrail; cadin_study_value *rail;        /* locked exoskeleton joints: value_rad / value_m as for rails */
+  int line;
+} cadin_study_case;
+
 typedef struct cadin_study {
   char source[4096];          /* the study file */
   char name[CADIN_LABEL_MAX]; /* study name (default: file name without extension) */
@@ -528,6 +709,8 @@ typedef struct cadin_study {
   int female;                 /* 0 male (default), 1 female */
   /* kinematics: a static posture (motion == "") or a motion */
   int nposture; cadin_study_value *posture; /* coordinate values; over a motion they fix coordinates it lacks */
+  int ncase; cadin_study_case *cases;       /* static cases (cases:), each one time frame; none: one posture */
+  int cases_line;
   char motion[4096];          /* .mot/.sto of the human coordinates, "" = static posture */
   char external_loads[4096];  /* ExternalLoads .xml, "" = none */
   double lowpass_hz;          /* coordinate filter cut-off, Hz (NAN: unset, the study applies the default; 0 = none) */
@@ -546,6 +729,14 @@ typedef struct cadin_study {
   double residual_force;      /* N, >= 0 (0 with residual_moment 0: none); NAN = unset */
   double residual_moment;     /* N·m, >= 0; NAN = unset */
   char residual_body[CADIN_LABEL_MAX]; /* "" = automatic (the pelvis) */
+  /* contact (docs/contact.md): interfaces, ground zones, the variants to run (none given: [CM] when
+   * there are interfaces or ground zones, else the study as it is, KJ) */
+  int ninterface; cadin_interface *interface;   /* (ninterface) */
+  int nground; cadin_ground_zone *ground;       /* (nground) */
+  int nvariant; cadin_variant *variant;         /* (nvariant) */
+  int friction_normalised;    /* 0 (default, AnyBody's): elements n +/- mu t carry |f| normal and mu|f| shear;
+                                 1: unit directions */
+  int interfaces_line, ground_line, variants_line;
   /* lines of the file, for messages of later checks against the model (0 when absent) */
   int model_line;             /* model: */
   int motion_line;            /* motion: */
