@@ -206,8 +206,18 @@ void solver_kkt(const solver_problem *prob, const double *f, const double *lambd
 hexi_status solver_problem_read_json(const char *path, solver_problem **prob, hexi_error *err);
 /* Same, from a NUL-terminated text; source names it in messages. */
 hexi_status solver_problem_parse_json(const char *text, const char *source, solver_problem **prob, hexi_error *err);
-/* Write a problem as JSON to fp (round-trips bit for bit). */
-hexi_status solver_problem_write_json(const solver_problem *prob, FILE *fp, hexi_error *err);
+/* Write a problem as JSON to path, atomically (a temporary file in the same directory,
+ * renamed into place when complete: an interrupted write leaves no partial file); for
+ * dumping a frame's problem. What solver_problem_read_json gives back is the problem bit for
+ * bit in everything a solver reads: m, n, the entries (col_start, row, val; nnz becomes
+ * col_start[n]), d, kind, strength and upper of unilateral unknowns, names (NULL stays
+ * NULL), the criterion and a polynomial's power. Not stored, since no solver reads them:
+ * the strength and upper bound of free unknowns (read back as 0 and INFINITY) and the power
+ * of a min/max criterion (read back as SOLVER_POWER_DEFAULT). HEXI_EINPUT (message naming
+ * path) when path cannot be created, HEXI_ECOMPUTE when writing fails. */
+hexi_status solver_problem_write_json(const solver_problem *prob, const char *path, hexi_error *err);
+/* The same text to an open stream fp (not atomic; HEXI_ECOMPUTE on a write error). */
+hexi_status solver_problem_print_json(const solver_problem *prob, FILE *fp, hexi_error *err);
 /* Write a solution as JSON to fp: status, objective, f, activation, multipliers, kkt,
  * iterations, solver, time_ms (and infeasible_rows when infeasible). */
 hexi_status solver_result_write_json(const solver_result *res, FILE *fp, hexi_error *err);

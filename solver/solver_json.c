@@ -250,7 +250,7 @@ static void put_string(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-hexi_status solver_problem_write_json(const solver_problem *p, FILE *fp, hexi_error *err) {
+hexi_status solver_problem_print_json(const solver_problem *p, FILE *fp, hexi_error *err) {
   fprintf(fp, "{\"m\": %d, \"n\": %d,\n \"d\": ", p->m, p->n);
   put_array(fp, p->d, p->m);
   fputs(",\n \"columns\": [\n", fp);
@@ -288,6 +288,18 @@ hexi_status solver_problem_write_json(const solver_problem *p, FILE *fp, hexi_er
   fputs("}\n", fp);
   if (ferror(fp)) return hexi_fail(err, HEXI_ECOMPUTE, "writing the problem JSON failed");
   return HEXI_OK;
+}
+
+hexi_status solver_problem_write_json(const solver_problem *p, const char *path, hexi_error *err) {
+  hexi_outfile out;
+  hexi_status st = hexi_outfile_open(&out, path, err);
+  if (st) return st;
+  st = solver_problem_print_json(p, out.fp, err);
+  if (st) {
+    hexi_outfile_abort(&out);
+    return st;
+  }
+  return hexi_outfile_commit(&out, err);
 }
 
 hexi_status solver_result_write_json(const solver_result *r, FILE *fp, hexi_error *err) {

@@ -9,12 +9,89 @@
 #include "solver/solver.h"
 
 static void write_problem(const char *path, const solver_problem *p) {
-  FILE *fp = fopen(path, "wb");
-  assert_non_null(fp);
   hexi_error err;
   hexi_error_clear(&err);
-  assert_int_equal(solver_problem_write_json(p, fp, &err), HEXI_OK);
-  fclose(fp);
+  if (solver_problem_write_json(p, path, &err)) fail_msg("%s", err.msg);
+}
+
+/* Every array of q equal to p's, bit for bit (doubles compared as bytes: -0 and 0 differ). */
+static void assert_same_problem(const solver_problem *p, const solver_problem *q) {
+  assert_int_equal(q->m, p->m);
+  assert_int_equal(q->n, p->n);
+  assert_int_equal(q->nnz, p->col_start[p->n]);
+  assert_memory_equal(q->col_start, p->col_start, sizeof(int) * (size_t)(p->n + 1));
+  assert_memory_equal(q->row, p->row, sizeof(int) * (size_t)p->col_start[p->n]);
+  assert_memory_equal(q->val, p->val, sizeof(double) * (size_t)p->col_start[p->n]);
+  assert_memory_equal(q->d, p->d, sizeof(double) * (size_t)p->m);
+  assert_memory_equal(q->kind, p->kind, sizeof(int) * (size_t)p->n);
+  assert_memory_equal(q->strength, p->strength, sizeof(double) * (size_t)p->n);
+  assert_memory_equal(q->upper, p->upper, sizeof(double) * (size_t)p->n);
+  for (int i = 0; i < p->n; i++) {
+    if (!p->name[i]) assert_null(q->name[i]);
+    else assert_string_equal(q->name[i], p->name[i]);
+  }
+  assert_int_equal(q->criterion.type, p->criterion.type);
+  assert_memory_equal(&q->criterion.power, &p->criterion.power, sizeof(double));
+}
+
+/* solver_problem_write_json (to a path, atomically) and solver_problem_read_json give back
+ * every field a solver reads, bit for bit: numbers that need 17 digits, -0, subnormals, huge
+ * and tiny magnitudes, upper bounds, strength 0, empty columns, free unknowns (strength 0 and
+ * no upper bound, as the reader makes them), names with quotes, backslashes, control
+ * characters and UTF-8, unnamed unknowns, both criteria. */
+static void round_trip_every_field(void **state) {
+  solver_example_shape sh = {24, 10, 30, 6, 1e-3, 1e5, 0.3};
+  solver_problem *p = solver_example_random(&sh, 7);
+  p->val[0] = -0.0;
+  p->val[1] = 4.9e-324;
+  p->val[2] = 0.1 + 0.2;
+  p->val[3] = -1.7976931348623157e308;
+  p->d[0] = 2.2250738585072014e-308;
+  p->d[1] = -0.0;
+  p->upper[2] = 0.25;
+  p->upper[5] = 1e-300;
+  p->strength[4] = 0;
+  p->strength[6] = 1.0 / 3.0;
+  /* an empty unilateral column: its entries go to the column before */
+  p->col_start[8] = p->col_start[9];
+  free(p->name[1]);
+  p->name[1] = strdup("quote \" backslash \\ tab \t newline \n bell \a, m\xc3\xbcscle \xe2\x86\x92 ok");
+  free(p->name[3]);
+  p->name[3] = NULL;
+  for (int i = 0; i < p->n; i++)
+    if (p->kind[i] == SOLVER_FREE) assert_true(p->strength[i] == 0 && isinf(p->upper[i]));
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_OK);
+  const char *path = test_tmp("every-field.json");
+  for (int c = 0; c < 2; c++) {
+    p->criterion.type = c ? SOLVER_MINMAX : SOLVER_POLYNOMIAL;
+    /* a min/max criterion keeps no power (no solver reads it): it reads back as the default */
+    p->criterion.power = c ? SOLVER_POWER_DEFAULT : 1.0 + 1.0 / 3.0;
+    remove(path);
+    write_problem(path, p);
+    solver_problem *q = NULL;
+    if (solver_problem_read_json(path, &q, &err)) fail_msg("%s", err.msg);
+    assert_same_problem(p, q);
+    /* and once more from what was read: the same text, so the same problem */
+    write_problem(path, q);
+    solver_problem *r = NULL;
+    if (solver_problem_read_json(path, &r, &err)) fail_msg("%s", err.msg);
+    assert_same_problem(p, r);
+    solver_problem_destroy(q);
+    solver_problem_destroy(r);
+  }
+  /* atomic: no temporary left beside the file; a path that cannot be created is bad input
+   * naming the path, and leaves nothing */
+  char tmp[4096];
+  hexi_tmp_path_for(path, tmp, sizeof tmp);
+  assert_false(test_file_exists(tmp));
+  const char *bad = test_tmp("no-such-dir/problem.json");
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_write_json(p, bad, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, bad));
+  assert_false(test_file_exists(bad));
+  solver_problem_destroy(p);
 }
 
 static void round_trip(void **state) {
@@ -196,6 +273,7 @@ static void bench_json(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(round_trip),
+      cmocka_unit_test(round_trip_every_field),
       cmocka_unit_test(cli_both_solvers),
       cmocka_unit_test(bad_input),
       cmocka_unit_test(cli_infeasible),
