@@ -242,6 +242,45 @@ typedef struct solver_example_shape {
  * bits on every machine with IEEE doubles). NULL when out of memory. */
 solver_problem *solver_example_random(const solver_example_shape *shape, unsigned long long seed);
 
+/* A seat-like contact problem: a thigh resting on an exoskeleton's seat, as hexi assembles
+ * it (docs/inverse-dynamics.md, "Adding columns"), with three segments of six equations
+ * (forces then moments about the segment's reference point, ground axes): pelvis (rows
+ * 0-5), thigh (6-11) and seat (12-17), m = 18. Unknowns, in this order:
+ *   - nx x ny contact nodes on a length x width grid (cell centres) on the seat surface,
+ *     curved along its length (curvature 4 /m) and 12 mm concave across (the top of
+ *     data/examples/seat.stl), each with the five
+ *     elements of a friction pyramid, directions n, n + mu t, n - mu t, n + mu b, n - mu b
+ *     (n the surface normal into the thigh, t towards the rear, b = n x t), the force on the
+ *     thigh and its opposite on the seat; strength contact_strength each;
+ *   - nmuscle hip muscles from a point of the pelvis to one of the thigh, strengths uniform
+ *     in [100, 2000] N;
+ *   - 12 pelvis residuals (+ and - along and about x, y, z), strength 10 N and 10 N·m;
+ *   - free: the hip reaction (3 forces at the hip centre, thigh and pelvis) and the seat's
+ *     weld to the ground (3 forces and 3 moments on the seat).
+ * Every column has the full 6 entries of each segment it touches (zeros kept), as hexi's
+ * assembly stores them. d = C f0 for an admissible f0 (normal elements carrying load N
+ * between them in a smooth profile, friction elements a tenth of that at most, muscles at
+ * up to 0.1 activation, residuals 0), so the problem is feasible. Criterion sum a^3. */
+typedef struct solver_example_seat_shape {
+  int nx, ny;              /* contact nodes along the seat (x, front at +x) and across it (y) */
+  double length, width;    /* extent of the grid along x and y, m */
+  double mu;               /* friction coefficient of the pyramid */
+  double contact_strength; /* strength of every contact element, N */
+  int nmuscle;             /* hip muscles */
+  double load;             /* total normal force of the generating f0, N */
+} solver_example_seat_shape;
+
+/* The seat of data/examples/seat.stl sampled like `hexi frames --seat --grid 40x20`: 800
+ * nodes on 0.205 x 0.115 m, mu = 0.5, contact elements of 1.2 N (about 40 kPa on a node's
+ * 0.29 cm^2), 40 muscles, 300 N on the seat: n = 4,061 unknowns (4,000 contact elements),
+ * m = 18. data/solver/seat_contact_4000.json is solver_example_seat of it with seed 1. */
+solver_example_seat_shape solver_example_seat_default(void);
+
+/* The seat problem of the given shape from seed (deterministic, and without library
+ * functions but sqrt: the same bits on every machine with IEEE doubles). NULL when out of
+ * memory or a count is < 1. */
+solver_problem *solver_example_seat(const solver_example_seat_shape *shape, unsigned long long seed);
+
 
 #ifdef __cplusplus
 }

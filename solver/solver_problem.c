@@ -439,3 +439,145 @@ solver_problem *solver_example_random(const solver_example_shape *sh, unsigned l
   free(f0);
   return p;
 }
+
+/* ---------------------------------------------------------------- the seat example */
+
+/* The seat's top, as `hexi shape seat` makes data/examples/seat.stl (geom/shapes.c):
+ * z = curvature x^2 / 2 + concavity (2 y / width)^2. */
+#define SEAT_CURVATURE 4.0    /* along its length, 1/m */
+#define SEAT_CONCAVITY 0.012  /* depth of its concavity across, m */
+#define SEAT_MUSCLE_MIN 100.0 /* hip muscle strengths, N */
+#define SEAT_MUSCLE_MAX 2000.0
+#define SEAT_RESIDUAL 10.0    /* pelvis residual strengths, N and N·m */
+#define SEAT_MUSCLE_ACT0 0.1  /* largest activation of a muscle in f0 */
+#define SEAT_FRICTION0 0.1    /* largest force of a friction element in f0, relative to its node's normal one */
+#define SEAT_REACTION0 100.0  /* largest reaction in f0, N or N·m */
+enum { SEAT_PELVIS = 0, SEAT_THIGH = 1, SEAT_SEAT = 2, SEAT_NSEG = 3 };
+/* Reference points of the segments, m: the pelvis origin, the hip centre (the thigh's
+ * origin; the thigh lies along +x from it, its axis 62 mm above the seat centre as in
+ * data/examples/seat_thigh.stl), the seat's origin below its surface. */
+static const double SEAT_REF[SEAT_NSEG][3] = {{-0.25, 0.085, 0.14}, {-0.20, 0, 0.062}, {0, 0, -0.03}};
+
+solver_example_seat_shape solver_example_seat_default(void) {
+  solver_example_seat_shape s = {40, 20, 0.205, 0.115, 0.5, 1.2, 40, 300};
+  return s;
+}
+
+/* Append the 6 entries of segment seg (zeros kept) for sign times a force u at point x and a
+ * moment mom (NULL: none): the force rows, then the moment rows about the segment's
+ * reference point. */
+static void put_block(solver_problem *p, int *k, int seg, const double x[3], const double u[3], const double mom[3],
+                      double sign) {
+  double r[3], mx[3];
+  hexi_v3_sub(r, x, SEAT_REF[seg]);
+  hexi_v3_cross(mx, r, u);
+  if (mom) hexi_v3_add(mx, mx, mom);
+  double w[6] = {u[0], u[1], u[2], mx[0], mx[1], mx[2]};
+  for (int c = 0; c < 6; c++) {
+    p->row[*k] = 6 * seg + c;
+    p->val[*k] = sign * w[c];
+    (*k)++;
+  }
+}
+
+static void unit_axis(double e[3], int a) { hexi_v3_set(e, a == 0, a == 1, a == 2); }
+
+solver_problem *solver_example_seat(const solver_example_seat_shape *sh, unsigned long long seed) {
+  if (sh->nx < 1 || sh->ny < 1 || sh->nmuscle < 0) return NULL;
+  int nnode = sh->nx * sh->ny, ncontact = 5 * nnode, nres = 12, nhip = 3, nweld = 6;
+  int n = ncontact + sh->nmuscle + nres + nhip + nweld;
+  int nnz = 12 * ncontact + 12 * sh->nmuscle + 6 * nres + 12 * nhip + 6 * nweld;
+  solver_problem *p = solver_problem_create(6 * SEAT_NSEG, n, nnz);
+  double *f0 = p ? calloc((size_t)n, sizeof *f0) : NULL;
+  if (!f0) {
+    solver_problem_destroy(p);
+    return NULL;
+  }
+  unsigned long long s = seed * 0x2545F4914F6CDD1DULL + 1;
+  double hx = sh->length / sh->nx, hy = sh->width / sh->ny, zero[3] = {0, 0, 0};
+  /* the normal elements' share of the load: a smooth profile, largest at the seat's centre */
+  double wsum = 0;
+  for (int ix = 0; ix < sh->nx; ix++)
+    for (int iy = 0; iy < sh->ny; iy++) {
+      double sx = (2 * ix + 1.0) / sh->nx - 1, sy = (2 * iy + 1.0) / sh->ny - 1;
+      wsum += (1 - 0.5 * sx * sx) * (1 - 0.5 * sy * sy);
+    }
+  int i = 0, k = 0;
+  char nm[64];
+  for (int ix = 0; ix < sh->nx; ix++)
+    for (int iy = 0; iy < sh->ny; iy++) {
+      double x = -0.5 * sh->length + (ix + 0.5) * hx, y = -0.5 * sh->width + (iy + 0.5) * hy;
+      double hw = 0.5 * sh->width;
+      double o[3] = {x, y, 0.5 * SEAT_CURVATURE * x * x + SEAT_CONCAVITY * (y / hw) * (y / hw)};
+      double nv[3] = {-SEAT_CURVATURE * x, -2 * SEAT_CONCAVITY * y / (hw * hw), 1}, t[3], b[3];
+      hexi_v3_normalize(nv);
+      hexi_v3_set(t, -1 + nv[0] * nv[0], nv[0] * nv[1], nv[0] * nv[2]); /* -x, tangential: to the rear */
+      hexi_v3_normalize(t);
+      hexi_v3_cross(b, nv, t);
+      double sx = (2 * ix + 1.0) / sh->nx - 1, sy = (2 * iy + 1.0) / sh->ny - 1;
+      double fn = sh->load * (1 - 0.5 * sx * sx) * (1 - 0.5 * sy * sy) / wsum;
+      static const char *const suffix[5] = {"n", "n+t", "n-t", "n+b", "n-b"};
+      for (int e = 0; e < 5; e++, i++) {
+        double u[3];
+        hexi_v3_copy(u, nv);
+        if (e) hexi_v3_axpy(u, u, (e % 2 ? 1 : -1) * sh->mu, e < 3 ? t : b);
+        p->col_start[i] = k;
+        put_block(p, &k, SEAT_THIGH, o, u, NULL, 1);
+        put_block(p, &k, SEAT_SEAT, o, u, NULL, -1);
+        p->strength[i] = sh->contact_strength;
+        f0[i] = e ? SEAT_FRICTION0 * fn * rng_uniform(&s) : fn;
+        snprintf(nm, sizeof nm, "seat_R%02d_C%02d_%s", ix, iy, suffix[e]);
+        p->name[i] = strdup(nm);
+      }
+    }
+  for (int q = 0; q < sh->nmuscle; q++, i++) {
+    double org[3], ins[3], u[3];
+    hexi_v3_set(org, SEAT_REF[SEAT_PELVIS][0] + rng_range(&s, -0.06, 0.06),
+                SEAT_REF[SEAT_PELVIS][1] + rng_range(&s, -0.05, 0.05),
+                SEAT_REF[SEAT_PELVIS][2] + rng_range(&s, -0.06, 0.06));
+    hexi_v3_set(ins, SEAT_REF[SEAT_THIGH][0] + rng_range(&s, 0.02, 0.30), SEAT_REF[SEAT_THIGH][1] + rng_range(&s, -0.04, 0.04),
+                SEAT_REF[SEAT_THIGH][2] + rng_range(&s, -0.04, 0.04));
+    hexi_v3_sub(u, org, ins); /* on the thigh towards the origin, the opposite on the pelvis */
+    hexi_v3_normalize(u);
+    p->col_start[i] = k;
+    put_block(p, &k, SEAT_PELVIS, org, u, NULL, -1);
+    put_block(p, &k, SEAT_THIGH, ins, u, NULL, 1);
+    p->strength[i] = rng_range(&s, SEAT_MUSCLE_MIN, SEAT_MUSCLE_MAX);
+    f0[i] = p->strength[i] * SEAT_MUSCLE_ACT0 * rng_uniform(&s);
+    snprintf(nm, sizeof nm, "hip_muscle_%02d", q);
+    p->name[i] = strdup(nm);
+  }
+  static const char *const axis[6] = {"FX", "FY", "FZ", "MX", "MY", "MZ"};
+  for (int q = 0; q < nres; q++, i++) {
+    double e[3];
+    unit_axis(e, q / 2 % 3);
+    p->col_start[i] = k;
+    put_block(p, &k, SEAT_PELVIS, SEAT_REF[SEAT_PELVIS], q < 6 ? e : zero, q < 6 ? NULL : e, q % 2 ? -1 : 1);
+    p->strength[i] = SEAT_RESIDUAL;
+    snprintf(nm, sizeof nm, "residual_pelvis_%s%s", axis[q / 2], q % 2 ? "-" : "+");
+    p->name[i] = strdup(nm);
+  }
+  for (int q = 0; q < nhip + nweld; q++, i++) {
+    double e[3];
+    p->col_start[i] = k;
+    p->kind[i] = SOLVER_FREE;
+    p->strength[i] = 0;
+    if (q < nhip) {
+      unit_axis(e, q);
+      put_block(p, &k, SEAT_THIGH, SEAT_REF[SEAT_THIGH], e, NULL, 1);
+      put_block(p, &k, SEAT_PELVIS, SEAT_REF[SEAT_THIGH], e, NULL, -1);
+      snprintf(nm, sizeof nm, "reaction_hip_r_%d", q);
+    } else {
+      unit_axis(e, (q - nhip) % 3);
+      put_block(p, &k, SEAT_SEAT, SEAT_REF[SEAT_SEAT], q - nhip < 3 ? e : zero, q - nhip < 3 ? NULL : e, 1);
+      snprintf(nm, sizeof nm, "reaction_seat_ground_%d", q - nhip);
+    }
+    f0[i] = rng_range(&s, -SEAT_REACTION0, SEAT_REACTION0);
+    p->name[i] = strdup(nm);
+  }
+  p->col_start[n] = k;
+  for (int c = 0; c < n; c++)
+    for (int q = p->col_start[c]; q < p->col_start[c + 1]; q++) p->d[p->row[q]] += p->val[q] * f0[c];
+  free(f0);
+  return p;
+}

@@ -1,5 +1,6 @@
-/* JSON problems and solutions, and `hexi solve`: round trip, the solution's keys, both
- * solvers from the command line, and every bad-input case (exit 2, nothing written). */
+/* JSON problems and solutions, and `hexi solve`: round trip (every field, bit for bit),
+ * the bundled seat problem against its generator, the solution's keys, both solvers from the
+ * command line, and every bad-input case (exit 2, nothing written). */
 #include "support.h"
 
 #include <cjson/cJSON.h>
@@ -119,6 +120,41 @@ static void round_trip(void **state) {
   assert_true(q->upper[3] == 0.25);
   assert_true(isinf(q->upper[4]));
   assert_true(q->criterion.power == 2.5);
+  solver_problem_destroy(p);
+  solver_problem_destroy(q);
+}
+
+/* data/solver/seat_contact_4000.json is solver_example_seat of the default shape, seed 1:
+ * read back, it is the generated problem bit for bit (on a mismatch the generated one is
+ * left in the scratch directory to replace it, when the generator changed on purpose). */
+static void seat_example_file(void **state) {
+  const char *path = HEXI_DATA_DIR "/solver/seat_contact_4000.json";
+  solver_example_seat_shape sh = solver_example_seat_default();
+  solver_problem *p = solver_example_seat(&sh, 1);
+  assert_non_null(p);
+  assert_int_equal(p->m, 18);
+  assert_int_equal(p->n, 4061);
+  int ncontact = 0, nfree = 0;
+  for (int i = 0; i < p->n; i++) {
+    ncontact += !strncmp(p->name[i], "seat_", 5);
+    nfree += p->kind[i] == SOLVER_FREE;
+  }
+  assert_int_equal(ncontact, 4000);
+  assert_int_equal(nfree, 9);
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(solver_problem_check(p, &err), HEXI_OK);
+  solver_problem *q = NULL;
+  if (solver_problem_read_json(path, &q, &err)) fail_msg("%s", err.msg);
+  const char *fresh = test_tmp("seat_contact_4000.json");
+  write_problem(fresh, p);
+  size_t a = 0, b = 0;
+  char *ta = test_read_file(path, &a), *tb = test_read_file(fresh, &b);
+  if (a != b || memcmp(ta, tb, a))
+    fail_msg("%s is not what solver_example_seat makes now (%s); replace it if that is intended", path, fresh);
+  free(ta);
+  free(tb);
+  assert_same_problem(p, q);
   solver_problem_destroy(p);
   solver_problem_destroy(q);
 }
@@ -274,6 +310,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(round_trip),
       cmocka_unit_test(round_trip_every_field),
+      cmocka_unit_test(seat_example_file),
       cmocka_unit_test(cli_both_solvers),
       cmocka_unit_test(bad_input),
       cmocka_unit_test(cli_infeasible),
