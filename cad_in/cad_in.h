@@ -624,7 +624,10 @@ typedef struct cadin_interface {
   /* the limb the nodes are on: a mesh in the body's frame, a cone, or none (nodes at the frame origins) */
   char limb_mesh[4096];
   char limb_unit[16];
-  cadin_pose limb_pose;          /* limb mesh coordinates -> body frame */
+  cadin_pose limb_pose;          /* limb mesh coordinates -> body frame (or segment frame, limb_in_segment) */
+  int limb_in_segment;           /* 1 (limb: {frame: segment}): the limb mesh or cone is given in the segment's frame
+                                    at the reference pose (the first time frame), as when cuff and limb come from one
+                                    CAD assembly; 0 (default): in the body's frame */
   int has_limb_cone;
   double cone_proximal[3], cone_distal[3]; /* in the body's frame, m */
   double cone_radius_proximal, cone_radius_distal, cone_aspect;
