@@ -8,23 +8,32 @@
 
 #define DEG (HEXI_PI / 180.0)
 
-/* 1-based line of a node (a mapping or sequence: of its first scalar). */
+/* 1-based line of a node (a mapping or sequence: of its first scalar; an empty one: of the key it
+ * is the value of, else of its parent). */
 int cadin_yaml_line(struct fy_node *n) {
-  while (n) {
-    if (fy_node_is_scalar(n)) {
-      struct fy_token *t = fy_node_get_scalar_token(n);
+  for (struct fy_node *x = n; x;) {
+    if (fy_node_is_scalar(x)) {
+      struct fy_token *t = fy_node_get_scalar_token(x);
       const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
       return m ? m->line + 1 : 0;
     }
     void *it = NULL;
-    if (fy_node_is_mapping(n)) {
-      struct fy_node_pair *p = fy_node_mapping_iterate(n, &it);
-      n = p ? fy_node_pair_key(p) : NULL;
+    if (fy_node_is_mapping(x)) {
+      struct fy_node_pair *p = fy_node_mapping_iterate(x, &it);
+      x = p ? fy_node_pair_key(p) : NULL;
     } else {
-      n = fy_node_sequence_iterate(n, &it);
+      x = fy_node_sequence_iterate(x, &it);
     }
   }
-  return 0;
+  struct fy_node *parent = n ? fy_node_get_parent(n) : NULL;
+  if (!parent) return 0;
+  if (fy_node_is_mapping(parent)) {
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(parent, &it)))
+      if (fy_node_pair_value(p) == n) return cadin_yaml_line(fy_node_pair_key(p));
+  }
+  return cadin_yaml_line(parent);
 }
 
 hexi_status cadin_yaml_bad(cadin_yaml *c, struct fy_node *n, const char *fmt, const char *a, const char *b) {

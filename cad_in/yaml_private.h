@@ -16,7 +16,8 @@ typedef struct cadin_yaml {
   hexi_error *err;
 } cadin_yaml;
 
-/* 1-based line of a node (a mapping or sequence: of its first scalar); 0 when unknown. */
+/* 1-based line of a node (a mapping or sequence: of its first scalar; an empty one: of the key it is
+ * the value of, else of its parent); 0 when unknown. */
 int cadin_yaml_line(struct fy_node *n);
 /* HEXI_EINPUT "path:line: " + fmt with two string arguments a and b. */
 hexi_status cadin_yaml_bad(cadin_yaml *c, struct fy_node *n, const char *fmt, const char *a, const char *b);
