@@ -685,6 +685,12 @@ typedef struct cadin_variant {
  * Returns 0, or -1 when name is not one of them. */
 int cadin_variant_shorthand(const char *name, cadin_variant *v);
 
+/* Pa per unit of a pressure-mat export: "Pa" 1, "kPa" 1000, "mmHg" 133.322387415 (conventional),
+ * "N/cm2" 1e4, "psi" 6894.757293168; 0 for any other name (case-sensitive). */
+double cadin_pressure_unit(const char *unit);
+/* The names cadin_pressure_unit knows, as one line for messages. */
+const char *cadin_pressure_units(void);
+
 /* Read a pressure-mat CSV (numbers separated by commas, semicolons, tabs or spaces; lines
  * that hold no number, such as a header or a row label column, are skipped and noted; every row
  * the same length) in unit_pa Pa per number. Errors name the file and line. *grid is freed with
