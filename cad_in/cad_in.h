@@ -685,6 +685,15 @@ typedef struct cadin_variant {
  * Returns 0, or -1 when name is not one of them. */
 int cadin_variant_shorthand(const char *name, cadin_variant *v);
 
+/* An interface or a ground zone with every value unset, for the reader and for callers that build
+ * one without a file: strings "", numbers NAN (friction, the strength's, detection's and speed's
+ * numbers, sampling angles and lengths, cone, node-set coordinates and width, floor_point,
+ * floor_normal), the strength kind and ramps -1, node-set count / rows / cols -1, sampling rows /
+ * cols 0, flags 0, poses identity, interface kind CUFF (kind is required in a file), nothing
+ * allocated. */
+void cadin_interface_init(cadin_interface *f);
+void cadin_ground_zone_init(cadin_ground_zone *g);
+
 /* Pa per unit of a pressure-mat export: "Pa" 1, "kPa" 1000, "mmHg" 133.322387415 (conventional),
  * "N/cm2" 1e4, "psi" 6894.757293168; 0 for any other name (case-sensitive). */
 double cadin_pressure_unit(const char *unit);

@@ -2,9 +2,11 @@
  * "study"), the schema in docs/study.md. Lengths in the file's length_unit (default m),
  * angles in degrees, mass kg, force N, torque N·m, frequencies Hz, times s. Unknown keys
  * are errors with their line (a typo must not silently drop a load). Paths are relative to
- * the study file's folder; a file that does not exist is an error naming the key and line. */
+ * the study file's folder; a file that does not exist is an error naming the key and line.
+ * The contact keys (interfaces, ground, variants, contact, cases) are read by study_contact.c. */
 #include "cad_in/cad_in.h"
 #include "cad_in/exo_private.h"
+#include "cad_in/study_private.h"
 #include "cad_in/text_private.h"
 #include "cad_in/yaml_private.h"
 
@@ -16,7 +18,7 @@
 #define DIR_NAMES {"tx", "ty", "tz", "rx", "ry", "rz"}
 
 /* A file named by key (node n): resolved against the study's folder, must exist. */
-static hexi_status file_key(cadin_yaml *c, struct fy_node *n, const char *key, char *out, size_t size) {
+hexi_status cadin_study_file_key(cadin_yaml *c, struct fy_node *n, const char *key, char *out, size_t size) {
   char name[4096];
   hexi_status st = cadin_yaml_string(c, n, key, name, sizeof name);
   if (st) return st;
@@ -28,13 +30,13 @@ static hexi_status file_key(cadin_yaml *c, struct fy_node *n, const char *key, c
 }
 
 /* Optional number under key of map into *x (unchanged when absent). */
-static hexi_status opt_number(cadin_yaml *c, struct fy_node *map, const char *key, double *x) {
+hexi_status cadin_study_opt_number(cadin_yaml *c, struct fy_node *map, const char *key, double *x) {
   struct fy_node *n = cadin_yaml_get(map, key);
   return n ? cadin_yaml_number(c, n, key, x) : HEXI_OK;
 }
 
 /* A map of name: number into values (both readings, cad_in.h). */
-static hexi_status read_values(cadin_yaml *c, struct fy_node *map, const char *what, int *nvalue,
+hexi_status cadin_study_values(cadin_yaml *c, struct fy_node *map, const char *what, int *nvalue,
                                cadin_study_value **value) {
   if (!fy_node_is_mapping(map)) return cadin_yaml_bad(c, map, "'%s' must be a map of name: value%s", what, "");
   int n = fy_node_mapping_item_count(map);
@@ -63,7 +65,7 @@ static hexi_status read_subject(cadin_yaml *c, struct fy_node *n, cadin_study *s
     return cadin_yaml_bad(c, n, "subject needs height (m) and mass (kg)%s%s", "", "");
   if ((st = cadin_yaml_number(c, cadin_yaml_get(n, "height"), "height", &s->height_m)) ||
       (st = cadin_yaml_number(c, cadin_yaml_get(n, "mass"), "mass", &s->mass_kg)) ||
-      (st = opt_number(c, n, "fat", &s->fat_fraction)))
+      (st = cadin_study_opt_number(c, n, "fat", &s->fat_fraction)))
     return st;
   if (!(s->height_m > 0)) return cadin_yaml_bad(c, cadin_yaml_get(n, "height"), "subject height must be positive (m)%s%s", "", "");
   if (!(s->mass_kg > 0)) return cadin_yaml_bad(c, cadin_yaml_get(n, "mass"), "subject mass must be positive (kg)%s%s", "", "");
@@ -84,12 +86,13 @@ static hexi_status read_motion(cadin_yaml *c, struct fy_node *n, cadin_study *s)
   if (st) return st;
   s->motion_line = cadin_yaml_line(n);
   if (!cadin_yaml_get(n, "file")) return cadin_yaml_bad(c, n, "motion needs file: (a .mot or .sto of the coordinates)%s%s", "", "");
-  if ((st = file_key(c, cadin_yaml_get(n, "file"), "motion file", s->motion, sizeof s->motion))) return st;
+  if ((st = cadin_study_file_key(c, cadin_yaml_get(n, "file"), "motion file", s->motion, sizeof s->motion))) return st;
   if (cadin_yaml_get(n, "external_loads") &&
-      (st = file_key(c, cadin_yaml_get(n, "external_loads"), "external_loads", s->external_loads, sizeof s->external_loads)))
+      (st = cadin_study_file_key(c, cadin_yaml_get(n, "external_loads"), "external_loads", s->external_loads,
+                                 sizeof s->external_loads)))
     return st;
-  if ((st = opt_number(c, n, "lowpass", &s->lowpass_hz)) || (st = opt_number(c, n, "from", &s->t_from)) ||
-      (st = opt_number(c, n, "to", &s->t_to)))
+  if ((st = cadin_study_opt_number(c, n, "lowpass", &s->lowpass_hz)) ||
+      (st = cadin_study_opt_number(c, n, "from", &s->t_from)) || (st = cadin_study_opt_number(c, n, "to", &s->t_to)))
     return st;
   if (s->lowpass_hz < 0) return cadin_yaml_bad(c, cadin_yaml_get(n, "lowpass"), "lowpass must be >= 0 Hz (0: no filter)%s%s", "", "");
   if (s->t_to < s->t_from)
@@ -133,35 +136,38 @@ static hexi_status read_load(cadin_yaml *c, struct fy_node *n, int index, cadin_
   return HEXI_OK;
 }
 
+/* The joint a rail names, checked (study_private.h). */
+hexi_status cadin_study_rail(cadin_yaml *c, const cadin_exo *exo, const cadin_study_value *rail, int *joint) {
+  int k = 0;
+  while (k < exo->njoint && strcmp(exo->joint[k].name, rail->name)) k++;
+  if (k == exo->njoint)
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: the exoskeleton %s has no joint '%s'", c->path, rail->line,
+                     exo->source, rail->name);
+  const cadin_exo_joint *j = &exo->joint[k];
+  if (j->type == CADIN_JOINT_FIXED)
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: joint '%s' is fixed; a rail is a revolute or prismatic joint",
+                     c->path, rail->line, j->name);
+  int prismatic = j->type == CADIN_JOINT_PRISMATIC;
+  double v = prismatic ? rail->value_m : rail->value_rad, shown = prismatic ? 1.0 / c->length : 1.0 / DEG;
+  if (j->has_limits && (v < j->lower || v > j->upper))
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: %s = %g %s is outside the joint's limits [%g, %g] %s", c->path,
+                     rail->line, j->name, v * shown, prismatic ? "(length_unit)" : "deg", j->lower * shown,
+                     j->upper * shown, prismatic ? "(length_unit)" : "deg");
+  *joint = k;
+  return HEXI_OK;
+}
+
 /* rails: {joint: value}: lock those exoskeleton joints at the values. */
 static hexi_status apply_rails(cadin_yaml *c, struct fy_node *n, cadin_exo *exo) {
   int nrail = 0;
   cadin_study_value *rail = NULL;
-  hexi_status st = read_values(c, n, "rails", &nrail, &rail);
+  hexi_status st = cadin_study_values(c, n, "rails", &nrail, &rail);
   for (int i = 0; i < nrail && !st; i++) {
-    cadin_exo_joint *j = NULL;
-    for (int k = 0; k < exo->njoint && !j; k++)
-      if (!strcmp(exo->joint[k].name, rail[i].name)) j = &exo->joint[k];
-    if (!j) {
-      st = hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: the exoskeleton %s has no joint '%s'", c->path, rail[i].line,
-                     exo->source, rail[i].name);
-      break;
-    }
-    if (j->type == CADIN_JOINT_FIXED) {
-      st = hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: joint '%s' is fixed; a rail is a revolute or prismatic joint",
-                     c->path, rail[i].line, j->name);
-      break;
-    }
-    int prismatic = j->type == CADIN_JOINT_PRISMATIC;
-    double v = prismatic ? rail[i].value_m : rail[i].value_rad, shown = prismatic ? 1.0 / c->length : 1.0 / DEG;
-    if (j->has_limits && (v < j->lower || v > j->upper)) {
-      st = hexi_fail(c->err, HEXI_EINPUT, "%s:%d: rails: %s = %g %s is outside the joint's limits [%g, %g] %s", c->path,
-                     rail[i].line, j->name, v * shown, prismatic ? "(length_unit)" : "deg", j->lower * shown,
-                     j->upper * shown, prismatic ? "(length_unit)" : "deg");
-      break;
-    }
+    int k;
+    if ((st = cadin_study_rail(c, exo, &rail[i], &k))) break;
+    cadin_exo_joint *j = &exo->joint[k];
     j->locked = 1;
-    j->value = v;
+    j->value = j->type == CADIN_JOINT_PRISMATIC ? rail[i].value_m : rail[i].value_rad;
   }
   free(rail);
   return st;
@@ -220,7 +226,7 @@ static hexi_status read_exo(cadin_yaml *c, struct fy_node *n, cadin_study *s) {
   s->exo_line = cadin_yaml_line(n);
   if (!cadin_yaml_get(n, "file")) return cadin_yaml_bad(c, n, "exoskeleton needs file: (URDF, .any or YAML)%s%s", "", "");
   struct fy_node *file = cadin_yaml_get(n, "file"), *pl = cadin_yaml_get(n, "placement"), *mo = cadin_yaml_get(n, "motion");
-  if ((st = file_key(c, file, "exoskeleton file", s->exo_file, sizeof s->exo_file))) return st;
+  if ((st = cadin_study_file_key(c, file, "exoskeleton file", s->exo_file, sizeof s->exo_file))) return st;
   hexi_error exo_err;
   hexi_error_clear(&exo_err);
   if ((st = cadin_exo_read(s->exo_file, &s->exo, &exo_err)))
@@ -237,7 +243,7 @@ static hexi_status read_exo(cadin_yaml *c, struct fy_node *n, cadin_study *s) {
   if (s->placement == CADIN_EXO_ATTACHED && mo)
     return cadin_yaml_bad(c, mo, "exoskeleton motion: is for placement: prescribed; attached exoskeletons follow the "
                           "human%s%s", "", "");
-  if (mo && (st = file_key(c, mo, "exoskeleton motion", s->exo_motion, sizeof s->exo_motion))) return st;
+  if (mo && (st = cadin_study_file_key(c, mo, "exoskeleton motion", s->exo_motion, sizeof s->exo_motion))) return st;
   if (cadin_yaml_get(n, "rails") && (st = apply_rails(c, cadin_yaml_get(n, "rails"), s->exo))) return st;
   struct fy_node *seq;
   int na;
@@ -273,11 +279,12 @@ static hexi_status read_recruitment(cadin_yaml *c, struct fy_node *n, cadin_stud
     s->criterion_line = cadin_yaml_line(cr);
   }
   struct fy_node *as = cadin_yaml_get(n, "actuator_strength");
-  if ((st = opt_number(c, n, "actuator_strength", &s->actuator_strength))) return st;
+  if ((st = cadin_study_opt_number(c, n, "actuator_strength", &s->actuator_strength))) return st;
   if (as && !(s->actuator_strength > 0)) return cadin_yaml_bad(c, as, "actuator_strength must be positive (N m)%s%s", "", "");
   if (!res) return HEXI_OK;
-  if ((st = cadin_yaml_keys(c, res, "residuals", rk)) || (st = opt_number(c, res, "force", &s->residual_force)) ||
-      (st = opt_number(c, res, "moment", &s->residual_moment)))
+  if ((st = cadin_yaml_keys(c, res, "residuals", rk)) ||
+      (st = cadin_study_opt_number(c, res, "force", &s->residual_force)) ||
+      (st = cadin_study_opt_number(c, res, "moment", &s->residual_moment)))
     return st;
   if (!(isnan(s->residual_force) || s->residual_force >= 0) || !(isnan(s->residual_moment) || s->residual_moment >= 0))
     return cadin_yaml_bad(c, res, "residual strengths must be >= 0 (N, N m; both 0: no residuals)%s%s", "", "");
@@ -303,11 +310,14 @@ void cadin_study_init(cadin_study *s, const char *path) {
   s->residual_force = NAN;
   s->residual_moment = NAN;
   s->length_scale = 1.0;
+  /* no interfaces, ground zones, variants or cases (counts 0, arrays NULL); friction directions AnyBody's
+   * (friction_normalised 0). Their items start unset when read: cadin_interface_init, cadin_ground_zone_init. */
 }
 
 hexi_status cadin_study_read(const char *path, cadin_study **out, hexi_error *err) {
   static const char *const k[] = {"name", "length_unit", "model", "subject", "posture", "motion",
-                                  "loads", "exoskeleton", "recruitment", NULL};
+                                  "loads", "exoskeleton", "recruitment", "interfaces", "ground", "variants",
+                                  "contact", "cases", NULL};
   *out = NULL;
   if (!cadin_file_exists(path)) return hexi_fail(err, HEXI_EINPUT, "%s: study file not found", path);
   struct fy_document *doc = cadin_yaml_parse(path, err);
@@ -330,10 +340,11 @@ hexi_status cadin_study_read(const char *path, cadin_study **out, hexi_error *er
   if ((n = cadin_yaml_get(root, "name")) && (st = cadin_yaml_string(&c, n, "name", s->name, sizeof s->name))) goto done;
   if ((n = cadin_yaml_get(root, "model"))) {
     s->model_line = cadin_yaml_line(n);
-    if ((st = file_key(&c, n, "model", s->model, sizeof s->model))) goto done;
+    if ((st = cadin_study_file_key(&c, n, "model", s->model, sizeof s->model))) goto done;
   }
   if ((n = cadin_yaml_get(root, "subject")) && (st = read_subject(&c, n, s))) goto done;
-  if ((n = cadin_yaml_get(root, "posture")) && (st = read_values(&c, n, "posture", &s->nposture, &s->posture))) goto done;
+  if ((n = cadin_yaml_get(root, "posture")) && (st = cadin_study_values(&c, n, "posture", &s->nposture, &s->posture)))
+    goto done;
   if ((n = cadin_yaml_get(root, "motion")) && (st = read_motion(&c, n, s))) goto done;
   int nload = 0;
   if ((st = cadin_yaml_items(&c, root, "loads", &n, &nload))) goto done;
@@ -345,6 +356,7 @@ hexi_status cadin_study_read(const char *path, cadin_study **out, hexi_error *er
     if ((st = read_load(&c, fy_node_sequence_get_by_index(n, s->nload), s->nload, &s->load[s->nload]))) goto done;
   if ((n = cadin_yaml_get(root, "exoskeleton")) && (st = read_exo(&c, n, s))) goto done;
   if ((n = cadin_yaml_get(root, "recruitment")) && (st = read_recruitment(&c, n, s))) goto done;
+  st = cadin_study_read_contact(&c, root, s);
 done:
   fy_document_destroy(doc);
   if (st) cadin_study_free(s);
@@ -358,5 +370,6 @@ void cadin_study_free(cadin_study *s) {
   free(s->load);
   cadin_exo_free(s->exo);
   free(s->attach);
+  cadin_study_free_contact(s);
   free(s);
 }
