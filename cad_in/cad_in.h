@@ -567,7 +567,7 @@ typedef enum cadin_strength_kind {
 typedef struct cadin_strength {
   int kind;            /* cadin_strength_kind */
   double s0_n;         /* N (constant, gradient), > 0 */
-  double c1, c2;       /* gradient factors, >= 0 */
+  double c1, c2;       /* gradient factors, >= 0 (the reader stores 1 for one the file leaves out) */
   double bw_fraction;  /* > 0 */
   int line;
 } cadin_strength;
@@ -578,8 +578,10 @@ typedef struct cadin_strength {
  * flip_rows / flip_columns. */
 typedef struct cadin_pressure_map {
   char file[4096];        /* "" = none */
-  double threshold_pa;    /* cells with pressure > threshold are in contact, Pa; NAN unset (0) */
-  double unit_pa;         /* Pa per unit of the file's numbers (unit: Pa, kPa, mmHg, N/cm2); NAN unset (kPa) */
+  double threshold_pa;    /* cells with pressure > threshold are in contact, Pa (the file's threshold times unit_pa);
+                             NAN unset (0) */
+  double unit_pa;         /* Pa per unit of the file's numbers (unit: Pa, kPa, mmHg, N/cm2, psi; cadin_pressure_unit),
+                             resolved by the reader: 1000 (kPa) when the map gives no unit; NAN only without a map */
   int flip_rows;          /* 1: the file's first row is the seat's rear row */
   int flip_columns;       /* 1: the file's first column is the seat's last column */
   int line;
@@ -600,7 +602,8 @@ typedef struct cadin_node_set {
   double from[3], to[3];
   int count;
   int has_box;               /* box: heel, toe, width, rows, cols (the box is in the plane through heel and toe
-                                perpendicular to `up`) */
+                                perpendicular to `up`; the reader fills in rows = cols = 5 and up = (0, 1, 0) when
+                                the file leaves them out) */
   double heel[3], toe[3], width_m, up[3];
   int rows, cols;
   int npoint;                /* explicit points (npoint x 3), m */
@@ -700,10 +703,11 @@ double cadin_pressure_unit(const char *unit);
 /* The names cadin_pressure_unit knows, as one line for messages. */
 const char *cadin_pressure_units(void);
 
-/* Read a pressure-mat CSV (numbers separated by commas, semicolons, tabs or spaces; lines
- * that hold no number, such as a header or a row label column, are skipped and noted; every row
- * the same length) in unit_pa Pa per number. Errors name the file and line. *grid is freed with
- * cadin_pressure_grid_free. */
+/* Read a pressure-mat CSV (numbers separated by semicolons, tabs, commas or spaces; a leading row
+ * label dropped; lines that are not a row of numbers, such as headers, skipped and noted; one block
+ * of rows, every row the same length, values finite and >= 0; rules in docs/study.md, "Pressure
+ * maps") in unit_pa Pa per number. Errors (HEXI_EINPUT) name the file and line (and column). *grid
+ * is freed with cadin_pressure_grid_free; on failure it holds nothing. */
 hexi_status cadin_pressure_map_read(const char *path, double unit_pa, cadin_pressure_grid *grid, hexi_error *err);
 void cadin_pressure_grid_free(cadin_pressure_grid *grid); /* accepts NULL and zeroed */
 
@@ -769,7 +773,12 @@ typedef struct cadin_study {
  * "FILE:LINE: ..."): malformed YAML, unknown keys, wrong types, missing required
  * keys, both or neither of posture-only/motion where required, a file it names that
  * does not exist, a rail or attachment naming an exoskeleton joint or frame that the
- * exoskeleton lacks, a rail value outside the joint's limits, a non-positive mass.
+ * exoskeleton lacks, a rail value outside the joint's limits, a non-positive mass;
+ * for the contact keys (docs/study.md, "Interfaces" to "Contact options"): duplicate
+ * interface, ground-zone, variant or case names, an interface segment the exoskeleton
+ * lacks (or any segment but ground without an exoskeleton), numbers out of range, a
+ * surface or node set given two ways or not at all, unknown variant shorthands and
+ * pressure units, a pressure map on a non-seat, cases together with a motion.
  * Names of model bodies and coordinates, the solver and the criterion are checked later,
  * against the model and the solver (study/study.h). On failure *study is NULL. */
 hexi_status cadin_study_read(const char *path, cadin_study **study, hexi_error *err);
