@@ -28,23 +28,49 @@ static int bench_frames_cmd(int argc, char **argv) {
 
 static int bench_recruit_cmd(int argc, char **argv) {
   bench_recruit_options bo = bench_recruit_defaults();
-  int json = 0;
+  int json = 0, repeat = 0, seen_frames = 0, seen_max_n = 0, seen_repeat = 0;
+  const char *problem = NULL;
   const cli_opt opts[] = {
       CLI_OPT_JSON(&json, "print one JSON object instead of a table"),
-      {"max-n", CLI_INT, &bo.max_n, 0, "N", NULL, "10000", "largest number of unknowns to run"},
-      {"frames", CLI_INT, &bo.frames, 0, "K", NULL, "100", "frames of the warm-start sequence"},
+      {"problem", CLI_STRING, &problem, 0, "FILE.json", NULL, NULL,
+       "time this problem (hexi solve's JSON) instead of the synthetic ones: fast cold, fast warm, Ipopt"},
+      {"max-n", CLI_INT, &bo.max_n, 0, "N", NULL, "10000", "largest number of unknowns to run (synthetic problems)",
+       &seen_max_n},
+      {"frames", CLI_INT, &bo.frames, 0, "K", NULL, "100 (--problem: as fit 3 s)",
+       "frames of the warm-start sequence (with --problem: warm solves of the problem)", &seen_frames},
+      {"repeat", CLI_INT, &repeat, 0, "N", NULL, "5 (--problem: as fit 5 s, Ipopt 15 s)",
+       "cold solves, medians over them (with --problem also the Ipopt solves, at least 3)", &seen_repeat},
       {0}};
   const char *pos[1];
   int npos;
-  int rc = cli_parse("bench recruit", "[--json] [options]",
+  int rc = cli_parse("bench recruit", "[--json] [--problem FILE.json] [options]",
                      "Time the recruitment solver: Ipopt against the fast path cold and warm on problems shaped like\n"
-                     "hexi's (n = 100, 1000, 4500, 10000 unknowns; m = 36, 100 equations); the ratio is the point.",
+                     "hexi's (n = 100, 1000, 4500, 10000 unknowns; m = 36, 100 equations); the ratio is the point.\n"
+                     "With --problem, on that problem alone: the fast path cold (reset before every solve), warm (the\n"
+                     "same problem again after a first solve) and Ipopt, medians and quartiles in ms per solve;\n"
+                     "a warning when the objectives differ by more than 1e-6 relative. Exit 2 on bad input.",
                      opts, argc, argv, pos, 0, 0, &npos);
   if (rc) return rc < 0 ? 0 : rc;
-  bench_recruit_row rows[8];
-  int nrow = 0;
+  if ((seen_frames && bo.frames < 1) || (seen_repeat && repeat < 1)) {
+    fprintf(stderr, "hexi bench recruit: --frames and --repeat must be >= 1; see 'hexi bench recruit --help'\n");
+    return 2;
+  }
   hexi_error err;
   hexi_error_clear(&err);
+  if (problem) {
+    if (seen_max_n) {
+      fprintf(stderr, "hexi bench recruit: --max-n does not apply to --problem; see 'hexi bench recruit --help'\n");
+      return 2;
+    }
+    bench_recruit_problem_options po = {seen_repeat ? repeat : 0, seen_frames ? bo.frames : 0};
+    bench_recruit_problem_result r;
+    if (bench_recruit_problem_run(problem, &po, &r, &err)) return cli_report("bench recruit", &err);
+    bench_recruit_problem_print(stdout, &r, json);
+    return 0;
+  }
+  if (seen_repeat) bo.cold_reps = repeat;
+  bench_recruit_row rows[8];
+  int nrow = 0;
   if (bench_recruit_run(&bo, rows, &nrow, &err)) return cli_report("bench recruit", &err);
   if (json) bench_recruit_print_json(stdout, rows, nrow);
   else bench_recruit_print_table(stdout, rows, nrow);

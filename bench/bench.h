@@ -71,6 +71,51 @@ hexi_status bench_recruit_run(const bench_recruit_options *opt, bench_recruit_ro
 void bench_recruit_print_json(FILE *fp, const bench_recruit_row *rows, int nrow);
 void bench_recruit_print_table(FILE *fp, const bench_recruit_row *rows, int nrow);
 
+/* The recruitment benchmark on one given problem (`hexi solve`'s JSON, docs/solver.md), all
+ * in one workspace through solver_solve_frame, the call hexi's commands make: the fast path
+ * cold (solver_workspace_reset before every solve), warm (the same problem solved again
+ * after a first solve, warm-started from it) and Ipopt. Times are per solve (one frame), ms;
+ * medians and quartiles. */
+typedef struct bench_recruit_problem_options {
+  int repeat; /* cold fast solves and Ipopt solves (Ipopt at least 3); 0: as many as fit the time budget */
+  int frames; /* warm fast solves; 0: as many as fit the time budget */
+} bench_recruit_problem_options;
+
+typedef struct bench_recruit_problem_result {
+  const char *problem;       /* path of the problem (the caller's string) */
+  int m, n, nnz;             /* equations, unknowns, stored entries of C */
+  int n_unilateral;          /* unilateral unknowns (the rest are free) */
+  double fast_cold_ms, fast_cold_q1_ms, fast_cold_q3_ms; /* median and quartiles, ms per solve */
+  int fast_cold_repeat;      /* cold solves timed */
+  int fast_cold_iter;        /* iterations of a cold solve */
+  double fast_warm_ms, fast_warm_q1_ms, fast_warm_q3_ms;
+  int fast_warm_frames;      /* warm solves timed */
+  double fast_warm_iter;     /* mean iterations of a warm solve */
+  double ipopt_ms, ipopt_q1_ms, ipopt_q3_ms;
+  int ipopt_repeat;          /* Ipopt solves timed */
+  int ipopt_iter;            /* iterations of an Ipopt solve */
+  double ipopt_over_fast_cold, ipopt_over_fast_warm; /* ratios of the medians */
+  double objective_fast, objective_ipopt; /* criterion values (cold fast solve, Ipopt) */
+  double objective_rel_diff;  /* |fast - Ipopt| / |Ipopt| */
+  double kkt_primal_fast, kkt_primal_ipopt; /* scaled residuals ||C f - d|| / max(1, ||d||) */
+  const char *status_fast, *status_ipopt;   /* solver_status_name of the cold fast and the Ipopt solve */
+  const char *method_fast;   /* method of the cold "fast" result: "ipopt" when the frame policy handed it on */
+  int cold_fallback, warm_fallback; /* fast solves the frame policy handed to Ipopt (their time is counted) */
+  int warm_not_optimal;      /* warm solves that did not end optimal */
+} bench_recruit_problem_result;
+
+/* Read the problem at path (HEXI_EINPUT naming the file for a missing file or bad JSON) and
+ * time it as above. Without repeat or frames the counts fit a budget of about 5 s for the
+ * cold solves, 3 s for the warm ones and 15 s for Ipopt (at least 3 Ipopt solves, whatever
+ * they cost). Warns on stderr when the objectives differ by more than 1e-6 relative, when a
+ * status is not optimal and when a fast solve fell back to Ipopt. Progress on stderr unless
+ * quiet. */
+hexi_status bench_recruit_problem_run(const char *path, const bench_recruit_problem_options *opt,
+                                      bench_recruit_problem_result *result, hexi_error *err);
+
+/* Print the result as one JSON object (json) or as a table a person reads. */
+void bench_recruit_problem_print(FILE *fp, const bench_recruit_problem_result *result, int json);
+
 #ifdef __cplusplus
 }
 #endif
