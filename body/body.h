@@ -480,6 +480,8 @@ typedef struct body_eq_options {
   const body_extra_column *extra; /* (nextra) */
   const int *passive;       /* NULL, or per coordinate (ncoord): 1 = no actuator and no net force for it (the
                                exoskeleton's passive joints, body_exo) */
+  const int *no_reaction;   /* NULL, or per joint (njoint): 1 = the joint gets no reaction columns (dummy segments
+                               and ideal assistance switch the exoskeleton's own joints off, contact/) */
   int net_forces;           /* 0 (default): muscles, actuators, residuals as above. 1: inverse dynamics through
                                the equations: no muscles and no residuals; one free column of unit generalized
                                force per independent unlocked non-passive coordinate (the pelvis's six too),

@@ -16,7 +16,7 @@ void dgelsy_(const int *m, const int *n, const int *nrhs, double *a, const int *
 #define MAX_COLUMN_BODIES 64 /* bodies one column may touch (a muscle's path) */
 
 body_eq_options body_eq_options_default(void) {
-  body_eq_options o = {BODY_ACTUATOR_STRENGTH, BODY_RESIDUAL_FORCE, BODY_RESIDUAL_MOMENT, -1, 0, NULL, NULL, 0};
+  body_eq_options o = {BODY_ACTUATOR_STRENGTH, BODY_RESIDUAL_FORCE, BODY_RESIDUAL_MOMENT, -1, 0, NULL, NULL, NULL, 0};
   return o;
 }
 
@@ -100,6 +100,11 @@ static void joint_mobilities(const body_model *m, body_eq *eq) {
   }
 }
 
+/* Reaction columns of joint j: its constrained directions, none when the options switch it off. */
+static int reaction_count(const body_eq *eq, const body_eq_options *opt, int j) {
+  return opt->no_reaction && opt->no_reaction[j] ? 0 : 6 - eq->joint_nmobile[j];
+}
+
 /* Coordinates that get joint-torque actuators: independent, unlocked, not passive, not spanned
  * by any muscle, and not of a joint from the ground with six mobilities (balanced by
  * residuals). With net_forces: every independent, unlocked, non-passive mobile coordinate. */
@@ -166,7 +171,7 @@ body_eq *body_eq_create(const body_model *m, const body_eq_options *opt_in, hexi
    * unknown fixed at 0) */
   eq->nresidual = eq->residual_body > 0 ? 6 * (opt.residual_force > 0) + 6 * (opt.residual_moment > 0) : 0;
   eq->nreaction = 0;
-  for (int j = 0; j < m->njoint; j++) eq->nreaction += 6 - eq->joint_nmobile[j];
+  for (int j = 0; j < m->njoint; j++) eq->nreaction += reaction_count(eq, &opt, j);
   eq->nextra = opt.nextra;
   eq->col_muscle = 0;
   eq->col_actuator = eq->nmuscle;
@@ -206,7 +211,7 @@ body_eq *body_eq_create(const body_model *m, const body_eq_options *opt_in, hexi
     eq->col_ref[i] = c;
   }
   for (int j = 0; j < m->njoint; j++)
-    for (int r = 0; r < 6 - eq->joint_nmobile[j]; r++, i++) {
+    for (int r = 0; r < reaction_count(eq, &opt, j); r++, i++) {
       eq->col_type[i] = BODY_COL_REACTION;
       eq->col_ref[i] = j;
       eq->col_sign[i] = r;
