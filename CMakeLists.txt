@@ -39,7 +39,8 @@ set(HEXI_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared")
 
 # One static library per module; sources are every .c/.cpp in the module's folder.
 # Modules depend downwards only (docs/architecture.md):
-#   app -> reports, optimise -> study -> body, solver;  body, geom -> cad_in -> core;  solver -> core.
+#   app -> reports, optimise -> study -> contact, body, solver;  contact -> body, geom;  body, geom -> cad_in -> core;
+#   solver -> core.
 # hexi_module(NAME DEPENDS hexi modules... LIBS external libraries...) links the library to
 # exactly the modules it names, and configuring fails when a source of the module includes a
 # header of a module it does not name: a wrong arrow is a build error, not a convention.
@@ -82,9 +83,10 @@ hexi_module(solver DEPENDS core LIBS PkgConfig::IPOPT PkgConfig::CJSON glpk ${LA
 # vectorises, instead of a call on an error path. The results are the same bits.
 set_source_files_properties("${CMAKE_SOURCE_DIR}/solver/solver_fast.c" PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 hexi_module(body DEPENDS core cad_in LIBS ${LAPACK_LIBRARIES})
-hexi_module(study DEPENDS core cad_in body solver)
+hexi_module(contact DEPENDS core cad_in geom body)
+hexi_module(study DEPENDS core cad_in body contact solver)
 hexi_module(optimise DEPENDS core study LIBS PkgConfig::NLOPT)
-hexi_module(reports DEPENDS core cad_in geom body solver study LIBS assimp::assimp PkgConfig::CJSON)
+hexi_module(reports DEPENDS core cad_in geom body contact solver study LIBS assimp::assimp PkgConfig::CJSON)
 hexi_module(bench DEPENDS core cad_in geom solver LIBS PkgConfig::CJSON)
 
 # The executable links what app/ includes; tests and benchmarks link every module.
