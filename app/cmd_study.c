@@ -6,7 +6,9 @@
 #include "reports/reports.h"
 #include "study/study.h"
 
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static const char *const DESCRIPTION_ID =
     "Inverse dynamics of a study (docs/study.md): for every frame of its posture or motion,\n"
@@ -24,11 +26,51 @@ static const char *const DESCRIPTION_RUN =
     "inverse_dynamics.sto, joint_moments.csv/.json, muscles.csv/.json, reactions.csv/.json,\n"
     "summary.json. Nothing is written when a frame fails.";
 
+/* Seconds of a monotonic clock. */
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The notes and warnings of a finished run. */
+static void run_notes(const char *source, const study *s) {
+  const char *v = s->variants_declared ? s->variant.name : "";
+  if (s->nfallback)
+    hexi_note("%s%s%s: %d of %d frames solved by Ipopt after the fast path did not finish", source, *v ? ": " : "", v,
+              s->nfallback, s->nframe);
+  if (s->degenerate_frames)
+    hexi_warn("%s: in %d frames a joint's mobilities were degenerate (a coordinate whose axes do not move the joint "
+              "there); its actuator and coupler columns are zero in those frames", source, s->degenerate_frames);
+  if (s->nnot_optimal)
+    hexi_warn("%s%s%s: %d of %d frames were not solved to optimality (status in muscles.csv); the muscles, actuators "
+              "and residuals could not balance them", source, *v ? ": " : "", v, s->nnot_optimal, s->nframe);
+}
+
+/* Write the recruitment problem of time frame `frame` of s into path (hexi solve's JSON): the
+ * frames up to it are run again (each starts from the one before), then the worker's problem
+ * is written. */
+static hexi_status dump_problem(study *s, int frame, const char *path, hexi_error *err) {
+  if (frame < 0 || frame >= s->nframe)
+    return hexi_fail(err, HEXI_EINPUT, "--dump-problem %d: the study has time frames 0 .. %d", frame, s->nframe - 1);
+  study_run_begin(s);
+  hexi_status st = HEXI_OK;
+  for (int f = 0; f <= frame && !st; f++) st = study_run_frame(s, f, err);
+  return st ? st : solver_problem_write_json(study_frame_problem(s), path, err);
+}
+
 static int study_command(const char *command, study_mode mode, int argc, char **argv) {
   const char *out_dir = NULL;
-  const cli_opt opts[] = {
+  int dump = -1;
+  const cli_opt run_opts[] = {
       CLI_OPT_OUTPUT(&out_dir, "DIR", NULL, "folder for the results (required; created when missing)"),
+      {"dump-problem", CLI_INT, &dump, 0, "T", NULL, "none",
+       "also write the recruitment problem of time frame T (0 = the first) of every variant as "
+       "DIR[/VARIANT]/problem_frame<T>.json, in hexi solve's JSON format"},
       {0}};
+  const cli_opt *opts = run_opts;
+  cli_opt id_opts[2] = {run_opts[0], {0}};
+  if (mode != STUDY_RUN) opts = id_opts;
   const char *pos[1];
   int npos;
   int rc = cli_parse(command, "STUDY.yaml -o DIR", mode == STUDY_RUN ? DESCRIPTION_RUN : DESCRIPTION_ID, opts,
@@ -43,21 +85,40 @@ static int study_command(const char *command, study_mode mode, int argc, char **
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   cadin_study *spec = NULL;
-  study *study = NULL;
   hexi_status st = cadin_study_read(pos[0], &spec, &err);
-  if (!st) st = study_create(spec, mode, default_model, &study, &err);
-  if (!st) st = study_run(study, &err);
-  if (!st) st = report_study_write(study, out_dir, &err);
-  if (!st && study->nfallback)
-    hexi_note("%s: %d of %d frames solved by Ipopt after the fast path did not finish", pos[0], study->nfallback,
-              study->nframe);
-  if (!st && study->degenerate_frames)
-    hexi_warn("%s: in %d frames a joint's mobilities were degenerate (a coordinate whose axes do not move the joint "
-              "there); its actuator and coupler columns are zero in those frames", pos[0], study->degenerate_frames);
-  if (!st && study->nnot_optimal)
-    hexi_warn("%s: %d of %d frames were not solved to optimality (status in muscles.csv); the muscles, actuators "
-              "and residuals could not balance them", pos[0], study->nnot_optimal, study->nframe);
-  study_destroy(study);
+  int nv = st ? 0 : study_variant_count(spec);
+  study **studies = nv ? calloc((size_t)nv, sizeof *studies) : NULL;
+  double *seconds = nv ? calloc((size_t)nv, sizeof *seconds) : NULL;
+  if (!st && (!studies || !seconds)) st = hexi_fail(&err, HEXI_ECOMPUTE, "out of memory");
+  /* every variant is compiled and run before anything is written: a failure writes nothing */
+  for (int k = 0; k < nv && !st; k++) {
+    double t0 = now_s();
+    st = study_create_variant(spec, k, mode, default_model, &studies[k], &err);
+    if (!st && nv > 1) hexi_note("%s: variant %s (%d of %d)", pos[0], studies[k]->variant.name, k + 1, nv);
+    double t1 = now_s();
+    if (!st) st = study_run(studies[k], &err);
+    seconds[k] = now_s() - t1;
+    (void)t0;
+  }
+  char dir[4200], path[4300];
+  for (int k = 0; k < nv && !st; k++) {
+    study *s = studies[k];
+    if (s->variants_declared) snprintf(dir, sizeof dir, "%s/%s", out_dir, s->variant.name);
+    else snprintf(dir, sizeof dir, "%s", out_dir);
+    st = report_study_write(s, dir, &err);
+    if (!st && dump >= 0 && mode == STUDY_RUN) {
+      snprintf(path, sizeof path, "%s/problem_frame%d.json", dir, dump);
+      st = dump_problem(s, dump, path, &err);
+    }
+    if (!st) run_notes(pos[0], s);
+  }
+  if (!st && nv && mode == STUDY_RUN) {
+    snprintf(path, sizeof path, "%s/results.json", out_dir);
+    st = report_results_json((const study *const *)studies, seconds, nv, path, &err);
+  }
+  for (int k = 0; k < nv; k++) study_destroy(studies[k]);
+  free(studies);
+  free(seconds);
   cadin_study_free(spec);
   return st ? cli_report(command, &err) : 0;
 }

@@ -152,7 +152,10 @@ typedef enum report_study_output {
   REPORT_REACTIONS_JSON,      /* reactions.json (run) */
   REPORT_SUMMARY_JSON,        /* summary.json: model, subject, frames, loads, solver statistics, exoskeleton fit */
   REPORT_JOINT_LOADS_CSV,     /* every joint's net load (no muscles), parent on child, and tibia compression */
-  REPORT_BODIES_CSV           /* every body's origin and mass centre, the whole body's mass centre (ground, m) */
+  REPORT_BODIES_CSV,          /* every body's origin and mass centre, the whole body's mass centre (ground, m) */
+  REPORT_INTERFACES_CSV,      /* interfaces.csv: per frame and interface the resultant, CoP, pressure (contact) */
+  REPORT_INTERFACES_JSON,     /* interfaces.json (contact) */
+  REPORT_CONTACT_NODES_CSV    /* contact_nodes.csv: per frame and node normal, shear, pressure, activation, gap (contact) */
 } report_study_output;
 
 /* Write n outputs of a study that study_run completed, what[i] to path[i]. Every file goes
@@ -166,6 +169,12 @@ hexi_status report_study_outputs(const struct study *study, int n, const report_
  * joint_moments.json and summary.json; for STUDY_RUN also muscles.csv/.json and
  * reactions.csv/.json (report_study_outputs). The folder written is noted with hexi_note. */
 hexi_status report_study_write(const struct study *study, const char *dir, hexi_error *err);
+/* results.json of the n variants of one study (docs/contact.md): {study, source, units, variants: {<name>:
+ * {bw_share_exo, interfaces, max_contact_activation, max_residual_force_n, max_residual_moment_nm,
+ * joint_moments_nm, muscle_activation, frames, time_per_frame_ms, ...}}}; seconds[i] is the run time
+ * of variant i. Values over frames are arrays, single numbers for a one-frame study. */
+hexi_status report_results_json(const struct study *const *studies, const double *seconds, int n, const char *path,
+                                hexi_error *err);
 
 #ifdef __cplusplus
 }

@@ -2,6 +2,7 @@
  * (joint moments, muscles, reactions) in CSV and JSON, plus its summary (docs/study.md).
  * Every number carries its unit: CSV column names end in _N, _Nm, _s; JSON has units. */
 #include "reports/reports.h"
+#include "reports/contact_private.h"
 #include "reports/json_private.h"
 #include "study/study.h"
 
@@ -435,7 +436,7 @@ typedef int (*study_writer)(FILE *fp, const study *s);
 static const struct {
   const char *name; /* file name in a study's folder */
   study_writer write;
-  int run_only;     /* needs the recruitment */
+  int run_only;     /* 1: needs the recruitment; 2: needs contact elements too */
 } OUTPUTS[] = {
     [REPORT_ID_STO] = {"inverse_dynamics.sto", sto, 0},
     [REPORT_JOINT_MOMENTS_CSV] = {"joint_moments.csv", joint_moments_csv, 0},
@@ -447,6 +448,9 @@ static const struct {
     [REPORT_SUMMARY_JSON] = {"summary.json", summary_json, 0},
     [REPORT_JOINT_LOADS_CSV] = {"joint_loads.csv", joint_loads_csv, 0},
     [REPORT_BODIES_CSV] = {"bodies.csv", bodies_csv, 0},
+    [REPORT_INTERFACES_CSV] = {"interfaces.csv", report_interfaces_csv, 2},
+    [REPORT_INTERFACES_JSON] = {"interfaces.json", report_interfaces_json, 2},
+    [REPORT_CONTACT_NODES_CSV] = {"contact_nodes.csv", report_contact_nodes_csv, 2},
 };
 enum { NOUTPUT = (int)(sizeof OUTPUTS / sizeof OUTPUTS[0]) };
 
@@ -460,6 +464,9 @@ hexi_status report_study_outputs(const study *s, int n, const report_study_outpu
       st = hexi_fail(err, HEXI_EINPUT, "%s: no such study output (%d)", path[i], (int)what[i]);
     else if (OUTPUTS[what[i]].run_only && s->mode != STUDY_RUN)
       st = hexi_fail(err, HEXI_EINPUT, "%s: %s needs the recruitment (a run, or hexi id --muscles)", path[i],
+                     OUTPUTS[what[i]].name);
+    else if (OUTPUTS[what[i]].run_only == 2 && !s->contact)
+      st = hexi_fail(err, HEXI_EINPUT, "%s: %s needs contact elements (interfaces or ground zones)", path[i],
                      OUTPUTS[what[i]].name);
   }
   for (int i = 0; i < n && !st; i++) {
@@ -484,7 +491,8 @@ hexi_status report_study_outputs(const study *s, int n, const report_study_outpu
 hexi_status report_study_write(const study *s, const char *dir, hexi_error *err) {
   static const report_study_output all[] = {REPORT_ID_STO,       REPORT_JOINT_MOMENTS_CSV, REPORT_JOINT_MOMENTS_JSON,
                                             REPORT_MUSCLES_CSV,  REPORT_MUSCLES_JSON,      REPORT_REACTIONS_CSV,
-                                            REPORT_REACTIONS_JSON, REPORT_SUMMARY_JSON};
+                                            REPORT_REACTIONS_JSON, REPORT_SUMMARY_JSON,    REPORT_INTERFACES_CSV,
+                                            REPORT_INTERFACES_JSON, REPORT_CONTACT_NODES_CSV};
   enum { NALL = (int)(sizeof all / sizeof all[0]) };
   char paths[NALL][4096];
   const char *path[NALL];
@@ -493,6 +501,7 @@ hexi_status report_study_write(const study *s, const char *dir, hexi_error *err)
   hexi_status st = hexi_mkdir_p(dir, err);
   for (int i = 0; i < NALL && !st; i++) {
     if (OUTPUTS[all[i]].run_only && s->mode != STUDY_RUN) continue;
+    if (OUTPUTS[all[i]].run_only == 2 && !s->contact) continue;
     if (snprintf(paths[n], sizeof paths[n], "%s/%s", dir, OUTPUTS[all[i]].name) >= (int)sizeof paths[n])
       st = hexi_fail(err, HEXI_EINPUT, "%s: the folder's path is too long", dir);
     path[n] = paths[n];

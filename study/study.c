@@ -1,7 +1,7 @@
 /* The study: a cadin_study compiled against its model once (study_create) and run frame by
  * frame (study_run): inverse dynamics through the equations and, for a run, the muscle
  * recruitment (study.h; docs/study.md). */
-#include "study/study.h"
+#include "study/study_private.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -20,6 +20,9 @@ struct study_worker {
   double *f_net;                /* net-force solution of the frame (eq_net->n) */
   int *coord_net_col;           /* column of eq_net holding each coordinate's net force, -1 when none (ncoord) */
   int warnings_start;           /* the equations' degenerate-frame count when the run began */
+  contact_data *contact;        /* contact state of the frame, NULL without contact elements */
+  study_links links;            /* dummy-segment / ideal-assistance links */
+  double *arm;                  /* moment arms of every muscle about one coordinate (nmuscle) */
 };
 
 static void worker_destroy(study_worker *w) {
@@ -31,12 +34,15 @@ static void worker_destroy(study_worker *w) {
   solver_problem_destroy(w->prob);
   solver_workspace_destroy(w->ws);
   body_exo_data_destroy(w->placement);
+  contact_data_destroy(w->contact);
+  study_links_free(&w->links);
 }
 
 void study_destroy(study *s) {
   if (!s) return;
   worker_destroy(s->worker);
   body_exo_destroy(s->exo);
+  contact_model_destroy(s->contact);
   body_external_destroy(s->external);
   body_model_destroy(s->model);
   hexi_arena_destroy(s->arena);
@@ -76,7 +82,7 @@ static void inputs(study *s, const cadin_study *sp, const char *default_model) {
   in->female = sp->female;
   snprintf(in->exo_file, sizeof in->exo_file, "%s", sp->exo_file);
   if (sp->exo) snprintf(in->exo_name, sizeof in->exo_name, "%s", sp->exo->name);
-  in->exo_prescribed = sp->placement == CADIN_EXO_PRESCRIBED;
+  in->exo_prescribed = s->variant.placement == CADIN_EXO_PRESCRIBED;
   snprintf(in->exo_motion, sizeof in->exo_motion, "%s", sp->exo_motion);
   /* the defaults of what the study leaves unset: applied here, once */
   snprintf(in->solver, sizeof in->solver, "%s", sp->solver[0] ? sp->solver : STUDY_DEFAULT_SOLVER);
@@ -91,9 +97,25 @@ static void inputs(study *s, const cadin_study *sp, const char *default_model) {
 /* Model of the study (or the default), scaled to its subject, with the exoskeleton, compiled. */
 static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) {
   body_subject sub = {sp->height_m, sp->mass_kg, sp->fat_fraction, sp->female ? BODY_FEMALE : BODY_MALE};
-  body_model_recipe recipe = {s->in.model_path, sp->has_subject ? &sub : NULL, NULL, sp->exo, sp->source};
+  /* ideal assistance: the exoskeleton without mass, so that its links hand the cables' pull to the human */
+  cadin_exo massless;
+  cadin_exo_segment *seg = NULL;
+  const cadin_exo *exo = sp->exo;
+  if (exo && s->variant.ideal) {
+    massless = *exo;
+    if (!(seg = malloc(((size_t)exo->nsegment + 1) * sizeof *seg))) return oom(s, err);
+    memcpy(seg, exo->segment, (size_t)exo->nsegment * sizeof *seg);
+    for (int k = 0; k < exo->nsegment; k++) {
+      seg[k].mass = 0.0;
+      memset(seg[k].inertia, 0, sizeof seg[k].inertia);
+    }
+    massless.segment = seg;
+    exo = &massless;
+  }
+  body_model_recipe recipe = {s->in.model_path, sp->has_subject ? &sub : NULL, NULL, exo, sp->source};
   body_model_built built = {0, 0, &s->scale};
   hexi_status st = body_model_build(&recipe, &s->model, &built, err);
+  free(seg);
   s->scaled = built.scaled;
   if (!st && sp->exo) st = body_exo_create(s->model, sp->exo, sp->nattach, sp->attach, sp->source, &s->exo, err);
   if (st) return st;
@@ -101,8 +123,13 @@ static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) 
   s->passive = alloc(s, nc, sizeof *s->passive);
   s->exo_prescribed = alloc(s, nc, sizeof *s->exo_prescribed);
   s->joint_tibia = alloc(s, (size_t)s->model->njoint, sizeof *s->joint_tibia);
+  s->is_exo_body = alloc(s, (size_t)s->model->nbody, sizeof *s->is_exo_body);
   if (hexi_arena_failed(s->arena)) return oom(s, err);
   for (int k = 0; s->exo && k < s->exo->ncoord; k++) s->passive[s->exo->coord[k]] = 1;
+  for (int k = 0; s->exo && k < s->exo->nsegment; k++) s->is_exo_body[s->exo->segment_body[k]] = 1;
+  double mass = 0.0;
+  for (int b = 1; b < s->model->nbody; b++) mass += s->is_exo_body[b] ? 0.0 : s->model->body_mass[b];
+  s->body_weight_n = mass * hexi_v3_norm(s->model->gravity);
   for (int j = 0; j < s->model->njoint; j++) s->joint_tibia[j] = body_joint_tibia(s->model, j);
   return HEXI_OK;
 }
@@ -136,6 +163,29 @@ static hexi_status posture(study *s, const cadin_study *sp, double *q0, int *fix
 }
 
 /* ------------------------------------------------------------ the frames */
+
+/* The posture and the rail values of a static case on top of q. */
+static hexi_status case_values(study *s, const cadin_study *sp, const cadin_study_case *k, double *q, hexi_error *err) {
+  const body_model *m = s->model;
+  where_buf wb;
+  for (int i = 0; i < k->nposture + k->nrail; i++) {
+    int rail = i >= k->nposture;
+    const cadin_study_value *v = rail ? &k->rail[i - k->nposture] : &k->posture[i];
+    int c = body_model_coord(m, v->name);
+    if (c < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: case '%s': %s '%s' is not a coordinate of model '%s'%s",
+                       where(sp, v->line, &wb), k->name, rail ? "rail" : "posture", v->name, m->name,
+                       rail ? " with its exoskeleton (a rail is a locked joint of the exoskeleton file)" : "");
+    if (rail && !(s->passive[c] && m->coord_locked[c]))
+      return hexi_fail(err, HEXI_EINPUT, "%s: case '%s': '%s' is not a locked joint of the exoskeleton; rails set locked "
+                       "(adjustment) joints only", where(sp, v->line, &wb), k->name, v->name);
+    if (!rail && ((s->exo && s->exo->fitted[c]) || m->coord_coupler[c] >= 0))
+      return hexi_fail(err, HEXI_EINPUT, "%s: case '%s': posture '%s' is set by the placement or a coupler; give an "
+                       "independent human coordinate", where(sp, v->line, &wb), k->name, v->name);
+    q[c] = m->coord_motion[c] != BODY_TRANSLATIONAL ? v->value_rad : v->value_m;
+  }
+  return HEXI_OK;
+}
 
 /* Value of column c of motion at time t: linear between rows, held beyond them. */
 static double motion_at(const cadin_motion *mo, int c, double t) {
@@ -233,7 +283,27 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
   double *times = NULL;
   hexi_status st = col && xcol && need ? HEXI_OK : oom(s, err);
   for (size_t c = 0; c < nc; c++) xcol[c] = -1;
-  if (!st && s->exo && sp->exo_motion[0]) st = exo_motion(s, sp, &xm, xcol, err);
+  int prescribed = s->exo && s->variant.placement == CADIN_EXO_PRESCRIBED;
+  if (!st && prescribed && !sp->exo_motion[0])
+    st = hexi_fail(err, HEXI_EINPUT, "%s: variant %s places the exoskeleton on its own motion (placement: prescribed) "
+                   "but the study gives none; add exoskeleton: motion: FILE", where(sp, sp->exo_line, &wb),
+                   s->variant.name);
+  if (!st && prescribed) st = exo_motion(s, sp, &xm, xcol, err);
+  if (!st && !sp->motion[0] && sp->ncase > 0) {
+    s->static_posture = 1;
+    s->ncase = sp->ncase;
+    s->case_name = alloc(s, (size_t)sp->ncase, sizeof *s->case_name);
+    if (!(st = frame_arrays(s, sp->ncase, err)))
+      for (int f = 0; f < sp->ncase && !st; f++) {
+        double *q = s->frame_q + (size_t)f * nc;
+        memcpy(q, q0, nc * sizeof *q);
+        for (size_t c = 0; xm && c < nc; c++)
+          if (xcol[c] >= 0) q[c] = motion_at(xm, xcol[c], 0.0);
+        snprintf(s->case_name[f], sizeof s->case_name[f], "%s", sp->cases[f].name);
+        st = case_values(s, sp, &sp->cases[f], q, err);
+      }
+    goto done;
+  }
   if (!st && !sp->motion[0]) {
     s->static_posture = 1;
     for (size_t c = 0; xm && c < nc; c++)
@@ -372,6 +442,45 @@ void study_problem_update(const body_eq *eq, solver_problem *p) {
   memcpy(p->upper, eq->col_upper, (size_t)eq->n * sizeof *p->upper);
 }
 
+/* The study's first frame with the exoskeleton placed, in the worker's kinematics: the pose at which
+ * the interfaces are sampled and their nodes put into the bodies' frames. */
+static hexi_status reference_pose(study *s, hexi_error *err) {
+  study_worker *w = s->worker;
+  size_t nc = (size_t)s->model->ncoord;
+  double *q = calloc(nc + 1, sizeof *q);
+  if (!q) return oom(s, err);
+  memcpy(q, s->frame_q, nc * sizeof *q);
+  hexi_status st = s->exo ? body_exo_place(s->exo, w->placement, s->exo_prescribed, q, w->kin, NULL, err)
+                          : body_kinematics(s->model, q, w->kin, err);
+  body_exo_data_reset(w->placement);
+  free(q);
+  return st;
+}
+
+/* The contact elements of the variant: the interfaces (contact kinetics), the ground zones (always,
+ * except under an exoskeleton that ideal assistance removes). */
+static hexi_status contact_columns(study *s, const cadin_study *sp, hexi_error *err) {
+  int with_ifaces = s->variant.kinetics != CADIN_KINETICS_JOINTS && !s->variant.ideal;
+  cadin_study view = *sp;
+  view.ninterface = with_ifaces ? sp->ninterface : 0;
+  view.nground = 0;
+  cadin_ground_zone *zones = calloc((size_t)sp->nground + 1, sizeof *zones);
+  if (!zones) return oom(s, err);
+  for (int i = 0; i < sp->nground; i++) {
+    int b = body_model_body(s->model, sp->ground[i].body);
+    if (!(s->variant.ideal && b > BODY_GROUND && s->is_exo_body[b])) zones[view.nground++] = sp->ground[i];
+  }
+  view.ground = zones;
+  hexi_status st = HEXI_OK;
+  if (view.ninterface + view.nground > 0) {
+    st = reference_pose(s, err);
+    if (!st) st = contact_model_create(s->model, s->worker->kin, &view, s->body_weight_n, &s->contact, err);
+    if (!st && !(s->worker->contact = contact_data_create(s->contact))) st = oom(s, err);
+  }
+  free(zones);
+  return st;
+}
+
 static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
   const body_model *m = s->model;
   study_worker *w = s->worker = alloc(s, 1, sizeof *s->worker);
@@ -399,6 +508,26 @@ static hexi_status worker(study *s, const cadin_study *sp, hexi_error *err) {
   opt.net_forces = 0;
   hexi_status st = recruitment(s, sp, &opt, err);
   if (st || s->mode != STUDY_RUN) return st;
+  if ((st = contact_columns(s, sp, err))) return st;
+  /* the recruitment's extra columns: attachments (joints, both), contact elements, links */
+  int *no_reaction = alloc(s, (size_t)m->njoint, sizeof *no_reaction);
+  if (!no_reaction) return oom(s, err);
+  if ((st = study_links_build(s, sp, &w->links, no_reaction, err))) return st;
+  int natt = s->exo && s->variant.kinetics != CADIN_KINETICS_CONTACT && !s->variant.ideal ? s->exo->nextra : 0;
+  int ncon = s->contact ? s->contact->nextra : 0, nextra = natt + ncon + w->links.n;
+  body_extra_column *extra = alloc(s, (size_t)nextra + 1, sizeof *extra);
+  if (!extra) return oom(s, err);
+  if (natt) memcpy(extra, s->exo->extra, (size_t)natt * sizeof *extra);
+  if (ncon) memcpy(extra + natt, s->contact->extra, (size_t)ncon * sizeof *extra);
+  if (w->links.n) memcpy(extra + natt + ncon, w->links.extra, (size_t)w->links.n * sizeof *extra);
+  s->extra_attach = natt ? 0 : -1;
+  s->extra_contact = ncon ? natt : -1;
+  s->extra_link = w->links.n ? natt + ncon : -1;
+  opt.nextra = nextra;
+  opt.extra = extra;
+  opt.no_reaction = no_reaction;
+  w->arm = alloc(s, (size_t)m->nmuscle + 1, sizeof *w->arm);
+  if (!w->arm) return oom(s, err);
   if (!(w->eq = body_eq_create(m, &opt, err))) return err->status ? err->status : HEXI_ECOMPUTE;
   if (!(w->prob = study_problem_create(w->eq, s->criterion))) return oom(s, err);
   if (!(w->ws = solver_workspace_create(w->prob, err))) return err->status ? err->status : HEXI_ECOMPUTE;
@@ -432,12 +561,25 @@ static hexi_status results(study *s, hexi_error *err) {
     s->reaction = alloc(s, 6 * nf * nj, sizeof *s->reaction);
     s->compression = alloc(s, nf * nj, sizeof *s->compression);
     s->attach_reaction = alloc(s, 6 * nf * na, sizeof *s->attach_reaction);
+    s->bw_share_exo = alloc(s, nf, sizeof *s->bw_share_exo);
+    s->recruit_tau = alloc(s, nf * nc, sizeof *s->recruit_tau);
+    s->residual_force = alloc(s, nf, sizeof *s->residual_force);
+    s->residual_moment = alloc(s, nf, sizeof *s->residual_moment);
+    if (s->contact) {
+      s->node = alloc(s, nf * (size_t)s->contact->nnode, sizeof *s->node);
+      s->iface = alloc(s, nf * (size_t)s->contact->ninterface, sizeof *s->iface);
+    }
   }
   return hexi_arena_failed(s->arena) ? oom(s, err) : HEXI_OK;
 }
 
 hexi_status study_create(const cadin_study *spec, study_mode mode, const char *default_model, study **out,
                          hexi_error *err) {
+  return study_create_variant(spec, 0, mode, default_model, out, err);
+}
+
+hexi_status study_create_variant(const cadin_study *spec, int k, study_mode mode, const char *default_model,
+                                 study **out, hexi_error *err) {
   *out = NULL;
   hexi_arena *arena = hexi_arena_create(0);
   study *s = hexi_arena_alloc(arena, 1, sizeof *s);
@@ -447,6 +589,8 @@ hexi_status study_create(const cadin_study *spec, study_mode mode, const char *d
   }
   s->arena = arena;
   s->mode = mode;
+  s->extra_attach = s->extra_contact = s->extra_link = -1;
+  study_variant_get(spec, k, &s->variant, &s->variants_declared);
   inputs(s, spec, default_model);
   double *q0 = NULL;
   int *fixed = NULL;
@@ -515,6 +659,49 @@ static hexi_status net_frame(study *s, int f, hexi_error *err) {
   return HEXI_OK;
 }
 
+/* What frame f's recruitment f puts through the contact elements, the residuals and the joints. */
+static void recruit_extras(study *s, int f, const double *x) {
+  const body_model *m = s->model;
+  study_worker *w = s->worker;
+  const body_eq *eq = w->eq;
+  size_t nc = (size_t)m->ncoord;
+  double up[3], feet = 0.0;
+  hexi_v3_scale(up, m->gravity, -1.0);
+  hexi_v3_normalize(up);
+  if (s->contact) {
+    const contact_model *c = s->contact;
+    contact_node_result *node = s->node + (size_t)f * (size_t)c->nnode;
+    contact_iface_result *iface = s->iface + (size_t)f * (size_t)c->ninterface;
+    contact_results(c, w->contact, eq, x, s->extra_contact, w->kin, node, iface);
+    for (int i = 0; i < c->ninterface; i++) {
+      s->max_contact_activation = fmax(s->max_contact_activation, iface[i].max_activation);
+      if (c->iface_kind[i] == CONTACT_GROUND && !s->is_exo_body[c->iface_body[i]])
+        feet += hexi_v3_dot(iface[i].force, up);
+    }
+  }
+  /* force plates under the human */
+  for (int k = 0; s->external && k < s->external->nforce; k++)
+    if (!s->is_exo_body[w->load[k].body]) feet += hexi_v3_dot(w->load[k].force, up);
+  s->bw_share_exo[f] = s->body_weight_n > 0 ? (s->body_weight_n - feet) / s->body_weight_n : NAN;
+  double net[6] = {0};
+  for (int i = eq->col_residual; i < eq->col_residual + eq->nresidual; i++) net[eq->col_ref[i]] += eq->col_sign[i] * x[i];
+  s->residual_force[f] = fmax(fabs(net[0]), fmax(fabs(net[1]), fabs(net[2])));
+  s->residual_moment[f] = fmax(fabs(net[3]), fmax(fabs(net[4]), fabs(net[5])));
+  /* the generalized force the recruited muscles and actuators exert on each human coordinate */
+  double *tau = s->recruit_tau + (size_t)f * nc;
+  for (size_t c = 0; c < nc; c++) tau[c] = NAN;
+  for (int c = 0; c < m->ncoord; c++) {
+    if (s->passive[c] || m->coord_locked[c] || m->coord_coupler[c] >= 0 || m->joint_parent[m->coord_joint[c]] == BODY_GROUND)
+      continue;
+    body_moment_arms(m, w->kin, c, w->arm);
+    double t = 0.0;
+    for (int mu = 0; mu < eq->nmuscle; mu++) t += x[eq->col_muscle + mu] * w->arm[mu];
+    tau[c] = t;
+  }
+  for (int i = eq->col_actuator; i < eq->col_actuator + eq->nactuator; i++)
+    if (!isnan(tau[eq->col_ref[i]])) tau[eq->col_ref[i]] += eq->col_sign[i] * x[i];
+}
+
 /* Recruitment of frame f through eq (filled), by the solver's frame policy
  * (solver_solve_frame: fast, then the phase-1 LP or Ipopt; the Ipopt frames counted). */
 static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
@@ -550,10 +737,11 @@ static hexi_status recruit_frame(study *s, int f, hexi_error *err) {
     int tib = s->joint_tibia[j];
     s->compression[(size_t)f * nj + j] = tib >= 0 ? body_axial_compression(w->kin, r, tib, tibia_axis) : NAN;
   }
-  for (int k = 0; s->exo && k < s->exo->nattach; k++) {
+  for (int k = 0; s->extra_attach >= 0 && k < s->exo->nattach; k++) {
     double *r = s->attach_reaction + 6 * ((size_t)f * (size_t)s->exo->nattach + (size_t)k);
-    body_exo_reaction(s->exo, w->eq, res.f, 0, k, r, r + 3);
+    body_exo_reaction(s->exo, w->eq, res.f, s->extra_attach, k, r, r + 3);
   }
+  recruit_extras(s, f, res.f);
   return HEXI_OK;
 }
 
@@ -574,10 +762,34 @@ static void frame_loads(study *s, int f) {
   if (s->exo) body_exo_cable_loads(s->exo, w->kin, s->time[f], w->load + next + s->nfixed);
 }
 
+/* One warning naming the frames where the residuals carried more than CONTACT_RESIDUAL_WARN_BW of
+ * body weight: the model did not balance there. */
+static void warn_residuals(const study *s) {
+  double limit = CONTACT_RESIDUAL_WARN_BW * s->body_weight_n, worst = 0.0;
+  char list[512] = "";
+  int n = 0, at = 0;
+  for (int f = 0; f < s->nframe; f++) {
+    if (!(s->residual_force[f] > limit)) continue;
+    worst = fmax(worst, s->residual_force[f]);
+    if (n++ < 8 && at < (int)sizeof list - 48)
+      at += snprintf(list + at, sizeof list - (size_t)at, "%s%s%s", n > 1 ? ", " : "",
+                     s->ncase ? s->case_name[f] : "", s->ncase ? "" : "");
+    if (!s->ncase && n <= 8 && at < (int)sizeof list - 48)
+      at += snprintf(list + at, sizeof list - (size_t)at, "t = %g s", s->time[f]);
+  }
+  if (n)
+    hexi_warn("%s: variant %s: the pelvis residuals carry up to %.1f N (more than %.0f %% of body weight, %.1f N) in %d "
+              "frame(s) (%s%s): the model does not balance there; check the interfaces' strengths and windows, the "
+              "ground zones and the loads", s->in.source, s->variant.name, worst, 100 * CONTACT_RESIDUAL_WARN_BW, limit,
+              n, list, n > 8 ? ", ..." : "");
+}
+
+const solver_problem *study_frame_problem(const study *s) { return s->worker->prob; }
+
 void study_run_begin(study *s) {
   study_worker *w = s->worker;
   s->nfallback = s->nnot_optimal = s->nplaced = 0;
-  s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = 0.0;
+  s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = s->max_contact_activation = 0.0;
   s->worst_eq_frame = -1;
   memset(&s->fit, 0, sizeof s->fit);
   s->fit.worst_attach = -1;
@@ -609,7 +821,9 @@ hexi_status study_run_frame(study *s, int f, hexi_error *err) {
     return st;
   }
   body_eq_fill(w->eq, w->kin, w->dyn, s->nload, w->load);
-  if (s->exo) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, 0);
+  if (s->extra_attach >= 0) body_exo_fill(s->exo, w->eq, w->kin, w->dyn, s->extra_attach);
+  if (s->contact) contact_fill(s->contact, w->contact, w->eq, w->kin, w->dyn, s->extra_contact);
+  if (s->extra_link >= 0) study_links_fill(w->links.link, w->links.n, w->eq, w->kin, w->dyn, s->extra_link);
   st = recruit_frame(s, f, err);
   s->degenerate_frames = w->eq->warnings - w->warnings_start;
   return st;
@@ -626,5 +840,6 @@ hexi_status study_run(study *s, hexi_error *err) {
     st = study_run_frame(s, f, err);
   }
   if (show) hexi_progress_end(&prog);
+  if (!st && s->mode == STUDY_RUN) warn_residuals(s);
   return st;
 }

@@ -38,6 +38,7 @@
 #include "core/core.h"
 #include "cad_in/cad_in.h"
 #include "body/body.h"
+#include "contact/contact.h"
 #include "solver/solver.h"
 
 #ifdef __cplusplus
@@ -79,6 +80,24 @@ typedef struct study_inputs {
   double residual_moment;        /* N m */
 } study_inputs;
 
+/* The interface model a study runs (docs/contact.md; thesis Table 5): a variant of the study file,
+ * resolved. */
+typedef struct study_variant {
+  char name[CADIN_LABEL_MAX];   /* "CM", "KJ", ... or the study file's name for it; "model" for a study without
+                                   variants and contact */
+  int kinetics;                 /* cadin_kinetics: contact, joints or both */
+  int placement;                /* cadin_exo_placement used */
+  int dummy_segments;           /* 1: dummy segments */
+  int ideal;                    /* 1: ideal assistance */
+} study_variant;
+
+/* Variants a study specification runs: its variants:, else [CM] when it has interfaces or
+ * ground zones, else one ("model": the study as it is, attachments carrying the load). */
+int study_variant_count(const cadin_study *spec);
+/* Variant k of spec resolved into *v (k < study_variant_count); *declared = 1 when the study has
+ * contact or variants (its outputs then go into one folder per variant). */
+void study_variant_get(const cadin_study *spec, int k, study_variant *v, int *declared);
+
 /* One worker's time-frame data: everything a time frame writes, created once (private). */
 typedef struct study_worker study_worker;
 
@@ -87,12 +106,18 @@ typedef struct study_worker study_worker;
 typedef struct study {
   study_mode mode;
   study_inputs in;
+  study_variant variant;        /* the interface model run */
+  int variants_declared;        /* 1 when the study file has contact or variants */
+  int ncase;                    /* static cases (one frame each), 0 otherwise */
+  char (*case_name)[CADIN_LABEL_MAX]; /* (ncase) */
+  double body_weight_n;         /* the human's weight (model mass without the exoskeleton x g), N */
   /* compiled once */
   body_model *model;            /* the (scaled) model with the exoskeleton joined */
   int scaled;                   /* 1 when scaled to the subject */
   body_scale_report scale;      /* what scaling did (when scaled) */
   body_exo *exo;                /* attachments and cables, NULL without an exoskeleton */
   int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
+  int *is_exo_body;             /* 1 for every exoskeleton segment (nbody) */
   int *exo_prescribed;          /* 1 for the exoskeleton coordinates of the exoskeleton motion (ncoord) */
   int *joint_tibia;             /* the tibia next to each joint (body_joint_tibia), -1 when none (njoint) */
   body_external *external;      /* force plates, NULL when none */
@@ -155,6 +180,19 @@ typedef struct study {
   double worst_eq_residual;     /* max of eq_residual, N or N·m */
   int worst_eq_frame;           /* its frame, -1 before a run */
   int degenerate_frames;        /* frames where a joint's mobilities were degenerate (body_eq warnings) */
+  /* contact (RUN with interfaces or ground zones): the compiled nodes and what every frame put through them */
+  contact_model *contact;       /* NULL when the variant has no contact elements */
+  int extra_attach, extra_contact, extra_link; /* first extra column of the attachments, the contact elements and
+                                   the dummy-segment / ideal-assistance links; -1 when absent */
+  contact_node_result *node;    /* (nframe x contact->nnode) */
+  contact_iface_result *iface;  /* (nframe x contact->ninterface) */
+  double *bw_share_exo;         /* fraction of body weight not under the human's feet: (weight - vertical force of
+                                   the ground zones on human bodies and the force plates) / weight (nframe) */
+  double *recruit_tau;          /* generalized force of every coordinate from the recruited muscles and actuators,
+                                   N·m or N; NAN for coordinates without (exoskeleton, locked) (nframe x ncoord) */
+  double *residual_force;       /* largest residual force (|net of a +/- pair|), N (nframe) */
+  double *residual_moment;      /* largest residual moment, N·m (nframe) */
+  double max_contact_activation;/* over frames and contact elements */
   hexi_arena *arena;            /* owns the arrays above */
 } study;
 
@@ -168,6 +206,12 @@ typedef struct study {
  * coordinates. On error *out is NULL. spec is not kept: free it whenever. */
 hexi_status study_create(const cadin_study *spec, study_mode mode, const char *default_model_path, study **out,
                          hexi_error *err);
+/* study_create for variant k of the specification (study_variant_get): the interface model
+ * decides the extra columns — attachments (joints, both), contact elements at the interfaces
+ * (contact, both), ground zones (always), dummy-segment links (dummy_segments) or welds of a
+ * massless exoskeleton to the human (ideal) — and the placement. */
+hexi_status study_create_variant(const cadin_study *spec, int k, study_mode mode, const char *default_model_path,
+                                 study **out, hexi_error *err);
 /* Run every frame (progress on stderr for a run). Stops at the first frame that fails hard
  * (HEXI_ECOMPUTE from a solver or the placement, a non-finite coordinate): the results are then
  * incomplete and must not be written. Frames that are merely not optimal are counted, not
@@ -181,6 +225,9 @@ hexi_status study_run(study *s, hexi_error *err);
 void study_run_begin(study *s);
 hexi_status study_run_frame(study *s, int f, hexi_error *err);
 void study_destroy(study *s); /* accepts NULL */
+/* The recruitment problem of the last time frame study_run_frame ran (RUN mode; NULL in ID mode),
+ * as the solver took it: for dumping it (hexi run --dump-problem). */
+const solver_problem *study_frame_problem(const study *s);
 
 /* The recruitment problem of equations eq as the solver takes it: the pattern, the kinds and
  * the names copied once (NULL when out of memory); study_problem_update copies the numbers of
