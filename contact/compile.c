@@ -79,6 +79,14 @@ static void point_between(const body_kin *kin, int from, int to, const double x[
   hexi_m3_tvec(out, Rb, g);
 }
 
+static void dir_between(const body_kin *kin, int from, int to, const double v[3], double out[3]) {
+  double Ra[9], pa[3], Rb[9], pb[3], g[3];
+  pose(kin, from, Ra, pa);
+  pose(kin, to, Rb, pb);
+  hexi_m3_vec(g, Ra, v);
+  hexi_m3_tvec(out, Rb, g);
+}
+
 static void pose_apply(const cadin_pose *P, const double x[3], double out[3]) {
   double y[3];
   hexi_m3_vec(y, P->R, x);
@@ -440,7 +448,12 @@ static hexi_status surface_nodes(gather *g, const cadin_interface *I, iface_tmp 
         mean += hexi_v3_dot(rel, d) / n;
       }
       hexi_v3_axpy(t->frame, p, mean, d);
-      perpendicular(d, front, t->front);
+      /* 0 deg: the body's anterior direction (x of OpenSim's bodies) across the axis, else the sampling's */
+      static const double anterior[3] = {1, 0, 0};
+      double ant[3], across[3];
+      dir_between(g->kin, t->body, t->segment, anterior, ant);
+      hexi_v3_axpy(across, ant, -hexi_v3_dot(ant, d), d);
+      perpendicular(d, hexi_v3_norm(across) > 0.5 ? across : front, t->front);
       hexi_v3_scale(e1, t->front, -1.0);
       hexi_v3_cross(e3, e1, d);
       for (int k = 0; k < 3; k++) {

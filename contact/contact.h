@@ -89,7 +89,9 @@ typedef struct contact_model {
    * axes e1 (normal, into the body), e2 (seat: front -> rear; cuff: the axis proximal -> distal;
    * plane: its y), e3 = e1 x e2 (ninterface x 12: o[3], R[9] with columns e1 e2 e3) */
   double *iface_frame;
-  double *iface_front;         /* cuff: the 0 deg direction (unit, perpendicular to the axis), segment frame (ninterface x 3) */
+  double *iface_front;         /* cuff: the 0 deg direction of its CoP angles: the body's anterior direction (x of
+                                  OpenSim's bodies) across the axis at the reference pose, or the sampling's 0 deg
+                                  direction when the axis runs along x; unit, segment frame (ninterface x 3) */
   double *iface_lateral;       /* cuff: the lateral direction of the body's side ("_r": +z, "_l": -z of the
                                   body), body frame; zero when the side is not known (ninterface x 3) */
   double *iface_area;          /* sum of the node areas, m^2; NAN when the nodes have none (ninterface) */

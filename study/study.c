@@ -679,9 +679,12 @@ static void recruit_extras(study *s, int f, const double *x) {
         feet += hexi_v3_dot(iface[i].force, up);
     }
   }
-  /* force plates under the human */
-  for (int k = 0; s->external && k < s->external->nforce; k++)
+  /* force plates and the study's force loads on the human (the floor given as known forces) */
+  int next = s->external ? s->external->nforce : 0;
+  for (int k = 0; k < next; k++)
     if (!s->is_exo_body[w->load[k].body]) feet += hexi_v3_dot(w->load[k].force, up);
+  for (int k = 0; k < s->nfixed; k++)
+    if (!s->fixed[k].point_mass && !s->is_exo_body[s->fixed[k].body]) feet += hexi_v3_dot(w->load[next + k].force, up);
   s->bw_share_exo[f] = s->body_weight_n > 0 ? (s->body_weight_n - feet) / s->body_weight_n : NAN;
   double net[6] = {0};
   for (int i = eq->col_residual; i < eq->col_residual + eq->nresidual; i++) net[eq->col_ref[i]] += eq->col_sign[i] * x[i];

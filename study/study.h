@@ -187,7 +187,8 @@ typedef struct study {
   contact_node_result *node;    /* (nframe x contact->nnode) */
   contact_iface_result *iface;  /* (nframe x contact->ninterface) */
   double *bw_share_exo;         /* fraction of body weight not under the human's feet: (weight - vertical force of
-                                   the ground zones on human bodies and the force plates) / weight (nframe) */
+                                   the ground zones on human bodies, the force plates and the study's force loads on
+                                   human bodies) / weight; negative when the exoskeleton adds load (nframe) */
   double *recruit_tau;          /* generalized force of every coordinate from the recruited muscles and actuators,
                                    N·m or N; NAN for coordinates without (exoskeleton, locked) (nframe x ncoord) */
   double *residual_force;       /* largest residual force (|net of a +/- pair|), N (nframe) */
