@@ -780,7 +780,7 @@ static void warn_residuals(const study *s) {
     if (!s->ncase && n <= 8 && at < (int)sizeof list - 48)
       at += snprintf(list + at, sizeof list - (size_t)at, "t = %g s", s->time[f]);
   }
-  if (n)
+  if (n && !(s->variants_declared && worst > STUDY_UNBALANCED_BW * s->body_weight_n)) /* check_balance fails those */
     hexi_warn("%s: variant %s: the pelvis residuals carry up to %.1f N (more than %.0f %% of body weight, %.1f N) in %d "
               "frame(s) (%s%s): the model does not balance there; check the interfaces' strengths and windows, the "
               "ground zones and the loads", s->in.source, s->variant.name, worst, 100 * CONTACT_RESIDUAL_WARN_BW, limit,
@@ -788,6 +788,43 @@ static void warn_residuals(const study *s) {
 }
 
 const solver_problem *study_frame_problem(const study *s) { return s->worker->prob; }
+
+/* HEXI_ECOMPUTE when in some frame the residuals carry more than STUDY_UNBALANCED_BW of body weight:
+ * the model could not balance; the message names the frame, and the interfaces and ground zones
+ * short of support there (nodes outside their windows). */
+static hexi_status check_balance(const study *s, hexi_error *err) {
+  int worst = -1;
+  for (int f = 0; s->variants_declared && f < s->nframe; f++)
+    if (s->residual_force[f] > STUDY_UNBALANCED_BW * s->body_weight_n &&
+        (worst < 0 || s->residual_force[f] > s->residual_force[worst]))
+      worst = f;
+  if (worst < 0) return HEXI_OK;
+  char at[160], shortage[1024] = "";
+  if (s->ncase) snprintf(at, sizeof at, "case '%s'", s->case_name[worst]);
+  else snprintf(at, sizeof at, "t = %g s", s->time[worst]);
+  const contact_model *c = s->contact;
+  size_t len = 0;
+  for (int i = 0; c && i < c->ninterface && len < sizeof shortage - 200; i++) {
+    int off = 0, n = c->iface_node[i + 1] - c->iface_node[i];
+    double gmin = INFINITY, gmax = -INFINITY;
+    for (int k = c->iface_node[i]; k < c->iface_node[i + 1]; k++) {
+      const contact_node_result *r = s->node + (size_t)worst * (size_t)c->nnode + k;
+      off += !(r->strength > 0);
+      gmin = fmin(gmin, r->gap);
+      gmax = fmax(gmax, r->gap);
+    }
+    if (off * 2 >= n)
+      len += (size_t)snprintf(shortage + len, sizeof shortage - len, "%s'%s': %d of %d nodes outside the detection "
+                              "or speed window (gaps %.3g .. %.3g m, window %.3g .. %.3g m)", len ? "; " : "",
+                              c->iface_name[i], off, n, gmin, gmax, -c->iface_detect[i].below, c->iface_detect[i].above);
+  }
+  return hexi_fail(err, HEXI_ECOMPUTE, "%s: variant %s: the model cannot balance at %s: the pelvis residuals carry %.0f N "
+                   "of the %.0f N body weight%s%s; %s", s->in.source, s->variant.name, at, s->residual_force[worst],
+                   s->body_weight_n, len ? "; short of support: " : "", shortage,
+                   len ? "move the interface onto the body or widen its window (detection: below, above)"
+                       : "a support is missing: give the floor (ground zones or force plates) or an interface that "
+                         "carries the load");
+}
 
 void study_run_begin(study *s) {
   study_worker *w = s->worker;
@@ -843,6 +880,9 @@ hexi_status study_run(study *s, hexi_error *err) {
     st = study_run_frame(s, f, err);
   }
   if (show) hexi_progress_end(&prog);
-  if (!st && s->mode == STUDY_RUN) warn_residuals(s);
+  if (!st && s->mode == STUDY_RUN) {
+    warn_residuals(s);
+    st = check_balance(s, err);
+  }
   return st;
 }

@@ -49,7 +49,7 @@ static double heel_height(void) {
 }
 
 /* A standing person on two ground zones with the floor at floor_y. */
-static study *standing(double floor_y) {
+static study *standing_status(double floor_y, hexi_status expect, hexi_error *err) {
   char text[2048];
   snprintf(text, sizeof text,
            "name: standing\n"
@@ -67,14 +67,18 @@ static study *standing(double floor_y) {
            floor_y, floor_y);
   cadin_study *spec = test_read_study("standing.yaml", text);
   study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  hexi_status st = study_create(spec, STUDY_RUN, GAIT2392, &s, &err);
+  hexi_error_clear(err);
+  hexi_status st = study_create(spec, STUDY_RUN, GAIT2392, &s, err);
   cadin_study_free(spec);
-  if (!st) st = study_run(s, &err);
-  if (st) fprintf(stderr, "%s\n", err.msg);
-  assert_int_equal(st, HEXI_OK);
+  if (!st) st = study_run(s, err);
+  if (st != expect) fprintf(stderr, "%s\n", err->msg);
+  assert_int_equal(st, expect);
   return s;
+}
+
+static study *standing(double floor_y) {
+  hexi_error err;
+  return standing_status(floor_y, HEXI_OK, &err);
 }
 
 static void standing_on_ground_zones(void **state) {
@@ -112,8 +116,13 @@ static void standing_on_ground_zones(void **state) {
 
 static void floor_out_of_reach(void **state) {
   (void)state;
-  /* 0.2 m below the nodes: beyond the 0.04 m detection window above the floor */
-  study *s = standing(heel_height() - 0.21);
+  /* 0.2 m below the nodes: beyond the 0.04 m detection window above the floor; the residuals carry the
+   * weight, and the run says which supports were out of reach */
+  hexi_error err;
+  study *s = standing_status(heel_height() - 0.21, HEXI_ECOMPUTE, &err);
+  assert_non_null(strstr(err.msg, "cannot balance"));
+  assert_non_null(strstr(err.msg, "'floor_r': 25 of 25 nodes outside"));
+  assert_non_null(strstr(err.msg, "'floor_l'"));
   const contact_model *c = s->contact;
   for (int k = 0; k < c->nnode; k++) {
     assert_close(s->node[k].strength, 0.0, 0);
