@@ -87,7 +87,7 @@ hexi_module(contact DEPENDS core cad_in geom body)
 hexi_module(study DEPENDS core cad_in body contact solver)
 hexi_module(optimise DEPENDS core study LIBS PkgConfig::NLOPT)
 hexi_module(reports DEPENDS core cad_in geom body contact solver study LIBS assimp::assimp PkgConfig::CJSON)
-hexi_module(bench DEPENDS core cad_in geom solver LIBS PkgConfig::CJSON)
+hexi_module(bench DEPENDS core cad_in geom body contact solver study LIBS PkgConfig::CJSON)
 
 # The executable links what app/ includes; tests and benchmarks link every module.
 set(HEXI_LIBS)

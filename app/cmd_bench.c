@@ -77,7 +77,45 @@ static int bench_recruit_cmd(int argc, char **argv) {
   return 0;
 }
 
+static int bench_interface_cmd(int argc, char **argv) {
+  char knee[4096], seat[4096], model[4096];
+  snprintf(knee, sizeof knee, "%s/examples/knee_exo/study.yaml", cli_data_dir());
+  snprintf(seat, sizeof seat, "%s/examples/chairless_chair/curved_seat.yaml", cli_data_dir());
+  cli_default_model(model, sizeof model);
+  bench_interface_options bo = {knee, seat, model, NULL, 0, 0};
+  int json = 0;
+  const char *knee_arg = NULL, *seat_arg = NULL, *pos[1];
+  int npos = 0;
+  const cli_opt opts[] = {
+      CLI_OPT_JSON(&json, "print one JSON object (keys cm_ms_per_frame, kj_ms_per_frame, cm_over_kj, seat_ms_per_frame, ...)"),
+      {"knee", CLI_STRING, &knee_arg, 0, "STUDY", NULL, "data/examples/knee_exo/study.yaml", "study with variants CM and KJ"},
+      {"seat", CLI_STRING, &seat_arg, 0, "STUDY", NULL, "data/examples/chairless_chair/curved_seat.yaml",
+       "study with variant CM whose first frame is timed against Ipopt"},
+      {"repeat", CLI_INT, &bo.repeat, 0, "N", NULL, "5", "whole runs of each study (medians)"},
+      {"seat-repeat", CLI_INT, &bo.seat_repeat, 0, "N", NULL, "by a time budget", "solves of the seat's problem"},
+      {0}};
+  int rc = cli_parse("bench interface", "[--json] [--knee STUDY] [--seat STUDY]",
+                     "Time the contact model (variant CM) against the kinematic-joint model (KJ) per time frame on\n"
+                     "the knee exoskeleton study, and the curved seat's frame and recruitment against Ipopt on the\n"
+                     "same problem. Medians; ratios in the same run.",
+                     opts, argc, argv, pos, 0, 0, &npos);
+  if (rc) return rc < 0 ? 0 : rc;
+  if (knee_arg) bo.knee_study = knee_arg;
+  if (seat_arg) bo.seat_study = seat_arg;
+  if (bo.repeat < 0 || bo.seat_repeat < 0) {
+    fprintf(stderr, "hexi bench interface: --repeat and --seat-repeat must be >= 1; see --help\n");
+    return 2;
+  }
+  hexi_error err;
+  hexi_error_clear(&err);
+  bench_interface_result r;
+  if (bench_interface_run(&bo, &r, &err)) return cli_report("bench interface", &err);
+  bench_interface_print(stdout, &r, json);
+  return 0;
+}
+
 static const cli_command benches[] = {
+    {"interface", "the contact model against kinematic joints per frame, a curved seat against Ipopt", bench_interface_cmd},
     {"frames", "contact frames on a 200,000-triangle cuff with limb projection", bench_frames_cmd},
     {"recruit", "the recruitment solver: Ipopt against the fast path, cold and warm", bench_recruit_cmd},
 };

@@ -8,7 +8,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 static const char *const DESCRIPTION_ID =
     "Inverse dynamics of a study (docs/study.md): for every frame of its posture or motion,\n"
@@ -25,13 +24,6 @@ static const char *const DESCRIPTION_RUN =
     "ankles (N), the solver status and KKT residuals. Writes into DIR (created when missing):\n"
     "inverse_dynamics.sto, joint_moments.csv/.json, muscles.csv/.json, reactions.csv/.json,\n"
     "summary.json. Nothing is written when a frame fails.";
-
-/* Seconds of a monotonic clock. */
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* The notes and warnings of a finished run. */
 static void run_notes(const char *source, const study *s) {
@@ -92,13 +84,11 @@ static int study_command(const char *command, study_mode mode, int argc, char **
   if (!st && (!studies || !seconds)) st = hexi_fail(&err, HEXI_ECOMPUTE, "out of memory");
   /* every variant is compiled and run before anything is written: a failure writes nothing */
   for (int k = 0; k < nv && !st; k++) {
-    double t0 = now_s();
     st = study_create_variant(spec, k, mode, default_model, &studies[k], &err);
     if (!st && nv > 1) hexi_note("%s: variant %s (%d of %d)", pos[0], studies[k]->variant.name, k + 1, nv);
-    double t1 = now_s();
+    double t1 = hexi_now();
     if (!st) st = study_run(studies[k], &err);
-    seconds[k] = now_s() - t1;
-    (void)t0;
+    seconds[k] = hexi_now() - t1;
   }
   char dir[4200], path[4300];
   for (int k = 0; k < nv && !st; k++) {

@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "core/core.h"
+#include "study/study.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -115,6 +116,33 @@ hexi_status bench_recruit_problem_run(const char *path, const bench_recruit_prob
 
 /* Print the result as one JSON object (json) or as a table a person reads. */
 void bench_recruit_problem_print(FILE *fp, const bench_recruit_problem_result *result, int json);
+
+/* ---------------------------------------------------------------- hexi bench interface
+ * The contact model's cost per time frame against the kinematic-joint model's on the same study
+ * (variants CM and KJ of the knee exoskeleton), and a curved seat's whole frame and its recruitment
+ * against Ipopt on the same problem (its first frame, written as hexi run --dump-problem writes
+ * it). Medians of `repeat` whole runs. */
+typedef struct bench_interface_options {
+  const char *knee_study;   /* study with variants CM and KJ */
+  const char *seat_study;   /* study with variant CM (the curved seat) */
+  const char *model;        /* default model path for the studies */
+  const char *tmp_dir;      /* where the seat's problem is written for the solver comparison; NULL: /tmp */
+  int repeat;               /* runs of each study (median); 0: 5 */
+  int seat_repeat;          /* solves of the seat problem (hexi bench recruit --problem's repeat); 0: by budget */
+} bench_interface_options;
+
+typedef struct bench_interface_result {
+  const char *knee_study, *seat_study;
+  int knee_frames, cm_elements;
+  double cm_ms_per_frame, kj_ms_per_frame, cm_over_kj;   /* ms per time frame; their ratio */
+  int seat_frames, seat_elements;
+  double seat_ms_per_frame;                              /* ms per time frame of the seat study */
+  double seat_fast_ms, seat_fast_warm_ms, seat_ipopt_ms; /* the seat's recruitment alone, ms per solve */
+  double seat_ipopt_over_fast, seat_ipopt_over_fast_warm, seat_objective_rel_diff;
+} bench_interface_result;
+
+hexi_status bench_interface_run(const bench_interface_options *opt, bench_interface_result *result, hexi_error *err);
+void bench_interface_print(FILE *fp, const bench_interface_result *result, int json);
 
 #ifdef __cplusplus
 }
