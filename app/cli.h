@@ -5,6 +5,7 @@
 #define HEXI_APP_CLI_H
 
 #include "core/core.h"
+#include "study/study.h"
 
 typedef enum cli_type {
   CLI_FLAG,    /* --name            sets *(int*)dest = 1 */
@@ -57,6 +58,20 @@ const char *cli_default_model(char *buf, size_t size);
 /* The study form of a command (hexi id STUDY.yaml -o DIR): 1 when the first positional
  * argument of argv (skipping options and their values) ends in .yaml or .yml. */
 int cli_study_form(int argc, char **argv);
+
+/* The variants of one study file compiled, run and written (hexi run / hexi id STUDY, and the demo):
+ * study[k] and its run time seconds[k] for variant k. */
+typedef struct cli_study_set {
+  int n;
+  study **study;
+  double *seconds;
+} cli_study_set;
+/* Read source, compile and run every variant (nothing written when one fails), then write each into
+ * out_dir/<variant>/ (a study without contact: out_dir) and results.json (run); dump >= 0 also
+ * writes each variant's recruitment problem of that time frame. set is filled even on error (free it). */
+hexi_status cli_study_run(const char *source, study_mode mode, const char *out_dir, int dump, cli_study_set *set,
+                          hexi_error *err);
+void cli_study_set_free(cli_study_set *set);
 /* hexi id STUDY.yaml -o DIR (app/cmd_study.c), which cmd_id dispatches to. */
 int cmd_id_study(int argc, char **argv);
 

@@ -74,43 +74,57 @@ static int study_command(const char *command, study_mode mode, int argc, char **
   }
   hexi_error err;
   hexi_error_clear(&err);
+  cli_study_set set;
+  hexi_status st = cli_study_run(pos[0], mode, out_dir, dump, &set, &err);
+  cli_study_set_free(&set);
+  return st ? cli_report(command, &err) : 0;
+}
+
+void cli_study_set_free(cli_study_set *set) {
+  for (int k = 0; k < set->n; k++) study_destroy(set->study[k]);
+  free(set->study);
+  free(set->seconds);
+  memset(set, 0, sizeof *set);
+}
+
+hexi_status cli_study_run(const char *source, study_mode mode, const char *out_dir, int dump, cli_study_set *set,
+                          hexi_error *err) {
+  memset(set, 0, sizeof *set);
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   cadin_study *spec = NULL;
-  hexi_status st = cadin_study_read(pos[0], &spec, &err);
+  hexi_status st = cadin_study_read(source, &spec, err);
   int nv = st ? 0 : study_variant_count(spec);
-  study **studies = nv ? calloc((size_t)nv, sizeof *studies) : NULL;
-  double *seconds = nv ? calloc((size_t)nv, sizeof *seconds) : NULL;
-  if (!st && (!studies || !seconds)) st = hexi_fail(&err, HEXI_ECOMPUTE, "out of memory");
+  set->study = nv ? calloc((size_t)nv, sizeof *set->study) : NULL;
+  set->seconds = nv ? calloc((size_t)nv, sizeof *set->seconds) : NULL;
+  if (!st && (!set->study || !set->seconds)) st = hexi_fail(err, HEXI_ECOMPUTE, "out of memory");
+  if (!st) set->n = nv;
   /* every variant is compiled and run before anything is written: a failure writes nothing */
   for (int k = 0; k < nv && !st; k++) {
-    st = study_create_variant(spec, k, mode, default_model, &studies[k], &err);
-    if (!st && nv > 1) hexi_note("%s: variant %s (%d of %d)", pos[0], studies[k]->variant.name, k + 1, nv);
+    st = study_create_variant(spec, k, mode, default_model, &set->study[k], err);
+    if (!st && nv > 1) hexi_note("%s: variant %s (%d of %d)", source, set->study[k]->variant.name, k + 1, nv);
     double t1 = hexi_now();
-    if (!st) st = study_run(studies[k], &err);
-    seconds[k] = hexi_now() - t1;
+    if (!st) st = study_run(set->study[k], err);
+    set->seconds[k] = hexi_now() - t1;
   }
+  cadin_study_free(spec);
   char dir[4200], path[4300];
   for (int k = 0; k < nv && !st; k++) {
-    study *s = studies[k];
+    study *s = set->study[k];
     if (s->variants_declared) snprintf(dir, sizeof dir, "%s/%s", out_dir, s->variant.name);
     else snprintf(dir, sizeof dir, "%s", out_dir);
-    st = report_study_write(s, dir, &err);
+    st = report_study_write(s, dir, err);
     if (!st && dump >= 0 && mode == STUDY_RUN) {
       snprintf(path, sizeof path, "%s/problem_frame%d.json", dir, dump);
-      st = dump_problem(s, dump, path, &err);
+      st = dump_problem(s, dump, path, err);
     }
-    if (!st) run_notes(pos[0], s);
+    if (!st) run_notes(source, s);
   }
   if (!st && nv && mode == STUDY_RUN) {
     snprintf(path, sizeof path, "%s/results.json", out_dir);
-    st = report_results_json((const study *const *)studies, seconds, nv, path, &err);
+    st = report_results_json((const study *const *)set->study, set->seconds, nv, path, err);
   }
-  for (int k = 0; k < nv; k++) study_destroy(studies[k]);
-  free(studies);
-  free(seconds);
-  cadin_study_free(spec);
-  return st ? cli_report(command, &err) : 0;
+  return st;
 }
 
 int cmd_run(int argc, char **argv) { return study_command("run", STUDY_RUN, argc, argv); }

@@ -243,3 +243,45 @@ hexi_status report_results_json(const study *const *studies, const double *secon
   }
   return hexi_outfile_commit(&out, err);
 }
+
+/* ------------------------------------------------------------ the summary table */
+
+void report_variants_table(FILE *fp, const study *const *studies, int n) {
+  fprintf(fp, "%-10s %6s  %-22s %10s %12s %12s\n", "variant", "frames", "exo share of BW [%]", "max contact",
+          "residual [N]", "resid. [N m]");
+  for (int v = 0; v < n; v++) {
+    const study *s = studies[v];
+    double lo = INFINITY, hi = -INFINITY, mean = 0, rf = 0, rm = 0;
+    for (int f = 0; f < s->nframe; f++) {
+      lo = fmin(lo, s->bw_share_exo[f]);
+      hi = fmax(hi, s->bw_share_exo[f]);
+      mean += s->bw_share_exo[f] / s->nframe;
+      rf = fmax(rf, s->residual_force[f]);
+      rm = fmax(rm, s->residual_moment[f]);
+    }
+    char share[64];
+    if (s->nframe > 1) snprintf(share, sizeof share, "%.1f (%.1f .. %.1f)", 100 * mean, 100 * lo, 100 * hi);
+    else snprintf(share, sizeof share, "%.1f", 100 * mean);
+    fprintf(fp, "%-10s %6d  %-22s %10.4f %12.2f %12.2f\n", s->variant.name, s->nframe, share,
+            s->max_contact_activation, rf, rm);
+    const contact_model *c = s->contact;
+    for (int i = 0; c && i < c->ninterface; i++) {
+      double normal = 0, peak = 0, best = -1;
+      int at = 0;
+      for (int f = 0; f < s->nframe; f++) {
+        const contact_iface_result *r = s->iface + (size_t)f * (size_t)c->ninterface + i;
+        normal += r->normal / s->nframe;
+        if (isfinite(r->peak_pressure)) peak = fmax(peak, r->peak_pressure);
+        if (r->normal > best) best = r->normal, at = f;
+      }
+      const contact_iface_result *r = s->iface + (size_t)at * (size_t)c->ninterface + i;
+      char cop[64] = "-";
+      if (isfinite(r->cop[0]))
+        snprintf(cop, sizeof cop, c->iface_kind[i] == CONTACT_CUFF ? "%.0f deg, %.1f mm" : "%.1f mm, %.1f mm",
+                 c->iface_kind[i] == CONTACT_CUFF ? r->cop[0] : 1e3 * r->cop[0], 1e3 * r->cop[1]);
+      char pk[48] = "-";
+      if (!isnan(c->iface_area[i])) snprintf(pk, sizeof pk, "%.1f kPa", 1e-3 * peak);
+      fprintf(fp, "    %-18s normal %8.1f N  CoP %-22s peak pressure %s\n", c->iface_name[i], normal, cop, pk);
+    }
+  }
+}

@@ -173,6 +173,11 @@ hexi_status report_study_write(const struct study *study, const char *dir, hexi_
  * {bw_share_exo, interfaces, max_contact_activation, max_residual_force_n, max_residual_moment_nm,
  * joint_moments_nm, muscle_activation, frames, time_per_frame_ms, ...}}}; seconds[i] is the run time
  * of variant i. Values over frames are arrays, single numbers for a one-frame study. */
+/* A table a person reads of the n variants of one study: per variant the frames, the share of body
+ * weight on the exoskeleton (mean and range over frames), the largest contact activation and
+ * residuals; per interface the mean normal force, the CoP at its most loaded frame and the peak
+ * pressure; units in the headers. */
+void report_variants_table(FILE *fp, const struct study *const *studies, int n);
 hexi_status report_results_json(const struct study *const *studies, const double *seconds, int n, const char *path,
                                 hexi_error *err);
 

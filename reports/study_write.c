@@ -262,6 +262,20 @@ static int summary_json(FILE *fp, const study *s) {
   cJSON_AddStringToObject(st, "name", sp->name);
   cJSON_AddStringToObject(st, "file", sp->source);
   cJSON_AddStringToObject(st, "mode", s->mode == STUDY_RUN ? "run" : "id");
+  if (s->variants_declared) {
+    static const char *kinetics[] = {"contact", "joints", "both"};
+    const study_variant *v = &s->variant;
+    cJSON *va = cJSON_AddObjectToObject(o, "variant");
+    cJSON_AddStringToObject(va, "name", v->name);
+    cJSON_AddStringToObject(va, "kinetics", v->ideal ? "ideal assistance" : kinetics[v->kinetics]);
+    cJSON_AddStringToObject(va, "placement", v->placement == CADIN_EXO_PRESCRIBED ? "prescribed" : "attached");
+    cJSON_AddBoolToObject(va, "dummy_segments", v->dummy_segments);
+    cJSON_AddBoolToObject(va, "ideal_assistance", v->ideal);
+    cJSON_AddNumberToObject(va, "body_weight_n", s->body_weight_n);
+    cJSON_AddNumberToObject(va, "contact_interfaces", s->contact ? s->contact->ninterface : 0);
+    cJSON_AddNumberToObject(va, "contact_nodes", s->contact ? s->contact->nnode : 0);
+    cJSON_AddNumberToObject(va, "contact_elements", s->contact ? s->contact->nextra : 0);
+  }
   cJSON_AddStringToObject(mo, "file", sp->model_path);
   cJSON_AddStringToObject(mo, "name", m->name);
   cJSON_AddNumberToObject(mo, "bodies", m->nbody - 1);
