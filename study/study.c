@@ -328,9 +328,17 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
       if (fixed[c] && col[c] >= 0)
         hexi_warn("%s: posture gives '%s' but the motion %s has a column for it; the motion's values are used",
                   sp->source, m->coord_name[c], sp->motion);
-    for (int i = 0; i < mo->nrow; i++)
+    /* a window reaching past the motion is a mistake (a wrong motion file or a time typed in the wrong unit) */
+    double first = mo->time[0], last = mo->time[mo->nrow - 1],
+           slack = mo->nrow > 1 ? 0.5 * (last - first) / (mo->nrow - 1) : 0.0;
+    if ((isfinite(sp->t_from) && sp->t_from < first - slack) || (isfinite(sp->t_to) && sp->t_to > last + slack))
+      st = hexi_fail(err, HEXI_EINPUT, "%s: motion: the analysis window %g .. %g s reaches past the motion %s, which "
+                     "runs %g .. %g s; give from and to inside it (s)", where(sp, sp->motion_line, &wb),
+                     isfinite(sp->t_from) ? sp->t_from : first, isfinite(sp->t_to) ? sp->t_to : last, sp->motion,
+                     first, last);
+    for (int i = 0; !st && i < mo->nrow; i++)
       if (mo->time[i] >= sp->t_from && mo->time[i] <= sp->t_to) times[n++] = mo->time[i];
-    if (n == 0)
+    if (!st && n == 0)
       st = hexi_fail(err, HEXI_EINPUT, "%s: motion: no rows between from %g s and to %g s (%s runs %g .. %g s)", where(sp, sp->motion_line, &wb), sp->t_from, sp->t_to, sp->motion, mo->time[0], mo->time[mo->nrow - 1]);
   }
   double lowpass = isnan(sp->lowpass_hz) ? BODY_MOTION_LOWPASS_HZ : sp->lowpass_hz;

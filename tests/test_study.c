@@ -235,12 +235,29 @@ static void run_twice_same_bits(void **state) {
   free_study(s);
 }
 
+/* An analysis window that reaches past the motion (4 s here) is refused at the line of motion:, naming
+ * both ranges: a wrong file or a time in the wrong unit must not shorten the analysis silently. */
+static void window_past_the_motion(void **state) {
+  (void)state;
+  cadin_study *spec = test_read_study("window.yaml",
+                                      "motion:\n  file: " HEXI_DATA_DIR "/examples/motion/squat.mot\n  from: 1\n  to: 10\n");
+  study *s = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(study_create(spec, STUDY_ID, GAIT2392, &s, &err), HEXI_EINPUT);
+  assert_null(s);
+  assert_non_null(strstr(err.msg, "window.yaml:2: motion: the analysis window 1 .. 10 s reaches past"));
+  assert_non_null(strstr(err.msg, "runs 0 .. 4 s"));
+  cadin_study_free(spec);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(study_defaults),
       cmocka_unit_test(point_mass_mg),
       cmocka_unit_test(exo_placement_in_study),
       cmocka_unit_test(run_twice_same_bits),
+      cmocka_unit_test(window_past_the_motion),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
