@@ -465,27 +465,19 @@ static hexi_status reference_pose(study *s, hexi_error *err) {
   return st;
 }
 
-/* The contact elements of the variant: the interfaces (contact kinetics), the ground zones (always,
- * except under an exoskeleton that ideal assistance removes). */
+/* The contact elements of the variant: the interfaces (contact kinetics) and the ground zones (always:
+ * under ideal assistance a zone on an exoskeleton segment pushes the massless segment, which its link
+ * hands straight to the human body it is tied to — the floor acting on the human at those points). */
 static hexi_status contact_columns(study *s, const cadin_study *sp, hexi_error *err) {
   int with_ifaces = s->variant.kinetics != CADIN_KINETICS_JOINTS && !s->variant.ideal;
   cadin_study view = *sp;
   view.ninterface = with_ifaces ? sp->ninterface : 0;
-  view.nground = 0;
-  cadin_ground_zone *zones = calloc((size_t)sp->nground + 1, sizeof *zones);
-  if (!zones) return oom(s, err);
-  for (int i = 0; i < sp->nground; i++) {
-    int b = body_model_body(s->model, sp->ground[i].body);
-    if (!(s->variant.ideal && b > BODY_GROUND && s->is_exo_body[b])) zones[view.nground++] = sp->ground[i];
-  }
-  view.ground = zones;
   hexi_status st = HEXI_OK;
   if (view.ninterface + view.nground > 0) {
     st = reference_pose(s, err);
     if (!st) st = contact_model_create(s->model, s->worker->kin, &view, s->body_weight_n, &s->contact, err);
     if (!st && !(s->worker->contact = contact_data_create(s->contact))) st = oom(s, err);
   }
-  free(zones);
   return st;
 }
 
