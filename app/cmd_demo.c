@@ -26,13 +26,13 @@ typedef struct demo_interface {
  * stair-assist exoskeleton (ch. 5); the foot strap with three frames across its
  * 40 mm width; the seat with one frame per cell of the 40 x 20 pressure mat of
  * 0.51 cm cells (ch. 4). */
-static const demo_interface study[] = {
+static const demo_interface demo_frames[] = {
     {"thigh_cuff", "thigh_cuff.stl", "thigh_limb.stl", 0, 15, 0.018, 0, 0, 0, 0.02},
     {"shank_cuff", "shank_cuff.stl", "shank_limb.stl", 0, 15, 0.018, 0, 0, 0, 0.02},
     {"foot_strap", "foot_strap.stl", "foot_limb.stl", 0, 15, 0.0134, 0, 0, 0, 0.02},
     {"seat", "seat.stl", "seat_thigh.stl", 1, 0, 0, 40, 20, 0.0051, 0.03},
 };
-#define DEMO_NINTERFACE ((int)(sizeof study / sizeof study[0]))
+#define DEMO_NINTERFACE ((int)(sizeof demo_frames / sizeof demo_frames[0]))
 
 /* Write one interface's frames in every CAD format. */
 static hexi_status export_all(const hexi_frameset *set, const char *dir, const char *name, hexi_error *err) {
@@ -62,7 +62,9 @@ int cmd_demo(int argc, char **argv) {
   int rc = cli_parse("demo", "[-o DIR]",
                      "Run the embedded default study: sample the bundled example interfaces (thigh cuff,\n"
                      "shank cuff, foot strap, seat) into contact frames with their nodes on the limb, and\n"
-                     "write each as CSV, STEP, IGES and AnyScript (<interface>.csv/.step/.igs/.any) into DIR.",
+                     "write each as CSV, STEP, IGES and AnyScript (<interface>.csv/.step/.igs/.any) into DIR;\n"
+                     "then run the bundled thesis studies (data/examples/chairless_chair, knee_exo) with every\n"
+                     "interface model into DIR/<study>/ and print their summary (docs/contact.md).",
                      opts, argc, argv, pos, 0, 0, &npos);
   if (rc) return rc < 0 ? 0 : rc;
   if (nthread < 1) {
@@ -77,7 +79,7 @@ int cmd_demo(int argc, char **argv) {
   int ndone = 0;
   rc = 0;
   for (int i = 0; i < DEMO_NINTERFACE; i++) {
-    const demo_interface *d = &study[i];
+    const demo_interface *d = &demo_frames[i];
     snprintf(mesh_path[i], sizeof mesh_path[i], "%s/examples/%s", data_dir, d->mesh);
     snprintf(limb_path[i], sizeof limb_path[i], "%s/examples/%s", data_dir, d->limb);
     geom_interface_files files = {mesh_path[i], "mm", NULL, limb_path[i], "mm"};
@@ -107,7 +109,7 @@ int cmd_demo(int argc, char **argv) {
   /* Export only once every interface sampled, so bad input writes no file. */
   if (rc == 0 && hexi_mkdir_p(out_dir, &err)) rc = cli_report("demo", &err);
   for (int i = 0; rc == 0 && i < ndone; i++)
-    if (export_all(&res[i].set, out_dir, study[i].name, &err)) rc = cli_report("demo", &err);
+    if (export_all(&res[i].set, out_dir, demo_frames[i].name, &err)) rc = cli_report("demo", &err);
   if (rc == 0) {
     printf("hexi demo: contact frames on the bundled example interfaces, written to %s/\n\n", out_dir);
     report_interface_table(stdout, ndone, res);
@@ -117,5 +119,20 @@ int cmd_demo(int argc, char **argv) {
            ".any (AnyScript AnyRefNodes, m).\n");
   }
   for (int i = 0; i < ndone; i++) geom_interface_result_free(&res[i]);
+  /* the bundled studies of the thesis, every variant, with their summary */
+  static const char *const studies[][2] = {{"chairless_chair", "study.yaml"}, {"knee_exo", "study.yaml"}};
+  for (int i = 0; rc == 0 && i < (int)(sizeof studies / sizeof studies[0]); i++) {
+    char path[4200], dir[4200];
+    snprintf(path, sizeof path, "%s/examples/%s/%s", data_dir, studies[i][0], studies[i][1]);
+    snprintf(dir, sizeof dir, "%s/%s", out_dir, studies[i][0]);
+    hexi_note("demo: study %s", path);
+    cli_study_set set;
+    if (cli_study_run(path, STUDY_RUN, dir, -1, &set, &err)) rc = cli_report("demo", &err);
+    else {
+      printf("\n%s (%s), written to %s/\n", studies[i][0], path, dir);
+      report_variants_table(stdout, (const study *const *)set.study, set.n);
+    }
+    cli_study_set_free(&set);
+  }
   return rc;
 }

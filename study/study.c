@@ -129,6 +129,17 @@ static hexi_status read_model(study *s, const cadin_study *sp, hexi_error *err) 
   for (int k = 0; s->exo && k < s->exo->nsegment; k++) s->is_exo_body[s->exo->segment_body[k]] = 1;
   double mass = 0.0;
   for (int b = 1; b < s->model->nbody; b++) mass += s->is_exo_body[b] ? 0.0 : s->model->body_mass[b];
+  /* the human's feet: OpenSim's foot bodies, and every human body a ground zone stands on */
+  s->is_foot_body = alloc(s, (size_t)s->model->nbody, sizeof *s->is_foot_body);
+  if (!s->is_foot_body) return oom(s, err);
+  for (int b = 1; b < s->model->nbody; b++) {
+    const char *n = s->model->body_name[b];
+    s->is_foot_body[b] = !s->is_exo_body[b] && (!strncmp(n, "calcn", 5) || !strncmp(n, "toes", 4) || !strncmp(n, "talus", 5));
+  }
+  for (int i = 0; i < sp->nground; i++) {
+    int b = body_model_body(s->model, sp->ground[i].body);
+    if (b > BODY_GROUND && !s->is_exo_body[b]) s->is_foot_body[b] = 1;
+  }
   s->body_weight_n = mass * hexi_v3_norm(s->model->gravity);
   for (int j = 0; j < s->model->njoint; j++) s->joint_tibia[j] = body_joint_tibia(s->model, j);
   return HEXI_OK;
@@ -668,6 +679,8 @@ static void recruit_extras(study *s, int f, const double *x) {
   double up[3], feet = 0.0;
   hexi_v3_scale(up, m->gravity, -1.0);
   hexi_v3_normalize(up);
+  /* what holds the human's feet up: contact on them (the floor, an exoskeleton's foot plate), force
+   * plates and the study's force loads on them (a floor given as known forces) */
   if (s->contact) {
     const contact_model *c = s->contact;
     contact_node_result *node = s->node + (size_t)f * (size_t)c->nnode;
@@ -675,16 +688,23 @@ static void recruit_extras(study *s, int f, const double *x) {
     contact_results(c, w->contact, eq, x, s->extra_contact, w->kin, node, iface);
     for (int i = 0; i < c->ninterface; i++) {
       s->max_contact_activation = fmax(s->max_contact_activation, iface[i].max_activation);
-      if (c->iface_kind[i] == CONTACT_GROUND && !s->is_exo_body[c->iface_body[i]])
-        feet += hexi_v3_dot(iface[i].force, up);
+      if (s->is_foot_body[c->iface_body[i]]) feet += hexi_v3_dot(iface[i].force, up);
     }
   }
-  /* force plates and the study's force loads on the human (the floor given as known forces) */
+  /* attachments and ideal-assistance welds to the feet: their reaction on the human */
+  for (int k = 0; s->extra_attach >= 0 && k < s->exo->nattach; k++)
+    if (s->exo->attach_human_body[k] > BODY_GROUND && s->is_foot_body[s->exo->attach_human_body[k]])
+      feet -= hexi_v3_dot(s->attach_reaction + 6 * ((size_t)f * (size_t)s->exo->nattach + (size_t)k), up);
+  for (int i = 0; s->extra_link >= 0 && i < w->links.n; i++) {
+    const study_link *l = &w->links.link[i];
+    if (l->type == STUDY_LINK_WELD && l->dir < 3 && l->body_b > BODY_GROUND && s->is_foot_body[l->body_b])
+      feet -= x[eq->col_extra + s->extra_link + i] * up[l->dir];
+  }
   int next = s->external ? s->external->nforce : 0;
   for (int k = 0; k < next; k++)
-    if (!s->is_exo_body[w->load[k].body]) feet += hexi_v3_dot(w->load[k].force, up);
+    if (s->is_foot_body[w->load[k].body]) feet += hexi_v3_dot(w->load[k].force, up);
   for (int k = 0; k < s->nfixed; k++)
-    if (!s->fixed[k].point_mass && !s->is_exo_body[s->fixed[k].body]) feet += hexi_v3_dot(w->load[next + k].force, up);
+    if (!s->fixed[k].point_mass && s->is_foot_body[s->fixed[k].body]) feet += hexi_v3_dot(w->load[next + k].force, up);
   s->bw_share_exo[f] = s->body_weight_n > 0 ? (s->body_weight_n - feet) / s->body_weight_n : NAN;
   double net[6] = {0};
   for (int i = eq->col_residual; i < eq->col_residual + eq->nresidual; i++) net[eq->col_ref[i]] += eq->col_sign[i] * x[i];

@@ -122,6 +122,8 @@ typedef struct study {
   body_exo *exo;                /* attachments and cables, NULL without an exoskeleton */
   int *passive;                 /* 1 for every exoskeleton coordinate (ncoord) */
   int *is_exo_body;             /* 1 for every exoskeleton segment (nbody) */
+  int *is_foot_body;            /* 1 for the human's feet: bodies named calcn*, toes*, talus* (OpenSim's gait models)
+                                   and every human body a ground zone is on (nbody) */
   int *exo_prescribed;          /* 1 for the exoskeleton coordinates of the exoskeleton motion (ncoord) */
   int *joint_tibia;             /* the tibia next to each joint (body_joint_tibia), -1 when none (njoint) */
   body_external *external;      /* force plates, NULL when none */
@@ -190,9 +192,10 @@ typedef struct study {
                                    the dummy-segment / ideal-assistance links; -1 when absent */
   contact_node_result *node;    /* (nframe x contact->nnode) */
   contact_iface_result *iface;  /* (nframe x contact->ninterface) */
-  double *bw_share_exo;         /* fraction of body weight not under the human's feet: (weight - vertical force of
-                                   the ground zones on human bodies, the force plates and the study's force loads on
-                                   human bodies) / weight; negative when the exoskeleton adds load (nframe) */
+  double *bw_share_exo;         /* fraction of body weight not carried under the human's feet: (weight - vertical
+                                   force on the feet (is_foot_body) from contact — ground zones, an exoskeleton's foot
+                                   plate —, force plates and the study's force loads) / weight; negative when the
+                                   exoskeleton adds load (nframe) */
   double *recruit_tau;          /* generalized force of every coordinate from the recruited muscles and actuators,
                                    N·m or N; NAN for coordinates without (exoskeleton, locked) (nframe x ncoord) */
   double *residual_force;       /* largest residual force (|net of a +/- pair|), N (nframe) */

@@ -69,19 +69,52 @@ static void demo_writes_every_interface(void **state) {
   assert_int_equal(ntotal, total);
   free(summary);
 
+  /* The two thesis studies, every variant in its folder with the interface outputs, and results.json
+   * naming each variant; the summary table printed per study. */
+  static const char *const studies[2][7] = {{"chairless_chair", "CM", "KJ", NULL},
+                                            {"knee_exo", "CMDS", "KJ", "KJDS", "CMKJDS", "IA", NULL}};
+  char *printed = test_read_file(out, NULL);
+  assert_non_null(printed);
+  for (int k = 0; k < 2; k++) {
+    char path[8192 + 128];
+    snprintf(path, sizeof path, "%s/%s/results.json", dir, studies[k][0]);
+    char *results = test_read_file(path, NULL);
+    assert_non_null(results);
+    assert_non_null(strstr(printed, studies[k][0]));
+    for (int v = 1; studies[k][v]; v++) {
+      char key[64];
+      snprintf(key, sizeof key, "\"%s\":", studies[k][v]);
+      assert_non_null(strstr(results, key));
+      snprintf(path, sizeof path, "%s/%s/%s/interfaces.csv", dir, studies[k][0], studies[k][v]);
+      assert_true(test_file_exists(path));
+      snprintf(path, sizeof path, "%s/%s/%s/contact_nodes.csv", dir, studies[k][0], studies[k][v]);
+      assert_true(test_file_exists(path));
+    }
+    assert_non_null(strstr(results, "\"bw_share_exo\""));
+    free(results);
+  }
+  assert_non_null(strstr(printed, "exo share of BW [%]"));
+  free(printed);
+
   /* Nothing but the results is left in the directory (no temporaries). */
   DIR *d = opendir(dir);
   assert_non_null(d);
-  int nfile = 0;
+  int nfile = 0, ndir = 0;
   for (struct dirent *e; (e = readdir(d));) {
     if (e->d_name[0] == '.') {
       assert_true(!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."));
       continue;
     }
-    nfile++;
+    char path[8192 + 300];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    assert_int_equal(stat(path, &st), 0);
+    if (S_ISDIR(st.st_mode)) ndir++;
+    else nfile++;
   }
   closedir(d);
   assert_int_equal(nfile, 4 * NIFACE);
+  assert_int_equal(ndir, 2);
 }
 
 static void demo_bad_data_dir(void **state) {
