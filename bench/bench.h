@@ -119,7 +119,7 @@ void bench_recruit_problem_print(FILE *fp, const bench_recruit_problem_result *r
 
 /* ---------------------------------------------------------------- hexi bench interface
  * The contact model's cost per time frame against the kinematic-joint model's on the same study
- * (variants CM and KJ of the knee exoskeleton), and a curved seat's whole frame and its recruitment
+ * (variants CM and KJ of the knee exoskeleton; without a CM, the first contact variant, CMDS), and a curved seat's whole frame and its recruitment
  * against Ipopt on the same problem (its first frame, written as hexi run --dump-problem writes
  * it). Medians of `repeat` whole runs. */
 typedef struct bench_interface_options {
@@ -133,6 +133,7 @@ typedef struct bench_interface_options {
 
 typedef struct bench_interface_result {
   const char *knee_study, *seat_study;
+  char cm_variant[CADIN_LABEL_MAX], kj_variant[CADIN_LABEL_MAX]; /* the variants timed: CM (else the first contact one) and KJ */
   int knee_frames, cm_elements;
   double cm_ms_per_frame, kj_ms_per_frame, cm_over_kj;   /* ms per time frame; their ratio */
   int seat_frames, seat_elements;

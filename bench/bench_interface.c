@@ -36,10 +36,17 @@ static hexi_status time_variant(const cadin_study *spec, int k, const char *mode
   return st;
 }
 
-static hexi_status need_variant(const cadin_study *spec, const char *name, int *k, hexi_error *err) {
+/* The variant named name, else the first whose kinetics is `kinetics` (contact: CMDS for CM), not ideal. */
+static hexi_status need_variant(const cadin_study *spec, const char *name, int kinetics, int *k, hexi_error *err) {
   if ((*k = variant_index(spec, name)) >= 0) return HEXI_OK;
-  return hexi_fail(err, HEXI_EINPUT, "%s: the study has no variant %s (variants: %s...); add it to variants:",
-                   spec->source, name, spec->nvariant ? spec->variant[0].name : "none");
+  for (*k = 0; *k < study_variant_count(spec); (*k)++) {
+    study_variant v;
+    int declared;
+    study_variant_get(spec, *k, &v, &declared);
+    if (v.kinetics == kinetics && !v.ideal) return HEXI_OK;
+  }
+  return hexi_fail(err, HEXI_EINPUT, "%s: the study has no variant %s, nor one with %s kinetics; add %s to variants:",
+                   spec->source, name, kinetics == CADIN_KINETICS_CONTACT ? "contact" : "joint", name);
 }
 
 hexi_status bench_interface_run(const bench_interface_options *opt, bench_interface_result *r, hexi_error *err) {
@@ -52,16 +59,18 @@ hexi_status bench_interface_run(const bench_interface_options *opt, bench_interf
   int kcm, kkj, ksc;
   char tmp[4300];
   hexi_status st = cadin_study_read(opt->knee_study, &knee, err);
-  if (!st) st = need_variant(knee, "CM", &kcm, err);
-  if (!st) st = need_variant(knee, "KJ", &kkj, err);
+  if (!st) st = need_variant(knee, "CM", CADIN_KINETICS_CONTACT, &kcm, err);
+  if (!st) st = need_variant(knee, "KJ", CADIN_KINETICS_JOINTS, &kkj, err);
   if (!st) st = cadin_study_read(opt->seat_study, &seat, err);
-  if (!st) st = need_variant(seat, "CM", &ksc, err);
+  if (!st) st = need_variant(seat, "CM", CADIN_KINETICS_CONTACT, &ksc, err);
   hexi_log_set_quiet(1);
   if (!st) st = time_variant(knee, kcm, opt->model, repeat, &cm, &r->cm_ms_per_frame, err);
   if (!st) st = time_variant(knee, kkj, opt->model, repeat, &kj, &r->kj_ms_per_frame, err);
   if (!st) st = time_variant(seat, ksc, opt->model, repeat, &sc, &r->seat_ms_per_frame, err);
   hexi_log_set_quiet(quiet);
   if (!st) {
+    snprintf(r->cm_variant, sizeof r->cm_variant, "%s", cm->variant.name);
+    snprintf(r->kj_variant, sizeof r->kj_variant, "%s", kj->variant.name);
     r->knee_frames = cm->nframe;
     r->cm_elements = cm->contact ? cm->contact->nextra : 0;
     r->cm_over_kj = r->cm_ms_per_frame / r->kj_ms_per_frame;
@@ -102,12 +111,12 @@ hexi_status bench_interface_run(const bench_interface_options *opt, bench_interf
 void bench_interface_print(FILE *fp, const bench_interface_result *r, int json) {
   if (json) {
     fprintf(fp,
-            "{\"knee_study\": \"%s\", \"seat_study\": \"%s\", \"knee_frames\": %d, \"cm_contact_elements\": %d, "
+            "{\"knee_study\": \"%s\", \"seat_study\": \"%s\", \"cm_variant\": \"%s\", \"kj_variant\": \"%s\", \"knee_frames\": %d, \"cm_contact_elements\": %d, "
             "\"cm_ms_per_frame\": %.6g, \"kj_ms_per_frame\": %.6g, \"cm_over_kj\": %.6g, \"seat_frames\": %d, "
             "\"seat_contact_elements\": %d, \"seat_ms_per_frame\": %.6g, \"seat_recruit_fast_cold_ms\": %.6g, "
             "\"seat_recruit_fast_warm_ms\": %.6g, \"seat_recruit_ipopt_ms\": %.6g, \"seat_ipopt_over_fast_cold\": %.6g, "
             "\"seat_ipopt_over_fast_warm\": %.6g, \"seat_objective_rel_diff\": %.3g}\n",
-            r->knee_study, r->seat_study, r->knee_frames, r->cm_elements, r->cm_ms_per_frame, r->kj_ms_per_frame,
+            r->knee_study, r->seat_study, r->cm_variant, r->kj_variant, r->knee_frames, r->cm_elements, r->cm_ms_per_frame, r->kj_ms_per_frame,
             r->cm_over_kj, r->seat_frames, r->seat_elements, r->seat_ms_per_frame, r->seat_fast_ms,
             r->seat_fast_warm_ms, r->seat_ipopt_ms, r->seat_ipopt_over_fast, r->seat_ipopt_over_fast_warm,
             r->seat_objective_rel_diff);
@@ -115,8 +124,8 @@ void bench_interface_print(FILE *fp, const bench_interface_result *r, int json) 
   }
   fprintf(fp, "knee exoskeleton (%s, %d time frames; medians per time frame, whole frame: placement, kinematics, "
               "equations, recruitment)\n", r->knee_study, r->knee_frames);
-  fprintf(fp, "  CM  %9.3f ms per frame (%d contact elements)\n", r->cm_ms_per_frame, r->cm_elements);
-  fprintf(fp, "  KJ  %9.3f ms per frame\n", r->kj_ms_per_frame);
+  fprintf(fp, "  %-6s %9.3f ms per frame (%d contact elements)\n", r->cm_variant, r->cm_ms_per_frame, r->cm_elements);
+  fprintf(fp, "  %-6s %9.3f ms per frame\n", r->kj_variant, r->kj_ms_per_frame);
   fprintf(fp, "  CM / KJ  %.2f (AnyBody: more than 3)\n", r->cm_over_kj);
   fprintf(fp, "curved seat (%s, %d contact elements, %d time frame%s)\n", r->seat_study, r->seat_elements,
           r->seat_frames, r->seat_frames == 1 ? "" : "s");
