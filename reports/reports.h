@@ -153,6 +153,7 @@ typedef enum report_study_output {
   REPORT_SUMMARY_JSON,        /* summary.json: model, subject, frames, loads, solver statistics, exoskeleton fit */
   REPORT_JOINT_LOADS_CSV,     /* every joint's net load (no muscles), parent on child, and tibia compression */
   REPORT_BODIES_CSV,          /* every body's origin and mass centre, the whole body's mass centre (ground, m) */
+  REPORT_COORDINATES_MOT,     /* coordinates.mot: every coordinate as run (the exoskeleton's as placed), OpenSim's layout */
   REPORT_INTERFACES_CSV,      /* interfaces.csv: per frame and interface the resultant, CoP, pressure (contact) */
   REPORT_INTERFACES_JSON,     /* interfaces.json (contact) */
   REPORT_CONTACT_NODES_CSV    /* contact_nodes.csv: per frame and node normal, shear, pressure, activation, gap (contact) */
@@ -166,7 +167,7 @@ hexi_status report_study_outputs(const struct study *study, int n, const report_
 
 /* Write the outputs of a study that study_run completed into the folder dir (created
  * with its parents when missing): for both modes inverse_dynamics.sto, joint_moments.csv,
- * joint_moments.json and summary.json; for STUDY_RUN also muscles.csv/.json and
+ * joint_moments.json, summary.json and coordinates.mot; for STUDY_RUN also muscles.csv/.json and
  * reactions.csv/.json (report_study_outputs). The folder written is noted with hexi_note. */
 hexi_status report_study_write(const struct study *study, const char *dir, hexi_error *err);
 /* results.json of the n variants of one study (docs/contact.md): {study, source, units, variants: {<name>:

@@ -385,6 +385,27 @@ static int summary_json(FILE *fp, const study *s) {
   return report_put_json(fp, o);
 }
 
+/* ------------------------------------------------------------ the coordinates run */
+
+/* OpenSim's motion layout (readable by OpenSim, and by hexi as a motion or an exoskeleton motion):
+ * every coordinate as run — the human's filtered, the exoskeleton's as placed — rotational ones in
+ * degrees, translational in m. */
+static int coordinates_mot(FILE *fp, const study *s) {
+  const body_model *m = s->model;
+  size_t nc = (size_t)m->ncoord;
+  fprintf(fp, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=yes\nendheader\ntime", s->in.name, s->nframe,
+          m->ncoord + 1);
+  for (int c = 0; c < m->ncoord; c++) fprintf(fp, "\t%s", m->coord_name[c]);
+  fputc('\n', fp);
+  for (int f = 0; f < s->nframe; f++) {
+    fprintf(fp, "%.8f", s->time[f]);
+    for (size_t c = 0; c < nc; c++)
+      fprintf(fp, "\t%.10g", s->q[(size_t)f * nc + c] * (translational(m, (int)c) ? 1.0 : 1.0 / HEXI_DEG));
+    fputc('\n', fp);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
 /* ------------------------------------------------------------ net joint loads, body positions */
 
 static int sto(FILE *fp, const study *s) {
@@ -462,6 +483,7 @@ static const struct {
     [REPORT_SUMMARY_JSON] = {"summary.json", summary_json, 0},
     [REPORT_JOINT_LOADS_CSV] = {"joint_loads.csv", joint_loads_csv, 0},
     [REPORT_BODIES_CSV] = {"bodies.csv", bodies_csv, 0},
+    [REPORT_COORDINATES_MOT] = {"coordinates.mot", coordinates_mot, 0},
     [REPORT_INTERFACES_CSV] = {"interfaces.csv", report_interfaces_csv, 2},
     [REPORT_INTERFACES_JSON] = {"interfaces.json", report_interfaces_json, 2},
     [REPORT_CONTACT_NODES_CSV] = {"contact_nodes.csv", report_contact_nodes_csv, 2},
@@ -505,7 +527,8 @@ hexi_status report_study_outputs(const study *s, int n, const report_study_outpu
 hexi_status report_study_write(const study *s, const char *dir, hexi_error *err) {
   static const report_study_output all[] = {REPORT_ID_STO,       REPORT_JOINT_MOMENTS_CSV, REPORT_JOINT_MOMENTS_JSON,
                                             REPORT_MUSCLES_CSV,  REPORT_MUSCLES_JSON,      REPORT_REACTIONS_CSV,
-                                            REPORT_REACTIONS_JSON, REPORT_SUMMARY_JSON,    REPORT_INTERFACES_CSV,
+                                            REPORT_REACTIONS_JSON, REPORT_SUMMARY_JSON,    REPORT_COORDINATES_MOT,
+                                            REPORT_INTERFACES_CSV,
                                             REPORT_INTERFACES_JSON, REPORT_CONTACT_NODES_CSV};
   enum { NALL = (int)(sizeof all / sizeof all[0]) };
   char paths[NALL][4096];

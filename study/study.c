@@ -215,17 +215,37 @@ static hexi_status exo_motion(study *s, const cadin_study *sp, cadin_motion **xm
   if (!st) st = body_motion_columns(m, *xm, all, xcol, err);
   free(all);
   if (st) return st;
+  /* a file of every coordinate (hexi's coordinates.mot) is fine: the human's columns come from the
+   * study's motion, and rail columns must hold the rail's value */
+  int nhuman = 0;
   for (int k = 0; k < (*xm)->ncol; k++) {
     int c = body_model_coord(m, (*xm)->col_name[k]);
-    if (c < 0 || !s->passive[c])
-      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is not a coordinate of the exoskeleton %s (the exoskeleton "
-                       "motion of %s prescribes exoskeleton coordinates only)", sp->exo_motion, (*xm)->col_name[k],
-                       sp->exo->source, where(sp, sp->exo_line, &wb));
-    if (m->coord_locked[c])
-      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is a locked exoskeleton coordinate (a rail); remove the column "
-                       "or the rail", sp->exo_motion, (*xm)->col_name[k]);
+    if (c < 0)
+      return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is not a coordinate of the model or of the exoskeleton %s (the "
+                       "exoskeleton motion of %s prescribes exoskeleton coordinates)", sp->exo_motion,
+                       (*xm)->col_name[k], sp->exo->source, where(sp, sp->exo_line, &wb));
+    if (!s->passive[c]) {
+      nhuman++;
+      continue;
+    }
+    if (m->coord_locked[c]) {
+      double v = m->coord_default[c];
+      for (int i = 0; i < (*xm)->nrow; i++) {
+        double x = (*xm)->value[(size_t)i * (size_t)(*xm)->ncol + (size_t)k];
+        if (!(fabs(x - v) <= 1e-9 * fmax(1.0, fabs(v))))
+          return hexi_fail(err, HEXI_EINPUT, "%s: column '%s' is a locked exoskeleton coordinate (a rail at %.9g) but "
+                           "moves to %.9g at t = %g s; remove the column or the rail", sp->exo_motion,
+                           (*xm)->col_name[k], v, x, (*xm)->time[i]);
+      }
+      continue;
+    }
     s->exo_prescribed[c] = 1;
   }
+  for (int c = 0; c < m->ncoord; c++)
+    if (!s->exo_prescribed[c]) xcol[c] = -1;
+  if (nhuman)
+    hexi_note("%s: %d columns of human coordinates skipped: the exoskeleton's motion prescribes its own coordinates; "
+              "the human's come from the study", sp->exo_motion, nhuman);
   return HEXI_OK;
 }
 

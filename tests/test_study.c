@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cad_in/cad_in.h"
+#include "reports/reports.h"
 #include "study/study.h"
 
 #define DEG HEXI_DEG
@@ -235,6 +236,50 @@ static void run_twice_same_bits(void **state) {
   free_study(s);
 }
 
+/* coordinates.mot holds every coordinate as run — the exoskeleton's as placed — in OpenSim's layout:
+ * read back it gives the run's numbers (10 significant digits), and as the exoskeleton's own
+ * motion (placement: prescribed) it puts the exoskeleton where the attachments put it. */
+static void coordinates_read_back(void **state) {
+  (void)state;
+  static const char *ATTACH =
+      "  attachments:\n"
+      "    - {name: thigh_strap, frame: thigh_cuff_centre, body: femur_r, xyz: [0.08, -0.05, 0], rpy: [-90, 0, 0]}\n"
+      "    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],\n"
+      "       constrain: [tx, ty]}\n";
+  char text[8192];
+  /* unfiltered (lowpass 0): the second run filters the exoskeleton's columns with the human's */
+  snprintf(text, sizeof text, "motion: {file: %s, lowpass: 0}\nexoskeleton:\n  file: %s\n%s", SQUAT, KNEE_EXO, ATTACH);
+  study *s = run_id("coords.yaml", text);
+  const body_model *m = s->model;
+  const char *path = test_tmp("coordinates.mot");
+  report_study_output what = REPORT_COORDINATES_MOT;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(report_study_outputs(s, 1, &what, &path, &err), HEXI_OK);
+  cadin_motion *mo = NULL;
+  assert_int_equal(cadin_motion_read(path, &mo, &err), HEXI_OK);
+  assert_int_equal(mo->nrow, s->nframe);
+  assert_true(mo->in_degrees);
+  for (int c = 0; c < m->ncoord; c++) {
+    int col = cadin_motion_column(mo, m->coord_name[c]);
+    assert_true(col >= 0);
+    double unit = m->coord_motion[c] == BODY_TRANSLATIONAL ? 1.0 : DEG;
+    for (int f = 0; f < s->nframe; f++) {
+      double q = s->q[(size_t)f * (size_t)m->ncoord + (size_t)c];
+      assert_close(mo->value[(size_t)f * (size_t)mo->ncol + (size_t)col] * unit, q, 1e-9 * fmax(1.0, fabs(q)));
+    }
+  }
+  cadin_motion_free(mo);
+  free_study(s);
+  /* the exoskeleton on its own motion: the attachments met to the file's precision */
+  snprintf(text, sizeof text,
+           "motion: {file: %s, lowpass: 0}\nexoskeleton:\n  file: %s\n  placement: prescribed\n  motion: %s\n%s",
+           SQUAT, KNEE_EXO, path, ATTACH);
+  s = run_id("coords_prescribed.yaml", text);
+  assert_true(s->fit.max_translation_m < 1e-9 && s->fit.max_rotation_rad < 1e-9); /* measured 7.2e-11 m, 1.4e-12 rad */
+  free_study(s);
+}
+
 /* An analysis window that reaches past the motion (4 s here) is refused at the line of motion:, naming
  * both ranges: a wrong file or a time in the wrong unit must not shorten the analysis silently. */
 static void window_past_the_motion(void **state) {
@@ -258,6 +303,7 @@ int main(void) {
       cmocka_unit_test(exo_placement_in_study),
       cmocka_unit_test(run_twice_same_bits),
       cmocka_unit_test(window_past_the_motion),
+      cmocka_unit_test(coordinates_read_back),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
