@@ -559,7 +559,7 @@ typedef struct cadin_speed {
 typedef enum cadin_strength_kind {
   CADIN_STRENGTH_UNSET = -1,
   CADIN_STRENGTH_CONSTANT = 0,   /* every node s0 */
-  CADIN_STRENGTH_GRADIENT = 1,   /* seat rows i = 1..rows from the front: s0 (c1 + (i - 1)(c2 - c1)/(rows - 1)) (eq. 16) */
+  CADIN_STRENGTH_GRADIENT = 1,   /* seat rows i = 1..rows from the rear: s0 (c1 + (i - 1)(c2 - c1)/(rows - 1)) (eq. 16) */
   CADIN_STRENGTH_BW_FRACTION = 2 /* every node bw_fraction x body weight */
 } cadin_strength_kind;
 

@@ -486,11 +486,15 @@ static hexi_status strengths(gather *g, const iface_tmp *t, double bw, double *o
     case CADIN_STRENGTH_BW_FRACTION: v = s->bw_fraction * bw; break;
     case CADIN_STRENGTH_GRADIENT: {
       if (t->rows < 2 || node[k].row < 0)
-        return hexi_fail(g->err, HEXI_EINPUT, "%s:%d: '%s': a strength gradient runs over rows counted from the front; "
-                         "this interface has %d row(s); give a constant strength or a seat grid", src, line, t->name,
-                         t->rows);
+        return hexi_fail(g->err, HEXI_EINPUT, "%s:%d: '%s': a strength gradient runs over a seat's rows or a line of "
+                         "nodes; this interface has %d row(s); give a constant strength or a seat grid", src, line,
+                         t->name, t->rows);
+      /* eq. 16 numbers a seat's rows i = 1 .. rows from the rear (c1 at the rear row, c2 at the front: the thesis'
+       * c1 0.8, c2 1.2 strengthens the front); hexi's seat rows run from the front, so i - 1 = rows - 1 - row.
+       * A plane's line of nodes counts from its first node. */
       double c1 = or_default(s->c1, 1.0), c2 = or_default(s->c2, 1.0);
-      v = s->s0_n * (c1 + node[k].row * (c2 - c1) / (t->rows - 1));
+      int i = t->kind == CONTACT_SEAT ? t->rows - 1 - node[k].row : node[k].row;
+      v = s->s0_n * (c1 + i * (c2 - c1) / (t->rows - 1));
     } break;
     default: v = t->ground ? CONTACT_GROUND_BW_FRACTION * bw : CONTACT_STRENGTH_N;
     }
