@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define STUDY_WINDOW_SLACK_S 1e-9 /* s: a window end this close to the motion's first or last row is on it */
+
 /* One worker's time-frame data: created with the study, reused frame after frame. */
 struct study_worker {
   body_kin *kin;
@@ -332,6 +334,11 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
       if (mo->time[i] >= sp->t_from && mo->time[i] <= sp->t_to) times[n++] = mo->time[i];
     if (n == 0)
       st = hexi_fail(err, HEXI_EINPUT, "%s: motion: no rows between from %g s and to %g s (%s runs %g .. %g s)", where(sp, sp->motion_line, &wb), sp->t_from, sp->t_to, sp->motion, mo->time[0], mo->time[mo->nrow - 1]);
+    else if ((isfinite(sp->t_from) && sp->t_from < mo->time[0] - STUDY_WINDOW_SLACK_S) ||
+             (isfinite(sp->t_to) && sp->t_to > mo->time[mo->nrow - 1] + STUDY_WINDOW_SLACK_S))
+      hexi_warn("%s: motion: the window from %g s to %g s reaches beyond %s, which runs %g .. %g s; its %d rows in "
+                "%g .. %g s are analysed", where(sp, sp->motion_line, &wb), sp->t_from, sp->t_to, sp->motion,
+                mo->time[0], mo->time[mo->nrow - 1], n, times[0], times[n - 1]);
   }
   double lowpass = isnan(sp->lowpass_hz) ? BODY_MOTION_LOWPASS_HZ : sp->lowpass_hz;
   if (!st) st = body_motion_frames_make(mo, times, n, lowpass, &fr, err);
