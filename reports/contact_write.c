@@ -163,6 +163,7 @@ static cJSON *variant_json(const study *s, double seconds) {
   size_t nf = (size_t)s->nframe, nc = (size_t)m->ncoord, n = (size_t)s->neq_unknown;
   cJSON *v = cJSON_CreateObject();
   cJSON_AddItemToObject(v, "bw_share_exo", over_frames(s, s->bw_share_exo, 1));
+  cJSON_AddItemToObject(v, "bw_share_residual", over_frames(s, s->bw_share_residual, 1));
   cJSON *list = cJSON_AddArrayToObject(v, "interfaces");
   const contact_model *c = s->contact;
   double peak_res_f = 0, peak_res_m = 0;

@@ -593,6 +593,7 @@ static hexi_status results(study *s, hexi_error *err) {
     s->compression = alloc(s, nf * nj, sizeof *s->compression);
     s->attach_reaction = alloc(s, 6 * nf * na, sizeof *s->attach_reaction);
     s->bw_share_exo = alloc(s, nf, sizeof *s->bw_share_exo);
+    s->bw_share_residual = alloc(s, nf, sizeof *s->bw_share_residual);
     s->recruit_tau = alloc(s, nf * nc, sizeof *s->recruit_tau);
     s->residual_force = alloc(s, nf, sizeof *s->residual_force);
     s->residual_moment = alloc(s, nf, sizeof *s->residual_moment);
@@ -729,6 +730,7 @@ static void recruit_extras(study *s, int f, const double *x) {
   double net[6] = {0};
   for (int i = eq->col_residual; i < eq->col_residual + eq->nresidual; i++) net[eq->col_ref[i]] += eq->col_sign[i] * x[i];
   s->residual_force[f] = fmax(fabs(net[0]), fmax(fabs(net[1]), fabs(net[2])));
+  s->bw_share_residual[f] = s->body_weight_n > 0 ? hexi_v3_dot(net, up) / s->body_weight_n : NAN;
   s->residual_moment[f] = fmax(fabs(net[3]), fmax(fabs(net[4]), fabs(net[5])));
   /* the generalized force the recruited muscles and actuators exert on each human coordinate */
   double *tau = s->recruit_tau + (size_t)f * nc;

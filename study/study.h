@@ -196,6 +196,8 @@ typedef struct study {
                                    force on the feet (is_foot_body) from contact — ground zones, an exoskeleton's foot
                                    plate —, force plates and the study's force loads) / weight; negative when the
                                    exoskeleton adds load (nframe) */
+  double *bw_share_residual;    /* fraction of body weight the pelvis residuals hold up (their vertical force / weight):
+                                   part of bw_share_exo, which counts everything not under the feet (nframe) */
   double *recruit_tau;          /* generalized force of every coordinate from the recruited muscles and actuators,
                                    N·m or N; NAN for coordinates without (exoskeleton, locked) (nframe x ncoord) */
   double *residual_force;       /* largest residual force (|net of a +/- pair|), N (nframe) */
