@@ -3,7 +3,7 @@
  * hexi's own — kinematics, dynamics, known loads, both equations, the net forces' least
  * squares, the exoskeleton's placement with its rates, and the recruitment on the fast path,
  * by Ipopt, by the min/max LP and through the frame policy's fallback (forced with an
- * iteration limit of 1). Allocations inside the bracketed calls into Ipopt and GLPK are the
+ * iteration limit of 1), and with contact elements and dummy segments. Allocations inside the bracketed calls into Ipopt and GLPK are the
  * libraries' working memory and are counted apart (alloc_count.h). Every run is checked too:
  * every frame optimal, the equations balanced. */
 #include "support.h"
@@ -103,6 +103,29 @@ static void exoskeleton_placed(void **state) {
   study_destroy(s);
 }
 
+/* The contact model on the squat: both cuffs as interfaces (their frames compiled once), the
+ * exoskeleton joined by dummy segments; every later frame refills the contact columns, their
+ * windows and strengths, the links and the interface results without allocating. */
+static void contact_elements(void **state) {
+  skip_unless_counting();
+  long n, lib;
+  char extra[4096];
+  snprintf(extra, sizeof extra,
+           "%sinterfaces:\n"
+           "  - {name: thigh, kind: cuff, segment: thigh_shell, body: femur_r,\n"
+           "     mesh: {file: %s/examples/thigh_cuff.stl, unit: mm}, limb: {mesh: %s/examples/thigh_limb.stl, unit: mm, frame: segment}}\n"
+           "  - {name: shank, kind: cuff, segment: shank_shell, body: tibia_r,\n"
+           "     mesh: {file: %s/examples/shank_cuff.stl, unit: mm}, limb: {mesh: %s/examples/shank_limb.stl, unit: mm, frame: segment}}\n"
+           "variants: [{name: CM_DS, kinetics: contact, dummy_segments: true}]\n",
+           EXO, HEXI_DATA_DIR, HEXI_DATA_DIR, HEXI_DATA_DIR, HEXI_DATA_DIR);
+  study *s = audit("contact.yaml", extra, 1.0, 1.1, STUDY_RUN, 0, &n, &lib);
+  assert_int_equal(n, 0);
+  assert_non_null(s->contact);
+  assert_true(s->contact->nnode > 100);
+  assert_true(s->extra_link >= 0);
+  study_destroy(s);
+}
+
 /* A static posture with the exoskeleton, inverse dynamics only: one frame, run again after the
  * first run's frame (the frame loop of a second run allocates nothing either). The crouch has
  * no floor under it here: its net forces are what the pelvis must carry, not balanced. */
@@ -153,7 +176,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(fast_path), cmocka_unit_test(inverse_dynamics_only), cmocka_unit_test(exoskeleton_placed),
       cmocka_unit_test(static_exoskeleton), cmocka_unit_test(ipopt), cmocka_unit_test(minmax),
-      cmocka_unit_test(fallback),
+      cmocka_unit_test(fallback),        cmocka_unit_test(contact_elements),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
