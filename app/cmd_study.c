@@ -15,7 +15,7 @@ static const char *const DESCRIPTION_ID =
     "motion, gravity, the external loads and the study's upper-body loads need, from the\n"
     "equilibrium equations C f = d without muscles. Writes into DIR (created when missing):\n"
     "inverse_dynamics.sto (OpenSim's ID layout, <coordinate>_moment / _force), joint_moments.csv\n"
-    "and .json (with the equation residual, N or N m, per frame) and summary.json.";
+    "and .json (with the equation residual, N or N m, per frame), summary.json and coordinates.mot.";
 
 static const char *const DESCRIPTION_RUN =
     "Run a study (docs/study.md): for every frame of its posture or motion, the net joint\n"
@@ -23,7 +23,10 @@ static const char *const DESCRIPTION_RUN =
     "residuals), the joint reactions (N, N m) with the compression along the tibia at knees and\n"
     "ankles (N), the solver status and KKT residuals. Writes into DIR (created when missing):\n"
     "inverse_dynamics.sto, joint_moments.csv/.json, muscles.csv/.json, reactions.csv/.json,\n"
-    "summary.json. Nothing is written when a frame fails.";
+    "summary.json, coordinates.mot. A study with interfaces, ground zones or variants\n"
+    "(docs/contact.md) runs each interface model (CM, KJ, CMDS, KJDS, CMKJDS, IA, ...) into\n"
+    "DIR/<variant>/ with interfaces.csv/.json and contact_nodes.csv (forces N, pressures Pa,\n"
+    "centres of pressure), and DIR/results.json. Nothing is written when a frame fails.";
 
 /* The notes and warnings of a finished run. */
 static void run_notes(const char *source, const study *s) {
