@@ -252,6 +252,10 @@ void report_variants_table(FILE *fp, const study *const *studies, int n) {
           "residual [N]", "resid. [N m]");
   for (int v = 0; v < n; v++) {
     const study *s = studies[v];
+    if (s->mode != STUDY_RUN) {
+      fprintf(fp, "%-10s %6d  (inverse dynamics only: no recruitment to summarise)\n", s->variant.name, s->nframe);
+      continue;
+    }
     double lo = INFINITY, hi = -INFINITY, mean = 0, rf = 0, rm = 0;
     for (int f = 0; f < s->nframe; f++) {
       lo = fmin(lo, s->bw_share_exo[f]);

@@ -177,7 +177,7 @@ hexi_status report_study_write(const struct study *study, const char *dir, hexi_
 /* A table a person reads of the n variants of one study: per variant the frames, the share of body
  * weight on the exoskeleton (mean and range over frames), the largest contact activation and
  * residuals; per interface the mean normal force, the CoP at its most loaded frame and the peak
- * pressure; units in the headers. */
+ * pressure; units in the headers. Studies run in ID mode get one line saying so. */
 void report_variants_table(FILE *fp, const struct study *const *studies, int n);
 hexi_status report_results_json(const struct study *const *studies, const double *seconds, int n, const char *path,
                                 hexi_error *err);
