@@ -258,6 +258,12 @@ typedef enum body_sex { BODY_MALE = 0, BODY_FEMALE = 1 } body_sex;
  * gait2392 as a subject about 1.8 m tall and 75.16 kg; the model has no head segment to
  * measure stature from). Other models need their own reference height. */
 #define BODY_SCALE_REF_HEIGHT_M 1.80
+/* Statures and masses a subject may have: outside, the number is in the wrong unit (1800 mm typed as
+ * m) and scaling refuses it. From small children to the tallest and heaviest adults recorded. */
+#define BODY_SUBJECT_HEIGHT_MIN_M 0.5
+#define BODY_SUBJECT_HEIGHT_MAX_M 2.6
+#define BODY_SUBJECT_MASS_MIN_KG 10.0
+#define BODY_SUBJECT_MASS_MAX_KG 350.0
 /* Fat fractions accepted: [0, BODY_SCALE_FAT_MAX). */
 #define BODY_SCALE_FAT_MAX 0.7
 

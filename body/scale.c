@@ -68,6 +68,17 @@ hexi_status body_scale_factors(const body_subject *subject, const body_scale_ref
                      subject->height_m);
   if (!positive(subject->mass_kg))
     return hexi_fail(err, HEXI_EINPUT, "subject mass %g kg is not a positive number", subject->mass_kg);
+  /* statures and masses of people (and their units): 1800 "m" is 1800 mm, 75000 "kg" is 75000 g */
+  if (subject->height_m < BODY_SUBJECT_HEIGHT_MIN_M || subject->height_m > BODY_SUBJECT_HEIGHT_MAX_M)
+    return hexi_fail(err, HEXI_EINPUT, "subject height %g m is not a person's stature (%.1f .. %.1f m)%s", subject->height_m,
+                     BODY_SUBJECT_HEIGHT_MIN_M, BODY_SUBJECT_HEIGHT_MAX_M,
+                     subject->height_m > 500 ? "; it looks like millimetres: give the stature in metres (1.8, not 1800)"
+                     : subject->height_m > BODY_SUBJECT_HEIGHT_MAX_M ? "; it looks like centimetres: give metres (1.8, not 180)"
+                                                                     : "; give the stature in metres");
+  if (subject->mass_kg < BODY_SUBJECT_MASS_MIN_KG || subject->mass_kg > BODY_SUBJECT_MASS_MAX_KG)
+    return hexi_fail(err, HEXI_EINPUT, "subject mass %g kg is not a person's body mass (%g .. %g kg)%s", subject->mass_kg,
+                     BODY_SUBJECT_MASS_MIN_KG, BODY_SUBJECT_MASS_MAX_KG,
+                     subject->mass_kg > 1000 ? "; it looks like grams: give kilograms" : "; give the body mass in kg");
   if (!positive(ref->height_m))
     return hexi_fail(err, HEXI_EINPUT, "reference height %g m is not a positive number", ref->height_m);
   if (!positive(ref_mass_kg))

@@ -234,6 +234,12 @@ static void test_bad_input(void **state) {
   expect_bad(spec, subject(SUBJECT_HEIGHT, SUBJECT_MASS, -0.01), "fat");
   expect_bad(spec, subject(SUBJECT_HEIGHT, SUBJECT_MASS, 0.7), "fat");
   expect_bad(spec, subject(SUBJECT_HEIGHT, 10.0, NAN), "Frankenfield"); /* BMI 3.8: negative fat */
+  /* a person's numbers in the wrong unit: refused, saying which unit they look like */
+  expect_bad(spec, subject(1800, SUBJECT_MASS, NAN), "looks like millimetres");
+  expect_bad(spec, subject(175, SUBJECT_MASS, NAN), "looks like centimetres");
+  expect_bad(spec, subject(0.3, SUBJECT_MASS, NAN), "not a person's stature");
+  expect_bad(spec, subject(SUBJECT_HEIGHT, 75000, NAN), "looks like grams");
+  expect_bad(spec, subject(SUBJECT_HEIGHT, 5, NAN), "not a person's body mass");
   body_subject s = subject(SUBJECT_HEIGHT, SUBJECT_MASS, NAN);
   body_scale_reference ref = {0, NAN, BODY_MALE};
   hexi_error err;
