@@ -411,6 +411,16 @@ static hexi_status loads(study *s, const cadin_study *sp, hexi_error *err) {
     if (!st) st = body_external_create(m, ext, &s->external, err);
     cadin_external_loads_free(ext);
     if (st) return st;
+    /* force plates held constant beyond their data would load the motion with a stale force */
+    const body_external *x = s->external;
+    double first = x->time[0], last = x->time[x->nrow - 1],
+           slack = x->nrow > 1 ? 0.5 * (last - first) / (x->nrow - 1) : 0.0;
+    if (!s->static_posture && x->nrow > 0 &&
+        (s->time[0] < first - slack || s->time[s->nframe - 1] > last + slack))
+      return hexi_fail(err, HEXI_EINPUT, "%s: external loads: the force data of %s run %g .. %g s but the motion is "
+                       "analysed over %g .. %g s; give force data recorded with the motion (same clock), or a motion "
+                       "window inside the force data (motion: from, to)", where(sp, sp->motion_line, &wb),
+                       sp->external_loads, first, last, s->time[0], s->time[s->nframe - 1]);
   }
   s->nfixed = sp->nload;
   s->fixed = alloc(s, (size_t)sp->nload, sizeof *s->fixed);

@@ -280,6 +280,57 @@ static void coordinates_read_back(void **state) {
   free_study(s);
 }
 
+/* Force plates that do not cover the analysed window (the squat's own plate data shifted to
+ * 10 .. 14 s) are refused, naming both ranges: held constant, they would load the motion with a
+ * force that was never measured with it. */
+static void plates_outside_the_motion(void **state) {
+  (void)state;
+  size_t len = 0;
+  char *grf = test_read_file(HEXI_DATA_DIR "/examples/motion/squat_grf.mot", &len);
+  char *xml = test_read_file(SQUAT_LOADS, NULL);
+  assert_non_null(grf);
+  assert_non_null(xml);
+  /* every data row's time + 10 s */
+  char *shifted = malloc(2 * len + 1), *out = shifted;
+  const char *p = grf, *body = strstr(grf, "endheader\n");
+  assert_non_null(body);
+  body = strchr(body + strlen("endheader\n"), '\n') + 1; /* past the column names */
+  memcpy(out, p, (size_t)(body - p));
+  out += body - p;
+  for (const char *line = body; *line;) {
+    const char *end = strchr(line, '\n');
+    char *rest;
+    double t = strtod(line, &rest);
+    out += sprintf(out, "%.8f", t + 10.0);
+    size_t n = end ? (size_t)(end - rest + 1) : strlen(rest);
+    memcpy(out, rest, n);
+    out += n;
+    line = end ? end + 1 : rest + n;
+  }
+  *out = 0;
+  const char *grf_path = test_tmp("grf_late.mot"), *xml_path = test_tmp("loads_late.xml");
+  test_write_text(grf_path, shifted);
+  char *dat = strstr(xml, "squat_grf.mot");
+  assert_non_null(dat);
+  char xml2[8192];
+  snprintf(xml2, sizeof xml2, "%.*s%s%s", (int)(dat - xml), xml, grf_path, dat + strlen("squat_grf.mot"));
+  test_write_text(xml_path, xml2);
+  char text[8192];
+  snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, xml_path);
+  cadin_study *spec = test_read_study("late_plates.yaml", text);
+  study *st = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  assert_int_equal(study_create(spec, STUDY_ID, GAIT2392, &st, &err), HEXI_EINPUT);
+  assert_null(st);
+  assert_non_null(strstr(err.msg, "late_plates.yaml:2: external loads: the force data of"));
+  assert_non_null(strstr(err.msg, "run 10 .. 14 s but the motion is analysed over 0 .. 4 s"));
+  cadin_study_free(spec);
+  free(shifted);
+  free(grf);
+  free(xml);
+}
+
 /* An analysis window that reaches past the motion (4 s here) is refused at the line of motion:, naming
  * both ranges: a wrong file or a time in the wrong unit must not shorten the analysis silently. */
 static void window_past_the_motion(void **state) {
@@ -304,6 +355,7 @@ int main(void) {
       cmocka_unit_test(run_twice_same_bits),
       cmocka_unit_test(window_past_the_motion),
       cmocka_unit_test(coordinates_read_back),
+      cmocka_unit_test(plates_outside_the_motion),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
