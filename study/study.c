@@ -666,6 +666,26 @@ static hexi_status place(study *s, int f, double *q, double *qd, double *qdd, he
                        ? body_exo_place(s->exo, w->placement, s->exo_prescribed, q, w->kin, &fit, &e)
                        : body_exo_place_motion(s->exo, w->placement, s->exo_prescribed, q, qd, qdd, w->kin, &fit, &e);
   if (st) return hexi_fail(err, st, "%s: at t = %g s: %s", s->in.source, s->time[f], e.msg);
+  /* an exoskeleton that cannot reach its attachments by centimetres or tens of degrees: a unit
+   * mistake, not a misalignment; its loads would be meaningless (a 1 MN knee compression) */
+  if ((fit.max_translation_m > STUDY_MISFIT_MAX_M || fit.max_rotation_rad > STUDY_MISFIT_MAX_RAD) &&
+      fit.worst_attach >= 0) {
+    const char *name = s->exo->attach_name[fit.worst_attach];
+    if (s->variant.placement == CADIN_EXO_ATTACHED)
+      return hexi_fail(err, HEXI_EINPUT, "%s: at t = %g s the exoskeleton cannot be placed on its attachments: "
+                       "'%s' is missed by %.3g m and %.3g deg after %d iterations; an attachment position typed in "
+                       "cm or mm while the study's length_unit is m, or an exoskeleton file whose length_unit does "
+                       "not match its numbers, gives this: check the attachment's xyz and the exoskeleton file's "
+                       "length_unit", s->in.source, s->time[f], name, fit.max_translation_m,
+                       fit.max_rotation_rad / HEXI_DEG, fit.iterations);
+    if (!s->misfit_warned)
+      hexi_warn("%s: at t = %g s the exoskeleton on its own motion misses attachment '%s' by %.3g m and %.3g deg "
+                "(more than %.3g m or %.3g deg): its contact or attachment loads carry that mismatch; check the "
+                "exoskeleton motion's units and the attachment", s->in.source, s->time[f], name,
+                fit.max_translation_m, fit.max_rotation_rad / HEXI_DEG, STUDY_MISFIT_MAX_M,
+                STUDY_MISFIT_MAX_RAD / HEXI_DEG);
+    s->misfit_warned = 1;
+  }
   double weighted = fit.max_translation_m + BODY_EXO_FIT_LENGTH_M * fit.max_rotation_rad;
   if (s->nplaced == 0 || weighted > s->fit_worst_weighted) {
     s->fit_worst_weighted = weighted;
@@ -880,7 +900,7 @@ static hexi_status check_balance(const study *s, hexi_error *err) {
 
 void study_run_begin(study *s) {
   study_worker *w = s->worker;
-  s->nfallback = s->nnot_optimal = s->nplaced = 0;
+  s->nfallback = s->nnot_optimal = s->nplaced = s->misfit_warned = 0;
   s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = s->max_contact_activation = 0.0;
   s->worst_eq_frame = -1;
   memset(&s->fit, 0, sizeof s->fit);

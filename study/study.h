@@ -51,6 +51,10 @@ extern "C" {
  * than this fraction of body weight in a frame: the model cannot balance there (a support is missing
  * or out of its window). Above CONTACT_RESIDUAL_WARN_BW every run warns. */
 #define STUDY_UNBALANCED_BW 0.5
+/* An exoskeleton placed on its attachments that misses one by more than this is refused (a unit
+ * mistake: an attachment in cm, an exoskeleton file's length_unit); on its own motion, warned. */
+#define STUDY_MISFIT_MAX_M 0.05
+#define STUDY_MISFIT_MAX_RAD (20.0 * HEXI_DEG)
 
 typedef enum study_mode {
   STUDY_ID = 0, /* inverse dynamics only: net generalized forces (hexi id) */
@@ -162,6 +166,7 @@ typedef struct study {
   /* results: exoskeleton placement */
   int nplaced;                  /* placements done (one per frame) */
   double fit_worst_weighted;    /* largest weighted misfit of one placement (m + BODY_EXO_FIT_LENGTH_M rad) */
+  int misfit_warned;            /* 1 once a prescribed placement's misfit above STUDY_MISFIT_MAX_* was warned */
   body_exo_fit fit;             /* worst over the placements: largest translation (m) and rotation (rad) misfit,
                                    most iterations, the attachment of the largest weighted misfit */
   /* results: recruitment (STUDY_RUN) */

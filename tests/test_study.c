@@ -280,6 +280,30 @@ static void coordinates_read_back(void **state) {
   free_study(s);
 }
 
+/* An attachment position typed in cm in a study in m puts the strap 8 m from the thigh: the
+ * placement cannot reach it, and the study says so (it ran on and reported a 1 MN knee compression). */
+static void attachment_in_the_wrong_unit(void **state) {
+  (void)state;
+  char text[4096];
+  snprintf(text, sizeof text,
+           "posture: {knee_angle_r: -60, hip_flexion_r: 40}\nexoskeleton:\n  file: %s\n  attachments:\n"
+           "    - {name: thigh_strap, frame: thigh_cuff_centre, body: femur_r, xyz: [8, -5, 0], rpy: [-90, 0, 0]}\n"
+           "    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],\n"
+           "       constrain: [tx, ty]}\n",
+           KNEE_EXO);
+  cadin_study *spec = test_read_study("cm_strap.yaml", text);
+  study *s = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = study_create(spec, STUDY_ID, GAIT2392, &s, &err);
+  if (!st) st = study_run(s, &err);
+  assert_int_equal(st, HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "cannot be placed on its attachments"));
+  assert_non_null(strstr(err.msg, "length_unit"));
+  study_destroy(s);
+  cadin_study_free(spec);
+}
+
 /* Force plates that do not cover the analysed window (the squat's own plate data shifted to
  * 10 .. 14 s) are refused, naming both ranges: held constant, they would load the motion with a
  * force that was never measured with it. */
@@ -356,6 +380,7 @@ int main(void) {
       cmocka_unit_test(window_past_the_motion),
       cmocka_unit_test(coordinates_read_back),
       cmocka_unit_test(plates_outside_the_motion),
+      cmocka_unit_test(attachment_in_the_wrong_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
