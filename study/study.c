@@ -718,6 +718,12 @@ static hexi_status net_frame(study *s, int f, hexi_error *err) {
   for (int c = 0; c < m->ncoord; c++)
     if (w->coord_net_col[c] < 0)
       tau[c] = body_joint_load_project(m, w->kin, c, s->net_joint_load + 6 * ((size_t)f * nj + (size_t)m->coord_joint[c]));
+  for (int c = 0; c < m->ncoord; c++)
+    if (!s->passive[c] && m->coord_motion[c] == BODY_ROTATIONAL && fabs(tau[c]) > s->moment_worst_nm) {
+      s->moment_worst_nm = fabs(tau[c]);
+      s->moment_worst_coord = c;
+      s->moment_worst_frame = f;
+    }
   return HEXI_OK;
 }
 
@@ -835,6 +841,35 @@ static void frame_loads(study *s, int f) {
   if (next) body_external_at(s->external, w->kin, s->time[f], w->load);
   body_fixed_loads_at(s->model, w->kin, w->dyn, s->nfixed, s->fixed, w->load + next);
   if (s->exo) body_exo_cable_loads(s->exo, w->kin, s->time[f], w->load + next + s->nfixed);
+  /* a loaded plate's point far from the body it pushes: positions in mm, or the wrong body */
+  for (int k = 0; k < next; k++) {
+    const body_load *l = &w->load[k];
+    double r[3];
+    hexi_v3_sub(r, l->point, w->kin->body_p + 3 * l->body);
+    double d = hexi_v3_norm(r);
+    if (hexi_v3_norm(l->force) > STUDY_PLATE_LOADED_N && d > s->plate_far_m) {
+      s->plate_far_m = d;
+      s->plate_far_force = k;
+      s->plate_far_frame = f;
+    }
+  }
+}
+
+/* Warnings of numbers no person produces: a loaded force plate's point far from its body, a net
+ * joint moment beyond a person's strength. */
+static void warn_implausible(const study *s) {
+  const body_model *m = s->model;
+  if (s->plate_far_force >= 0 && s->plate_far_m > STUDY_PLATE_FAR_M)
+    hexi_warn("%s: external force '%s' acts %.3g m from the origin of %s at t = %g s (more than %.2g m): its point "
+              "looks like millimetres or another body's; check the point columns of %s and the force's "
+              "applied_to_body", s->in.source, s->external->force_name[s->plate_far_force], s->plate_far_m,
+              m->body_name[s->external->body[3 * s->plate_far_force]], s->time[s->plate_far_frame],
+              STUDY_PLATE_FAR_M, s->in.external_loads);
+  if (s->moment_worst_coord >= 0 && s->moment_worst_nm > STUDY_MOMENT_MAX_NM)
+    hexi_warn("%s: the net moment about %s reaches %.4g N m at t = %g s, more than a person produces (%.0f N m): "
+              "check the units of the force plates' points and of the loads, and the motion", s->in.source,
+              m->coord_name[s->moment_worst_coord], s->moment_worst_nm, s->time[s->moment_worst_frame],
+              STUDY_MOMENT_MAX_NM);
 }
 
 /* One warning naming the frames where the residuals carried more than CONTACT_RESIDUAL_WARN_BW of
@@ -901,6 +936,9 @@ static hexi_status check_balance(const study *s, hexi_error *err) {
 void study_run_begin(study *s) {
   study_worker *w = s->worker;
   s->nfallback = s->nnot_optimal = s->nplaced = s->misfit_warned = 0;
+  s->plate_far_m = s->moment_worst_nm = 0.0;
+  s->plate_far_force = s->moment_worst_coord = -1;
+  s->plate_far_frame = s->moment_worst_frame = 0;
   s->worst_net_residual = s->worst_eq_residual = s->fit_worst_weighted = s->max_contact_activation = 0.0;
   s->worst_eq_frame = -1;
   memset(&s->fit, 0, sizeof s->fit);
@@ -952,6 +990,7 @@ hexi_status study_run(study *s, hexi_error *err) {
     st = study_run_frame(s, f, err);
   }
   if (show) hexi_progress_end(&prog);
+  if (!st) warn_implausible(s);
   if (!st && s->mode == STUDY_RUN) {
     warn_residuals(s);
     st = check_balance(s, err);

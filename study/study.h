@@ -53,6 +53,13 @@ extern "C" {
 #define STUDY_UNBALANCED_BW 0.5
 /* An exoskeleton placed on its attachments that misses one by more than this is refused (a unit
  * mistake: an attachment in cm, an exoskeleton file's length_unit); on its own motion, warned. */
+/* Plausibility (warnings): a force plate loaded above STUDY_PLATE_LOADED_N whose point lies farther
+ * than STUDY_PLATE_FAR_M from the origin of the body it pushes (plate positions in mm), and a net
+ * moment about a human rotational coordinate above STUDY_MOMENT_MAX_NM (about twice the largest
+ * joint moments measured in people, hip and knee extension in jumps). */
+#define STUDY_PLATE_LOADED_N 50.0
+#define STUDY_PLATE_FAR_M 0.5
+#define STUDY_MOMENT_MAX_NM 1000.0
 #define STUDY_MISFIT_MAX_M 0.05
 #define STUDY_MISFIT_MAX_RAD (20.0 * HEXI_DEG)
 
@@ -167,6 +174,10 @@ typedef struct study {
   int nplaced;                  /* placements done (one per frame) */
   double fit_worst_weighted;    /* largest weighted misfit of one placement (m + BODY_EXO_FIT_LENGTH_M rad) */
   int misfit_warned;            /* 1 once a prescribed placement's misfit above STUDY_MISFIT_MAX_* was warned */
+  double plate_far_m;           /* largest distance of a loaded force plate's point from its body's origin, m */
+  int plate_far_force, plate_far_frame; /* its external force and frame, -1 / 0 before a run */
+  double moment_worst_nm;       /* largest |net moment| about a human rotational coordinate, N m */
+  int moment_worst_coord, moment_worst_frame; /* its coordinate and frame, -1 / 0 before a run */
   body_exo_fit fit;             /* worst over the placements: largest translation (m) and rotation (rad) misfit,
                                    most iterations, the attachment of the largest weighted misfit */
   /* results: recruitment (STUDY_RUN) */

@@ -304,43 +304,64 @@ static void attachment_in_the_wrong_unit(void **state) {
   cadin_study_free(spec);
 }
 
-/* Force plates that do not cover the analysed window (the squat's own plate data shifted to
- * 10 .. 14 s) are refused, naming both ranges: held constant, they would load the motion with a
- * force that was never measured with it. */
-static void plates_outside_the_motion(void **state) {
-  (void)state;
+/* A copy of the squat's force plates with every time + dt s and every point column (*_p[xyz])
+ * times pscale, and an ExternalLoads file naming it; returns the xml's path. */
+static const char *plates_copy(const char *name, double dt, double pscale) {
   size_t len = 0;
   char *grf = test_read_file(HEXI_DATA_DIR "/examples/motion/squat_grf.mot", &len);
   char *xml = test_read_file(SQUAT_LOADS, NULL);
   assert_non_null(grf);
   assert_non_null(xml);
-  /* every data row's time + 10 s */
-  char *shifted = malloc(2 * len + 1), *out = shifted;
-  const char *p = grf, *body = strstr(grf, "endheader\n");
-  assert_non_null(body);
-  body = strchr(body + strlen("endheader\n"), '\n') + 1; /* past the column names */
-  memcpy(out, p, (size_t)(body - p));
-  out += body - p;
-  for (const char *line = body; *line;) {
-    const char *end = strchr(line, '\n');
-    char *rest;
-    double t = strtod(line, &rest);
-    out += sprintf(out, "%.8f", t + 10.0);
-    size_t n = end ? (size_t)(end - rest + 1) : strlen(rest);
-    memcpy(out, rest, n);
-    out += n;
-    line = end ? end + 1 : rest + n;
+  char *names = strstr(grf, "endheader\n");
+  assert_non_null(names);
+  names += strlen("endheader\n");
+  char *body = strchr(names, '\n') + 1;
+  /* which columns are points */
+  int point[64] = {0}, ncol = 0;
+  for (char *c = names; c < body - 1 && ncol < 64; ncol++) {
+    char *e = c + strcspn(c, "\t\n");
+    point[ncol] = e - c >= 2 && e[-2] == 'p' && (e[-1] == 'x' || e[-1] == 'y' || e[-1] == 'z');
+    c = *e == '\t' ? e + 1 : e;
   }
-  *out = 0;
-  const char *grf_path = test_tmp("grf_late.mot"), *xml_path = test_tmp("loads_late.xml");
-  test_write_text(grf_path, shifted);
+  char *out = malloc(3 * len + 1), *o = out;
+  memcpy(o, grf, (size_t)(body - grf));
+  o += body - grf;
+  for (char *line = body; *line;) {
+    char *end = strchr(line, '\n'), *p = line;
+    for (int k = 0; k < ncol; k++) {
+      double x = strtod(p, &p);
+      o += sprintf(o, "%s%.10g", k ? "\t" : "", k == 0 ? x + dt : point[k] ? x * pscale : x);
+    }
+    *o++ = '\n';
+    line = end ? end + 1 : line + strlen(line);
+  }
+  *o = 0;
+  char grf_name[256], xml_name[256];
+  snprintf(grf_name, sizeof grf_name, "%s.mot", name);
+  snprintf(xml_name, sizeof xml_name, "%s.xml", name);
+  const char *grf_path = test_tmp(grf_name);
+  char grf_keep[4096];
+  snprintf(grf_keep, sizeof grf_keep, "%s", grf_path);
+  test_write_text(grf_keep, out);
   char *dat = strstr(xml, "squat_grf.mot");
   assert_non_null(dat);
   char xml2[8192];
-  snprintf(xml2, sizeof xml2, "%.*s%s%s", (int)(dat - xml), xml, grf_path, dat + strlen("squat_grf.mot"));
+  snprintf(xml2, sizeof xml2, "%.*s%s%s", (int)(dat - xml), xml, grf_keep, dat + strlen("squat_grf.mot"));
+  const char *xml_path = test_tmp(xml_name);
   test_write_text(xml_path, xml2);
+  free(out);
+  free(grf);
+  free(xml);
+  return xml_path;
+}
+
+/* Force plates that do not cover the analysed window (the squat's own plate data shifted to
+ * 10 .. 14 s) are refused, naming both ranges: held constant, they would load the motion with a
+ * force that was never measured with it. */
+static void plates_outside_the_motion(void **state) {
+  (void)state;
   char text[8192];
-  snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, xml_path);
+  snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, plates_copy("plates_late", 10, 1));
   cadin_study *spec = test_read_study("late_plates.yaml", text);
   study *st = NULL;
   hexi_error err;
@@ -350,9 +371,24 @@ static void plates_outside_the_motion(void **state) {
   assert_non_null(strstr(err.msg, "late_plates.yaml:2: external loads: the force data of"));
   assert_non_null(strstr(err.msg, "run 10 .. 14 s but the motion is analysed over 0 .. 4 s"));
   cadin_study_free(spec);
-  free(shifted);
-  free(grf);
-  free(xml);
+}
+
+/* Plate positions in mm (the squat's points x 1000): the point of the loaded plate lies metres from
+ * the foot and the net hip moments reach thousands of N m — both found and warned; the same plates
+ * in m give neither. */
+static void plates_in_millimetres(void **state) {
+  (void)state;
+  char text[8192];
+  snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, plates_copy("plates_mm", 0, 1000));
+  study *mm = run_id("plates_mm.yaml", text);
+  snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, SQUAT_LOADS);
+  study *m = run_id("plates_m.yaml", text);
+  assert_true(mm->plate_far_m > 50.0); /* ~0.1 m from the heel becomes ~100 m */
+  assert_true(mm->moment_worst_nm > STUDY_MOMENT_MAX_NM);
+  assert_true(m->plate_far_m < STUDY_PLATE_FAR_M);
+  assert_true(m->moment_worst_nm < STUDY_MOMENT_MAX_NM);
+  free_study(mm);
+  free_study(m);
 }
 
 /* An analysis window that reaches past the motion (4 s here) is refused at the line of motion:, naming
@@ -380,6 +416,7 @@ int main(void) {
       cmocka_unit_test(window_past_the_motion),
       cmocka_unit_test(coordinates_read_back),
       cmocka_unit_test(plates_outside_the_motion),
+      cmocka_unit_test(plates_in_millimetres),
       cmocka_unit_test(attachment_in_the_wrong_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
