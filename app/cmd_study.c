@@ -37,9 +37,6 @@ static void run_notes(const char *source, const study *s) {
   if (s->degenerate_frames)
     hexi_warn("%s: in %d frames a joint's mobilities were degenerate (a coordinate whose axes do not move the joint "
               "there); its actuator and coupler columns are zero in those frames", source, s->degenerate_frames);
-  if (s->nnot_optimal)
-    hexi_warn("%s%s%s: %d of %d frames were not solved to optimality (status in muscles.csv); the muscles, actuators "
-              "and residuals could not balance them", source, *v ? ": " : "", v, s->nnot_optimal, s->nframe);
 }
 
 /* Write the recruitment problem of time frame `frame` of s into path (hexi solve's JSON): the
@@ -127,6 +124,20 @@ hexi_status cli_study_run(const char *source, study_mode mode, const char *out_d
     snprintf(path, sizeof path, "%s/results.json", out_dir);
     st = report_results_json((const study *const *)set->study, set->seconds, nv, path, err);
   }
+  /* frames that did not reach the recruitment's optimum: written (their status says so) but a
+   * computation that failed, exit 1 as hexi solve does */
+  int bad = 0, total = 0;
+  const char *first = NULL;
+  for (int k = 0; k < nv && !st; k++) {
+    bad += set->study[k]->nnot_optimal;
+    total += set->study[k]->nframe;
+    if (!first && set->study[k]->nnot_optimal) first = set->study[k]->variant.name;
+  }
+  if (!st && bad)
+    st = hexi_fail(err, HEXI_ECOMPUTE, "%s: %d of %d frames were not solved to optimality%s%s; the results are written "
+                   "(status and method per frame in muscles.csv) but those frames' forces are not the recruitment's "
+                   "optimum: the muscles, actuators and residuals could not balance them", source, bad, total,
+                   first && nv > 1 ? ", first in variant " : "", first && nv > 1 ? first : "");
   return st;
 }
 

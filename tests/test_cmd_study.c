@@ -191,12 +191,32 @@ static void bad_study_writes_nothing(void **state) {
   free(text);
 }
 
+/* A run whose frames cannot be balanced (no floor, no residuals): the results are written with each
+ * frame's status, and the exit code is 1 — the computation ran but failed — with a message saying so. */
+static void run_not_optimal_exits_1(void **state) {
+  (void)state;
+  const char *study = test_tmp("unbalanced.yaml"), *dir = test_tmp("unbalanced_out"), *log = test_tmp("unbalanced.log");
+  char args[8192];
+  snprintf(args, sizeof args, "rm -rf '%s'", dir);
+  assert_int_equal(system(args), 0);
+  test_write_text(study, "posture: {knee_angle_r: -30}\nrecruitment: {residuals: {force: 0, moment: 0}}\n");
+  snprintf(args, sizeof args, "run %s -o %s", study, dir);
+  assert_int_equal(test_run_hexi(args, log), 1);
+  char *text = test_read_file(log, NULL);
+  assert_non_null(strstr(text, "1 of 1 frames were not solved to optimality"));
+  assert_non_null(strstr(text, "the results are written"));
+  free(text);
+  snprintf(args, sizeof args, "%s/muscles.csv", dir);
+  assert_true(test_file_exists(args));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(id_study_matches_model_form),
       cmocka_unit_test(run_static_crouch),
       cmocka_unit_test(run_crouch_with_exo),
       cmocka_unit_test(bad_study_writes_nothing),
+      cmocka_unit_test(run_not_optimal_exits_1),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
