@@ -751,6 +751,8 @@ typedef struct cadin_study {
   double residual_force;      /* N, >= 0 (0 with residual_moment 0: none); NAN = unset */
   double residual_moment;     /* N·m, >= 0; NAN = unset */
   char residual_body[CADIN_LABEL_MAX]; /* "" = automatic (the pelvis) */
+  int allow_unbalanced;       /* 1 (recruitment: allow_unbalanced: true): a run whose residuals carry more than half
+                                 the body weight warns instead of failing */
   /* contact (docs/contact.md): interfaces, ground zones, the variants to run (none given: [CM] when
    * there are interfaces or ground zones, else the study as it is, KJ) */
   int ninterface; cadin_interface *interface;   /* (ninterface) */

@@ -263,11 +263,13 @@ static hexi_status read_exo(cadin_yaml *c, struct fy_node *n, cadin_study *s) {
 }
 
 static hexi_status read_recruitment(cadin_yaml *c, struct fy_node *n, cadin_study *s) {
-  static const char *const k[] = {"solver", "criterion", "actuator_strength", "residuals", NULL};
+  static const char *const k[] = {"solver", "criterion", "actuator_strength", "residuals", "allow_unbalanced", NULL};
   static const char *const rk[] = {"force", "moment", "body", NULL};
   hexi_status st = cadin_yaml_keys(c, n, "recruitment", k);
   if (st) return st;
   s->recruitment_line = cadin_yaml_line(n);
+  struct fy_node *ub = cadin_yaml_get(n, "allow_unbalanced");
+  if (ub && (st = cadin_yaml_boolean(c, ub, "allow_unbalanced", &s->allow_unbalanced))) return st;
   struct fy_node *sv = cadin_yaml_get(n, "solver"), *cr = cadin_yaml_get(n, "criterion"), *res = cadin_yaml_get(n, "residuals");
   /* the solver and criterion are parsed by the study against the solver's own rules, with these lines */
   if (sv) {

@@ -90,6 +90,7 @@ static void inputs(study *s, const cadin_study *sp, const char *default_model) {
   in->actuator_strength = isnan(sp->actuator_strength) ? BODY_ACTUATOR_STRENGTH : sp->actuator_strength;
   in->residual_force = isnan(sp->residual_force) ? BODY_RESIDUAL_FORCE : sp->residual_force;
   in->residual_moment = isnan(sp->residual_moment) ? BODY_RESIDUAL_MOMENT : sp->residual_moment;
+  in->allow_unbalanced = sp->allow_unbalanced;
 }
 
 /* ------------------------------------------------------------ the model */
@@ -887,7 +888,7 @@ static void warn_residuals(const study *s) {
     if (!s->ncase && n <= 8 && at < (int)sizeof list - 48)
       at += snprintf(list + at, sizeof list - (size_t)at, "t = %g s", s->time[f]);
   }
-  if (n && !(s->variants_declared && worst > STUDY_UNBALANCED_BW * s->body_weight_n)) /* check_balance fails those */
+  if (n && !(!s->in.allow_unbalanced && worst > STUDY_UNBALANCED_BW * s->body_weight_n)) /* check_balance fails those */
     hexi_warn("%s: variant %s: the pelvis residuals carry up to %.1f N (more than %.0f %% of body weight, %.1f N) in %d "
               "frame(s) (%s%s): the model does not balance there; check the interfaces' strengths and windows, the "
               "ground zones and the loads", s->in.source, s->variant.name, worst, 100 * CONTACT_RESIDUAL_WARN_BW, limit,
@@ -901,7 +902,7 @@ const solver_problem *study_frame_problem(const study *s) { return s->worker->pr
  * short of support there (nodes outside their windows). */
 static hexi_status check_balance(const study *s, hexi_error *err) {
   int worst = -1;
-  for (int f = 0; s->variants_declared && f < s->nframe; f++)
+  for (int f = 0; !s->in.allow_unbalanced && f < s->nframe; f++)
     if (s->residual_force[f] > STUDY_UNBALANCED_BW * s->body_weight_n &&
         (worst < 0 || s->residual_force[f] > s->residual_force[worst]))
       worst = f;

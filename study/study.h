@@ -47,9 +47,9 @@ extern "C" {
 
 #define STUDY_DEFAULT_SOLVER "fast"      /* recruitment solver when the study names none */
 #define STUDY_DEFAULT_CRITERION "poly:3" /* recruitment criterion when the study names none */
-/* A run of a study with contact or variants fails (HEXI_ECOMPUTE) when the pelvis residuals carry more
- * than this fraction of body weight in a frame: the model cannot balance there (a support is missing
- * or out of its window). Above CONTACT_RESIDUAL_WARN_BW every run warns. */
+/* A run fails (HEXI_ECOMPUTE) when the pelvis residuals carry more than this fraction of body weight in
+ * a frame: the model cannot balance there (a support is missing or out of its window), unless the study
+ * says recruitment: {allow_unbalanced: true}. Above CONTACT_RESIDUAL_WARN_BW every run warns. */
 #define STUDY_UNBALANCED_BW 0.5
 /* An exoskeleton placed on its attachments that misses one by more than this is refused (a unit
  * mistake: an attachment in cm, an exoskeleton file's length_unit); on its own motion, warned. */
@@ -93,6 +93,7 @@ typedef struct study_inputs {
   double actuator_strength;      /* N m */
   double residual_force;         /* N */
   double residual_moment;        /* N m */
+  int allow_unbalanced;          /* 1: residuals above STUDY_UNBALANCED_BW of body weight warn instead of failing */
 } study_inputs;
 
 /* The interface model a study runs (docs/contact.md; thesis Table 5): a variant of the study file,
@@ -240,8 +241,8 @@ hexi_status study_create_variant(const cadin_study *spec, int k, study_mode mode
                                  study **out, hexi_error *err);
 /* Run every frame (progress on stderr for a run). Stops at the first frame that fails hard
  * (HEXI_ECOMPUTE from a solver or the placement, a non-finite coordinate): the results are then
- * incomplete and must not be written. A run of a study with contact whose residuals carry more than
- * STUDY_UNBALANCED_BW of body weight in a frame fails too (HEXI_ECOMPUTE naming the frame and the supports out of reach);
+ * incomplete and must not be written. A run whose residuals carry more than STUDY_UNBALANCED_BW of
+ * body weight in a frame fails too (unless the study allows it) (HEXI_ECOMPUTE naming the frame and the supports out of reach);
  * its results are complete but describe a model that did not balance. Frames that are merely not optimal are counted, not
  * errors. Allocates nothing. A study may be run again (the results are overwritten). */
 hexi_status study_run(study *s, hexi_error *err);

@@ -162,7 +162,14 @@ static void exo_placement_in_study(void **state) {
  * it names is checked with the solver's own rules, at its line. */
 static void study_defaults(void **state) {
   (void)state;
-  study *s = run_mode("defaults.yaml", "posture: {knee_angle_r: -30}\n", STUDY_RUN);
+  /* compiled only: without a floor the crouch cannot balance (unbalanced_run_fails) */
+  cadin_study *dspec = test_read_study("defaults.yaml", "posture: {knee_angle_r: -30}\n");
+  study *s = NULL;
+  hexi_error derr;
+  hexi_error_clear(&derr);
+  assert_int_equal(study_create(dspec, STUDY_RUN, GAIT2392, &s, &derr), HEXI_OK);
+  cadin_study_free(dspec);
+  assert_int_equal(s->in.allow_unbalanced, 0);
   assert_string_equal(s->in.solver, STUDY_DEFAULT_SOLVER);
   assert_string_equal(s->in.criterion, STUDY_DEFAULT_CRITERION);
   assert_int_equal(s->options.method, SOLVER_FAST);
@@ -233,6 +240,29 @@ static void run_twice_same_bits(void **state) {
   free(tau);
   free(q);
   free(force);
+  free_study(s);
+}
+
+/* A crouch without a floor: the pelvis residuals carry the whole weight; the run fails (exit 1) saying
+ * the model cannot balance and that a support is missing, unless the study allows it (then it warns and
+ * the residuals' share of body weight is in the results). */
+static void unbalanced_run_fails(void **state) {
+  (void)state;
+  cadin_study *spec = test_read_study("no_floor.yaml", "posture: {knee_angle_r: -30}\n");
+  study *s = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = study_create(spec, STUDY_RUN, GAIT2392, &s, &err);
+  if (!st) st = study_run(s, &err);
+  assert_int_equal(st, HEXI_ECOMPUTE);
+  assert_non_null(strstr(err.msg, "the model cannot balance at t = 0 s"));
+  assert_non_null(strstr(err.msg, "a support is missing"));
+  study_destroy(s);
+  cadin_study_free(spec);
+  s = run_mode("no_floor_allowed.yaml", "posture: {knee_angle_r: -30}\nrecruitment: {allow_unbalanced: true}\n",
+               STUDY_RUN);
+  assert_true(s->in.allow_unbalanced);
+  assert_close(s->bw_share_residual[0], 1.0, 1e-6); /* the residuals hold up the whole weight */
   free_study(s);
 }
 
@@ -415,6 +445,7 @@ int main(void) {
       cmocka_unit_test(run_twice_same_bits),
       cmocka_unit_test(window_past_the_motion),
       cmocka_unit_test(coordinates_read_back),
+      cmocka_unit_test(unbalanced_run_fails),
       cmocka_unit_test(plates_outside_the_motion),
       cmocka_unit_test(plates_in_millimetres),
       cmocka_unit_test(attachment_in_the_wrong_unit),
