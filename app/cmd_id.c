@@ -31,6 +31,7 @@ int cmd_id(int argc, char **argv) {
   const char *model_path = NULL, *motion_path = NULL, *loads_path = NULL, *out_path = NULL, *joint_path = NULL,
              *body_path = NULL, *muscle_path = NULL, *reaction_path = NULL, *method_text = "";
   double lowpass = NAN, t0 = -INFINITY, t1 = INFINITY; /* unset: the study applies its defaults */
+  int allow_unbalanced = 0;
   char default_model[4096];
   cli_default_model(default_model, sizeof default_model);
   const cli_opt opts[] = {
@@ -56,6 +57,9 @@ int cmd_id(int argc, char **argv) {
        "reactions.csv/.json)"},
       {"solver", CLI_STRING, &method_text, 0, "fast|ipopt", NULL, "fast",
        "recruitment solver for --muscles; frames the fast path does not finish are solved by Ipopt"},
+      {"allow-unbalanced", CLI_FLAG, &allow_unbalanced, 0, NULL, NULL, "off",
+       "with --muscles: finish with a warning when the pelvis residuals carry more than half the body weight (no "
+       "force plates: the recruitment then describes a model that did not balance); without it that is an error"},
       {0}};
   const char *pos[1];
   int npos;
@@ -102,6 +106,7 @@ int cmd_id(int argc, char **argv) {
   hexi_status st = HEXI_OK;
   for (int i = 0; i < nout && !st; i++) st = hexi_output_path_check(path[i], &err);
   if (!st) st = spec_of(&spec, model_path, motion_path, loads_path, lowpass, t0, t1, method_text, &err);
+  spec.allow_unbalanced = allow_unbalanced;
   if (!st) st = study_create(&spec, muscle_path ? STUDY_RUN : STUDY_ID, default_model, &s, &err);
   if (!st) st = study_run(s, &err);
   if (!st) st = report_study_outputs(s, nout, what, path, &err);

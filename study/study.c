@@ -889,10 +889,11 @@ static void warn_residuals(const study *s) {
       at += snprintf(list + at, sizeof list - (size_t)at, "t = %g s", s->time[f]);
   }
   if (n && !(!s->in.allow_unbalanced && worst > STUDY_UNBALANCED_BW * s->body_weight_n)) /* check_balance fails those */
-    hexi_warn("%s: variant %s: the pelvis residuals carry up to %.1f N (more than %.0f %% of body weight, %.1f N) in %d "
-              "frame(s) (%s%s): the model does not balance there; check the interfaces' strengths and windows, the "
-              "ground zones and the loads", s->in.source, s->variant.name, worst, 100 * CONTACT_RESIDUAL_WARN_BW, limit,
-              n, list, n > 8 ? ", ..." : "");
+    hexi_warn("%s:%s%s%s the pelvis residuals carry up to %.1f N (%.0f %% of body weight; more than %.0f %%, %.1f N, "
+              "in %d frame(s): %s%s): the model does not balance there; check the interfaces' strengths and windows, "
+              "the ground zones and the loads", s->in.source, s->variants_declared ? " variant " : "",
+              s->variants_declared ? s->variant.name : "", s->variants_declared ? ":" : "", worst,
+              100 * worst / s->body_weight_n, 100 * CONTACT_RESIDUAL_WARN_BW, limit, n, list, n > 8 ? ", ..." : "");
 }
 
 const solver_problem *study_frame_problem(const study *s) { return s->worker->prob; }
@@ -926,12 +927,15 @@ static hexi_status check_balance(const study *s, hexi_error *err) {
                               "or speed window (gaps %.3g .. %.3g m, window %.3g .. %.3g m)", len ? "; " : "",
                               c->iface_name[i], off, n, gmin, gmax, -c->iface_detect[i].below, c->iface_detect[i].above);
   }
-  return hexi_fail(err, HEXI_ECOMPUTE, "%s: variant %s: the model cannot balance at %s: the pelvis residuals carry %.0f N "
-                   "of the %.0f N body weight%s%s; %s", s->in.source, s->variant.name, at, s->residual_force[worst],
+  char variant[CADIN_LABEL_MAX + 16] = "";
+  if (s->variants_declared) snprintf(variant, sizeof variant, " variant %s:", s->variant.name);
+  return hexi_fail(err, HEXI_ECOMPUTE, "%s:%s the model cannot balance at %s: the pelvis residuals carry %.0f N "
+                   "of the %.0f N body weight%s%s; %s", s->in.source, variant, at, s->residual_force[worst],
                    s->body_weight_n, len ? "; short of support: " : "", shortage,
                    len ? "move the interface onto the body or widen its window (detection: below, above)"
                        : "a support is missing: give the floor (ground zones or force plates) or an interface that "
-                         "carries the load");
+                         "carries the load (recruitment: {allow_unbalanced: true}, hexi id --allow-unbalanced: finish "
+                         "anyway)");
 }
 
 void study_run_begin(study *s) {
