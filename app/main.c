@@ -46,6 +46,7 @@ static void usage(FILE *fp) {
 }
 
 int main(int argc, char **argv) {
+  hexi_outfile_cleanup_on_signals(); /* an interrupted run leaves no temporaries behind */
   if (argc < 2) {
     usage(stderr);
     return 2;

@@ -74,19 +74,49 @@ double hexi_now(void);
 /* An output file written under a temporary name in the same directory and renamed
  * into place by hexi_outfile_commit, so an interrupted run never leaves a
  * half-written result. hexi_outfile_abort (or a failed commit) removes the
- * temporary. Parent directories are not created. */
+ * temporary. Parent directories are not created. A symbolic link is written
+ * through: the temporary goes beside the link's target and replaces the target;
+ * an existing file keeps its permission bits. Opening also removes stale
+ * temporaries of the output left by runs that died (their process is gone). */
 typedef struct hexi_outfile {
   FILE *fp;            /* write here */
-  char path[4096];     /* final path */
-  char tmp_path[4096]; /* temporary path */
+  char path[4096];     /* final path, as given (for messages) */
+  char target[4096];   /* the file renamed onto: path with its symbolic links followed */
+  char tmp_path[4096]; /* temporary path, beside target */
+  int slot;            /* in the table of this process's temporaries; -1 when not registered */
 } hexi_outfile;
 hexi_status hexi_outfile_open(hexi_outfile *out, const char *path, hexi_error *err);
 /* HEXI_EINPUT (message naming path) unless path can name an output file: not
- * empty, not ending in '/', not an existing directory. hexi_outfile_open checks
- * this; writers that let a library write the file call it first. */
+ * empty, not ending in '/', not an existing directory, device, FIFO or socket
+ * (renaming onto those would replace them). hexi_outfile_open checks this;
+ * writers that let a library write the file call it first. */
 hexi_status hexi_output_path_check(const char *path, hexi_error *err);
+/* hexi_output_path_check for each of the n outputs, and HEXI_EINPUT naming both
+ * when two outputs name the same file, or an output names one of the m inputs
+ * (an existing file compares by device and inode, hard and symbolic links
+ * included; a new one by its directory's real path and its name). NULL entries
+ * (options not given) and inputs that do not exist are skipped. */
+hexi_status hexi_output_paths_check(const char *const *outputs, int n, const char *const *inputs, int m,
+                                    hexi_error *err);
+/* Check that everything written reached the file (fflush, ferror, fclose), then
+ * rename the temporary into place; on a write error the temporary is removed and
+ * the old file stays. Inside a batch the rename waits for hexi_outfile_batch_end. */
 hexi_status hexi_outfile_commit(hexi_outfile *out, hexi_error *err);
 void hexi_outfile_abort(hexi_outfile *out);
+/* A command's outputs appear together or not at all: between begin and end,
+ * commits check their writes but keep the temporaries; end renames them all when
+ * st is HEXI_OK (and every commit succeeded), else removes them all. Returns st,
+ * or the error of a failed rename. Batches nest; the outermost end renames. */
+void hexi_outfile_batch_begin(void);
+hexi_status hexi_outfile_batch_end(hexi_status st, hexi_error *err);
+/* Install handlers for SIGINT, SIGTERM, SIGHUP and SIGXFSZ that remove this
+ * process's open temporaries (async-signal-safe unlink) and re-raise the signal
+ * with its default action. For main. */
+void hexi_outfile_cleanup_on_signals(void);
+/* Remove the stale temporaries of path (".<base>.tmp-<pid>" beside it, files or
+ * scratch directories of one level) whose process no longer exists. Returns how
+ * many were removed. hexi_outfile_open calls it. */
+int hexi_outfile_remove_stale(const char *path);
 /* Temporary path for libraries that write files themselves (assimp, OCCT):
  * fills tmp with "<dir>/.<base>.tmp-<pid>" for path; rename with hexi_rename. */
 void hexi_tmp_path_for(const char *path, char *tmp, size_t tmp_size);
