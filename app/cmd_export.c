@@ -93,6 +93,8 @@ int cmd_export(int argc, char **argv) {
     title = title_buf;
   }
 
+  const char *outputs[] = {output}, *inputs[] = {pos[0], mesh_path};
+  if (hexi_output_paths_check(outputs, 1, inputs, 2, &err)) return cli_report("export", &err);
   hexi_frameset set;
   hexi_frameset_init(&set);
   hexi_mesh *mesh = NULL;

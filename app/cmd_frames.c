@@ -120,6 +120,8 @@ int cmd_frames(int argc, char **argv) {
     hexi_fail(&err, HEXI_EINPUT, "give either --limb MESH or --limb-cone, not both");
     return cli_report("frames", &err);
   }
+  const char *outputs[] = {out}, *inputs[] = {files.mesh_path, files.limb_path};
+  if (hexi_output_paths_check(outputs, 1, inputs, 2, &err)) return cli_report("frames", &err);
   geom_interface_result res;
   if (geom_interface_run(&files, &opt, &res, &err) || report_frames_csv(&res.set, out, &err)) {
     rc = cli_report("frames", &err);

@@ -100,7 +100,8 @@ int cmd_id(int argc, char **argv) {
   cadin_study spec;
   study *s = NULL;
   hexi_status st = HEXI_OK;
-  for (int i = 0; i < nout && !st; i++) st = hexi_output_path_check(path[i], &err);
+  const char *inputs[] = {model_path, motion_path, loads_path};
+  st = hexi_output_paths_check(path, nout, inputs, 3, &err);
   if (!st) st = spec_of(&spec, model_path, motion_path, loads_path, lowpass, t0, t1, method_text, &err);
   if (!st) st = study_create(&spec, muscle_path ? STUDY_RUN : STUDY_ID, default_model, &s, &err);
   if (!st) st = study_run(s, &err);

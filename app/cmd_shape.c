@@ -67,6 +67,7 @@ int cmd_shape(int argc, char **argv) {
   }
   hexi_error err;
   hexi_error_clear(&err);
+  if (hexi_output_path_check(out, &err)) return cli_report("shape", &err);
   hexi_mesh *mesh = NULL;
   if (!strcmp(pos[0], "cuff")) {
     geom_cuff_shape c = {radius, has_radius_y ? radius_y : radius, distal_scale, extent, has_length ? length : 0.12,

@@ -28,6 +28,8 @@ int cmd_solve(int argc, char **argv) {
     fprintf(stderr, "hexi solve: missing -o SOLUTION.json; see 'hexi solve --help'\n");
     return 2;
   }
+  const char *outputs[] = {out_path}, *inputs[] = {pos[0]};
+  if (hexi_output_paths_check(outputs, 1, inputs, 1, &err)) return cli_report("solve", &err);
   solver_options opt = solver_options_default();
   opt.max_iter = max_iter;
   solver_criterion crit;
