@@ -106,7 +106,9 @@ int cmd_demo(int argc, char **argv) {
     }
     ndone++;
   }
-  /* Export only once every interface sampled, so bad input writes no file. */
+  /* Export only once every interface sampled, so bad input writes no file; the
+   * files appear together at the end, or none when one fails. */
+  hexi_outfile_batch_begin();
   if (rc == 0 && hexi_mkdir_p(out_dir, &err)) rc = cli_report("demo", &err);
   for (int i = 0; rc == 0 && i < ndone; i++)
     if (export_all(&res[i].set, out_dir, demo_frames[i].name, &err)) rc = cli_report("demo", &err);
@@ -134,5 +136,6 @@ int cmd_demo(int argc, char **argv) {
     }
     cli_study_set_free(&set);
   }
+  if (hexi_outfile_batch_end(rc ? HEXI_ECOMPUTE : HEXI_OK, &err) && !rc) rc = cli_report("demo", &err);
   return rc;
 }

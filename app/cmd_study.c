@@ -112,6 +112,7 @@ hexi_status cli_study_run(const char *source, study_mode mode, const char *out_d
   }
   cadin_study_free(spec);
   char dir[4200], path[4300];
+  hexi_outfile_batch_begin(); /* every variant's files and results.json appear together, or none */
   for (int k = 0; k < nv && !st; k++) {
     study *s = set->study[k];
     if (s->variants_declared) snprintf(dir, sizeof dir, "%s/%s", out_dir, s->variant.name);
@@ -127,7 +128,7 @@ hexi_status cli_study_run(const char *source, study_mode mode, const char *out_d
     snprintf(path, sizeof path, "%s/results.json", out_dir);
     st = report_results_json((const study *const *)set->study, set->seconds, nv, path, err);
   }
-  return st;
+  return hexi_outfile_batch_end(st, err);
 }
 
 int cmd_run(int argc, char **argv) { return study_command("run", STUDY_RUN, argc, argv); }

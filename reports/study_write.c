@@ -505,23 +505,17 @@ hexi_status report_study_outputs(const study *s, int n, const report_study_outpu
       st = hexi_fail(err, HEXI_EINPUT, "%s: %s needs contact elements (interfaces or ground zones)", path[i],
                      OUTPUTS[what[i]].name);
   }
+  hexi_outfile_batch_begin(); /* no file is replaced unless every one was written without error */
   for (int i = 0; i < n && !st; i++) {
     if ((st = hexi_outfile_open(&out[i], path[i], err))) break;
     open++;
     if (OUTPUTS[what[i]].write(out[i].fp, s)) st = hexi_fail(err, HEXI_ECOMPUTE, "%s: out of memory writing it", path[i]);
   }
-  int committed = 0;
   for (int i = 0; i < open; i++) {
-    if (st) {
-      hexi_outfile_abort(&out[i]);
-    } else if ((st = hexi_outfile_commit(&out[i], err)) && committed) {
-      hexi_warn("%d of the output files had already been replaced when %s failed; the others are from an earlier run",
-                committed, path[i]);
-    } else {
-      committed += !st;
-    }
+    if (st) hexi_outfile_abort(&out[i]);
+    else st = hexi_outfile_commit(&out[i], err);
   }
-  return st;
+  return hexi_outfile_batch_end(st, err);
 }
 
 hexi_status report_study_write(const study *s, const char *dir, hexi_error *err) {

@@ -1,7 +1,7 @@
 /* Outputs from the command line that must not be lost, mixed or clobbered: two outputs
  * naming one file, an output naming an input (frames, export, id, solve), a symbolic link
  * written through to its target with its mode kept, devices refused, stale temporaries of
- * dead runs removed. Each case
+ * dead runs removed, and hexi run and hexi demo writing all their files or none. Each case
  * asserts the exit code, the message and the files before and after. */
 #include "support.h"
 
@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -165,12 +166,112 @@ static void stale_temporary_removed(void **state) {
   remove(stl);
 }
 
+/* Overwrite every regular file of dir and of its sub-folders with "old"; returns how many. */
+static int mark_old(const char *dir) {
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  char path[8192];
+  int n = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    struct stat sb;
+    if (e->d_name[0] == '.') continue;
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    if (stat(path, &sb) != 0) continue;
+    if (S_ISDIR(sb.st_mode)) n += mark_old(path);
+    else if (S_ISREG(sb.st_mode)) test_write_text(path, "old"), n++;
+  }
+  closedir(d);
+  return n;
+}
+
+/* Fail unless every regular file of dir and its sub-folders holds "old" and no temporary
+ * is left; returns how many files there are. */
+static int all_old(const char *dir) {
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  char path[8192];
+  int n = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    struct stat sb;
+    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+    assert_null(strstr(e->d_name, ".tmp-"));
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    if (stat(path, &sb) != 0) continue;
+    if (S_ISDIR(sb.st_mode)) {
+      n += all_old(path);
+    } else if (S_ISREG(sb.st_mode)) {
+      assert_file_is(path, "old");
+      n++;
+    }
+  }
+  closedir(d);
+  return n;
+}
+
+/* hexi run of the knee exoskeleton study (variants CMDS, KJ, KJDS, CMKJDS, IA) over a file
+ * size limit of 1.2 MB, as a disk that fills up: the variants before CMKJDS fit, CMKJDS's
+ * muscles.json does not. Killed by SIGXFSZ while writing it, no file is replaced (not those
+ * of the variants that fitted either) and no temporary is left. */
+static void run_all_or_nothing(void **state) {
+  char b1[4096], args[16384], cmd[20000];
+  const char *dir = tmp_keep(b1, "run_full");
+  const char *study = HEXI_DATA_DIR "/examples/knee_exo/study.yaml";
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+  snprintf(args, sizeof args, "run %s -o %s --quiet", study, dir);
+  free(run_expect(args, 0, NULL));
+  int n = mark_old(dir);
+  assert_true(n >= 5 * 12 + 1);
+  fflush(NULL);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    struct rlimit rl = {1200000, 1200000};
+    setrlimit(RLIMIT_FSIZE, &rl);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(HEXI_EXE, "hexi", "run", study, "-o", dir, "--quiet", (char *)NULL);
+    _exit(127);
+  }
+  int status;
+  assert_int_equal(waitpid(pid, &status, 0), pid);
+  assert_true(WIFSIGNALED(status));
+  assert_int_equal(WTERMSIG(status), SIGXFSZ);
+  assert_int_equal(all_old(dir), n);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+/* hexi demo into a folder where one output is blocked (a directory in its place): exit 2
+ * naming it, and none of the other files written. */
+static void demo_all_or_nothing(void **state) {
+  char b1[4096], b2[8192], args[16384], cmd[20000];
+  const char *dir = tmp_keep(b1, "demo_blocked");
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+  snprintf(b2, sizeof b2, "%s/seat.any", dir);
+  assert_int_equal(hexi_mkdir_p(b2, &(hexi_error){0}), HEXI_OK);
+  snprintf(args, sizeof args, "demo -o %s --quiet", dir);
+  free(run_expect(args, 2, "seat.any: is a directory"));
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  int n = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+  closedir(d);
+  assert_int_equal(n, 1); /* only the blocking seat.any */
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(id_two_outputs_one_file),
       cmocka_unit_test(output_is_an_input),
       cmocka_unit_test(links_modes_devices),
       cmocka_unit_test(stale_temporary_removed),
+      cmocka_unit_test(run_all_or_nothing),
+      cmocka_unit_test(demo_all_or_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
