@@ -117,6 +117,10 @@ void hexi_outfile_cleanup_on_signals(void);
  * scratch directories of one level) whose process no longer exists. Returns how
  * many were removed. hexi_outfile_open calls it. */
 int hexi_outfile_remove_stale(const char *path);
+/* The file an output at path replaces: path with its symbolic links followed (the
+ * last link's target even when that does not exist yet). For writers that let a
+ * library write the file; hexi_outfile_open does this itself. */
+hexi_status hexi_output_target(const char *path, char *target, size_t size, hexi_error *err);
 /* Temporary path for libraries that write files themselves (assimp, OCCT):
  * fills tmp with "<dir>/.<base>.tmp-<pid>" for path; rename with hexi_rename. */
 void hexi_tmp_path_for(const char *path, char *tmp, size_t tmp_size);

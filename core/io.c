@@ -139,7 +139,7 @@ int hexi_outfile_remove_stale(const char *path) {
 
 /* path with its symbolic links followed (up to 40), the last one's target even
  * when it does not exist yet. */
-static hexi_status follow_links(const char *path, char *target, size_t size, hexi_error *err) {
+hexi_status hexi_output_target(const char *path, char *target, size_t size, hexi_error *err) {
   char cur[4096], link[4096], dir[4096];
   if (snprintf(cur, sizeof cur, "%s", path) >= (int)sizeof cur) return hexi_fail(err, HEXI_EINPUT, "%s: output path too long", path);
   for (int hop = 0; hop < 40; hop++) {
@@ -201,7 +201,7 @@ static void file_id_of(const char *path, file_id *id) {
   }
   hexi_error ignored;
   hexi_error_clear(&ignored);
-  if (follow_links(path, target, sizeof target, &ignored)) snprintf(target, sizeof target, "%s", path);
+  if (hexi_output_target(path, target, sizeof target, &ignored)) snprintf(target, sizeof target, "%s", path);
   const char *base = split_path(target, dir, sizeof dir);
   if (realpath(*dir ? dir : ".", real)) snprintf(id->name, sizeof id->name, "%s/%s", real, base);
   else snprintf(id->name, sizeof id->name, "%s", target);
@@ -247,7 +247,7 @@ hexi_status hexi_outfile_open(hexi_outfile *out, const char *path, hexi_error *e
   if (strlen(path) + 32 >= sizeof out->path)
     return hexi_fail(err, HEXI_EINPUT, "%s: output path too long", path);
   snprintf(out->path, sizeof out->path, "%s", path);
-  if (follow_links(path, out->target, sizeof out->target, err)) return err->status;
+  if (hexi_output_target(path, out->target, sizeof out->target, err)) return err->status;
   if (strlen(out->target) + 32 >= sizeof out->target)
     return hexi_fail(err, HEXI_EINPUT, "%s: output path too long", path);
   hexi_tmp_path_for(out->target, out->tmp_path, sizeof out->tmp_path);

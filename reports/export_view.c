@@ -258,24 +258,31 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
   /* assimp writes the file itself (and for .gltf a .bin next to it, named after
    * the file): export into a scratch directory under the final base name, then
    * move every file it wrote into place. */
-  char tmpdir[4096], tmpfile[8192];
-  hexi_tmp_path_for(path, tmpdir, sizeof tmpdir);
-  hexi_status st = HEXI_OK;
+  char tmpdir[4096], tmpfile[8192], target[4096];
+  hexi_status st = hexi_output_target(path, target, sizeof target, err);
+  if (st) {
+    view_scene_free(&v);
+    return st;
+  }
+  hexi_outfile_remove_stale(target); /* left by runs that died */
+  hexi_tmp_path_for(target, tmpdir, sizeof tmpdir);
   if (mkdir(tmpdir, 0777) != 0) {
     st = hexi_fail(err, HEXI_EINPUT, "%s: cannot create a scratch directory next to the output (%s); check that the "
                    "directory exists and is writable", path, strerror(errno));
     view_scene_free(&v);
     return st;
   }
-  snprintf(tmpfile, sizeof tmpfile, "%s/%s", tmpdir, export_basename(path));
+  snprintf(tmpfile, sizeof tmpfile, "%s/%s", tmpdir, export_basename(target));
   if (aiExportScene(&v.scene, format_id, tmpfile, 0) != aiReturn_SUCCESS) {
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: assimp could not export the scene as %s: %s", path, format_id,
                    aiGetErrorString());
     goto done;
   }
   char dir[4096];
-  const char *base = export_basename(path);
-  snprintf(dir, sizeof dir, "%.*s", (int)(base - path), path);
+  const char *base = export_basename(target); /* beside a symbolic link's target */
+  snprintf(dir, sizeof dir, "%.*s", (int)(base - target), target);
+  struct stat old;
+  int had_old = stat(target, &old) == 0;
   DIR *d = opendir(tmpdir);
   if (!d) {
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: cannot read the scratch directory %s", path, tmpdir);
@@ -287,6 +294,7 @@ hexi_status report_frames_view(const hexi_frameset *set, const hexi_mesh *surfac
     char from[8192], to[8192];
     snprintf(from, sizeof from, "%s/%s", tmpdir, e->d_name);
     snprintf(to, sizeof to, "%s%s", dir, e->d_name);
+    if (had_old && !strcmp(e->d_name, base)) chmod(from, old.st_mode & 07777); /* keep the old file's mode */
     st = hexi_rename(from, to, err);
   }
   closedir(d);

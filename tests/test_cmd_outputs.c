@@ -148,6 +148,43 @@ static void links_modes_devices(void **state) {
   assert_true(S_ISCHR(sb.st_mode));
 }
 
+/* hexi export to a viewing format (assimp writes the file in a scratch folder): through a
+ * symbolic link to its target with the mode kept, and a dead run's scratch folder removed. */
+static void export_view_through_link(void **state) {
+  char b1[4096], b2[4096], b3[4096], b4[4096], stale[4096], args[16384];
+  const char *stl = tmp_keep(b1, "view.stl"), *csv = tmp_keep(b2, "view.csv"), *target = tmp_keep(b3, "view-target.ply"),
+             *link = tmp_keep(b4, "view-link.ply");
+  snprintf(args, sizeof args, "shape cuff -o %s", stl);
+  free(run_expect(args, 0, NULL));
+  snprintf(args, sizeof args, "frames %s --cuff -o %s", stl, csv);
+  free(run_expect(args, 0, NULL));
+  remove(link);
+  test_write_text(target, "old");
+  assert_int_equal(chmod(target, 0640), 0);
+  assert_int_equal(symlink(strrchr(target, '/') + 1, link), 0);
+  fflush(NULL);
+  pid_t dead = fork();
+  assert_true(dead >= 0);
+  if (dead == 0) _exit(0);
+  assert_int_equal(waitpid(dead, NULL, 0), dead);
+  snprintf(stale, sizeof stale, "%s/.%s.tmp-%ld", HEXI_TEST_TMP, strrchr(target, '/') + 1, (long)dead);
+  assert_int_equal(mkdir(stale, 0755), 0);
+  snprintf(args, sizeof args, "export %s -o %s", csv, link);
+  free(run_expect(args, 0, NULL));
+  struct stat sb;
+  assert_int_equal(lstat(link, &sb), 0);
+  assert_true(S_ISLNK(sb.st_mode));
+  assert_int_equal(stat(target, &sb), 0);
+  assert_int_equal(sb.st_mode & 07777, 0640);
+  char *text = test_read_file(target, NULL);
+  assert_non_null(text);
+  assert_int_equal(strncmp(text, "ply", 3), 0);
+  free(text);
+  assert_false(test_file_exists(stale));
+  assert_int_equal(temporaries_of(target) + temporaries_of(link), 0);
+  remove(link), remove(target), remove(stl), remove(csv);
+}
+
 /* A temporary left by a run that died is removed by the next run writing that output. */
 static void stale_temporary_removed(void **state) {
   char b1[4096], stale[4096], args[16384];
@@ -270,6 +307,7 @@ int main(void) {
       cmocka_unit_test(output_is_an_input),
       cmocka_unit_test(links_modes_devices),
       cmocka_unit_test(stale_temporary_removed),
+      cmocka_unit_test(export_view_through_link),
       cmocka_unit_test(run_all_or_nothing),
       cmocka_unit_test(demo_all_or_nothing),
   };
