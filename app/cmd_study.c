@@ -109,6 +109,7 @@ hexi_status cli_study_run(const char *source, study_mode mode, const char *out_d
   }
   cadin_study_free(spec);
   char dir[4200], path[4300];
+  hexi_outfile_batch_begin(); /* every variant's files and results.json appear together, or none */
   for (int k = 0; k < nv && !st; k++) {
     study *s = set->study[k];
     if (s->variants_declared) snprintf(dir, sizeof dir, "%s/%s", out_dir, s->variant.name);
@@ -133,6 +134,7 @@ hexi_status cli_study_run(const char *source, study_mode mode, const char *out_d
     total += set->study[k]->nframe;
     if (!first && set->study[k]->nnot_optimal) first = set->study[k]->variant.name;
   }
+  st = hexi_outfile_batch_end(st, err);
   if (!st && bad)
     st = hexi_fail(err, HEXI_ECOMPUTE, "%s: %d of %d frames were not solved to optimality%s%s; the results are written "
                    "(status and method per frame in muscles.csv) but those frames' forces are not the recruitment's "
