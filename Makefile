@@ -12,7 +12,7 @@ BUILD    ?= build
 CMAKEOPT := -DCMAKE_BUILD_TYPE=Release
 endif
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test test-san demo bench clean
 
 all: build
 
@@ -31,12 +31,18 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# Every test again under AddressSanitizer and UndefinedBehaviorSanitizer (build-san/, Debug);
+# CI runs it after `make test`.
+test-san:
+	@$(MAKE) test SANITIZE=1
+
 demo: build
 	@$(BUILD)/hexi demo -o out/demo
 
 bench: build
 	@$(BUILD)/hexi bench frames --json
 	@$(BUILD)/hexi bench recruit --json
+	@$(BUILD)/hexi bench interface --json
 
 clean:
 	rm -rf build build-san
