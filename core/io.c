@@ -173,8 +173,8 @@ hexi_status hexi_output_path_check(const char *path, hexi_error *err) {
   if (len == 0) return hexi_fail(err, HEXI_EINPUT, "the output file name is empty; give a file name");
   int exists = stat(path, &sb) == 0;
   if (path[len - 1] == '/' || (exists && S_ISDIR(sb.st_mode)))
-    return hexi_fail(err, HEXI_EINPUT, "%s: is a directory, not an output file; give a file name (e.g. %s%sframes.csv)",
-                     path, path, path[len - 1] == '/' ? "" : "/");
+    return hexi_fail(err, HEXI_EINPUT, "%s: is a directory, not an output file; give the path of a file in it "
+                     "(%s%sNAME with the extension the command's help gives)", path, path, path[len - 1] == '/' ? "" : "/");
   if (exists && !S_ISREG(sb.st_mode))
     return hexi_fail(err, HEXI_EINPUT, "%s: is %s, not a regular file; hexi writes outputs to a temporary file and "
                      "renames it into place, which would replace it: give a regular file's path",

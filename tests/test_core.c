@@ -99,6 +99,8 @@ static void outputs_must_be_regular_files(void **state) {
   hexi_error_clear(&err);
   assert_int_equal(hexi_output_path_check(HEXI_TEST_TMP, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "is a directory"));
+  assert_null(strstr(err.msg, "frames.csv")); /* the hint names no other command's file */
+  assert_non_null(strstr(err.msg, "give the path of a file in it"));
 }
 
 /* Two outputs naming one file, or an output naming an input, are refused naming both. */
