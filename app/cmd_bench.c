@@ -55,6 +55,11 @@ static int bench_recruit_cmd(int argc, char **argv) {
     fprintf(stderr, "hexi bench recruit: --frames and --repeat must be >= 1; see 'hexi bench recruit --help'\n");
     return 2;
   }
+  if (seen_max_n && !problem && bo.max_n < 100) {
+    fprintf(stderr, "hexi bench recruit: --max-n must be >= 100, the smallest problem's n (got %d); see 'hexi bench "
+            "recruit --help'\n", bo.max_n);
+    return 2;
+  }
   hexi_error err;
   hexi_error_clear(&err);
   if (problem) {

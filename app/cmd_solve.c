@@ -28,6 +28,10 @@ int cmd_solve(int argc, char **argv) {
     fprintf(stderr, "hexi solve: missing -o SOLUTION.json; see 'hexi solve --help'\n");
     return 2;
   }
+  if (max_iter < 1) {
+    fprintf(stderr, "hexi solve: --max-iter must be >= 1 (got %d); see 'hexi solve --help'\n", max_iter);
+    return 2;
+  }
   solver_options opt = solver_options_default();
   opt.max_iter = max_iter;
   solver_criterion crit;
@@ -45,6 +49,9 @@ int cmd_solve(int argc, char **argv) {
   if (hexi_outfile_open(&out, out_path, &err)) goto fail;
   if (solver_result_write_json(&res, out.fp, &err)) {
     hexi_outfile_abort(&out);
+    char msg[sizeof err.msg];
+    snprintf(msg, sizeof msg, "%s", err.msg);
+    hexi_fail(&err, err.status, "%s: %s", out_path, msg);
     goto fail;
   }
   if (hexi_outfile_commit(&out, &err)) goto fail;

@@ -20,6 +20,119 @@ static void line_col(const char *text, const char *pos, int *line, int *col) {
   }
 }
 
+/* Offsets of the object keys of a JSON text that cJSON has parsed, in document order: a key,
+ * then the keys inside its value (the order of a pre-order walk of cJSON's tree, whose nodes
+ * keep no position). Returns the count, or -1 when out of memory or nested too deeply to follow
+ * (cJSON refuses deeper nesting anyway). */
+static long key_offsets(const char *text, long **out) {
+  enum { DEPTH = 1100 };
+  char in_obj[DEPTH], want_key[DEPTH];
+  int depth = 0;
+  long n = 0, cap = 64;
+  long *off = malloc(sizeof(long) * (size_t)cap);
+  if (!off) return -1;
+  for (const char *c = text; *c; c++) {
+    if (*c == '{' || *c == '[') {
+      if (++depth >= DEPTH) goto fail;
+      in_obj[depth] = want_key[depth] = *c == '{';
+    } else if (*c == '}' || *c == ']') {
+      if (depth > 0) depth--;
+    } else if (*c == ',') {
+      if (depth > 0 && in_obj[depth]) want_key[depth] = 1;
+    } else if (*c == '"') {
+      if (depth > 0 && in_obj[depth] && want_key[depth]) {
+        if (n == cap) {
+          long *more = realloc(off, sizeof(long) * (size_t)(cap * 2));
+          if (!more) goto fail;
+          off = more;
+          cap *= 2;
+        }
+        off[n++] = c - text;
+        want_key[depth] = 0;
+      }
+      for (c++; *c && *c != '"'; c++)
+        if (*c == '\\' && c[1]) c++;
+      if (!*c) break;
+    }
+  }
+  *out = off;
+  return n;
+fail:
+  free(off);
+  return -1;
+}
+
+/* The keys of a problem in document order, for the check of unknown and duplicate keys. */
+typedef struct {
+  const char *text, *src;
+  const long *off; /* key offsets (key_offsets); NULL when unknown */
+  long noff, k;    /* their count; the index of the next key */
+} key_walk;
+
+static long count_keys(const cJSON *v) {
+  long n = 0;
+  for (const cJSON *c = v->child; c; c = c->next) n += (cJSON_IsObject(v) ? 1 : 0) + count_keys(c);
+  return n;
+}
+
+/* "SRC:LINE:COL" of key index k in buf (just "SRC" when its position is unknown); without src,
+ * "line LINE, column COL" ("an unknown place"). */
+static const char *key_where(const key_walk *w, long k, const char *src, char *buf, size_t size) {
+  int line, col;
+  if (!w->off || k < 0 || k >= w->noff) {
+    snprintf(buf, size, "%s", src ? src : "an unknown place");
+  } else {
+    line_col(w->text, w->text + w->off[k], &line, &col);
+    if (src) snprintf(buf, size, "%s:%d:%d", src, line, col);
+    else snprintf(buf, size, "line %d, column %d", line, col);
+  }
+  return buf;
+}
+
+static const char *const ROOT_KEYS[] = {"m", "n", "d", "columns", "criterion", NULL};
+static const char *const COLUMN_KEYS[] = {"name", "kind", "strength", "upper", "rows", "vals", NULL};
+static const char *const CRITERION_KEYS[] = {"type", "power", NULL};
+
+/* Every key of obj (described as what) one of allowed and none twice; the keys of the problem's
+ * columns and criterion are checked the same way on the way down. */
+static hexi_status check_keys(key_walk *w, const cJSON *obj, const char *what, const char *const *allowed,
+                              hexi_error *err) {
+  char at[1200], first[64];
+  for (const cJSON *c = obj->child; c; c = c->next) {
+    long k = w->k++;
+    int a = 0;
+    while (allowed[a] && strcmp(allowed[a], c->string)) a++;
+    if (!allowed[a]) {
+      char list[160] = "";
+      for (int b = 0; allowed[b]; b++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s\"%s\"", b ? ", " : "", allowed[b]);
+      return hexi_fail(err, HEXI_EINPUT, "%s: unknown key \"%s\" in %s; its keys are %s (docs/solver.md)",
+                       key_where(w, k, w->src, at, sizeof at), c->string, what, list);
+    }
+    long kb = k;
+    for (const cJSON *b = c->prev; b && b != obj->child->prev; b = b->prev) {
+      kb -= 1 + count_keys(b);
+      if (!strcmp(b->string, c->string))
+        return hexi_fail(err, HEXI_EINPUT, "%s: duplicate key \"%s\" in %s (first at %s); keep one",
+                         key_where(w, k, w->src, at, sizeof at), c->string, what, key_where(w, kb, NULL, first, sizeof first));
+    }
+    if (allowed == ROOT_KEYS && !strcmp(c->string, "columns") && cJSON_IsArray(c)) {
+      int i = 0;
+      for (const cJSON *e = c->child; e; e = e->next, i++) {
+        char col[32];
+        snprintf(col, sizeof col, "column %d", i);
+        if (!cJSON_IsObject(e)) w->k += count_keys(e);
+        else if (check_keys(w, e, col, COLUMN_KEYS, err)) return HEXI_EINPUT;
+      }
+    } else if (allowed == ROOT_KEYS && !strcmp(c->string, "criterion") && cJSON_IsObject(c)) {
+      if (check_keys(w, c, "the criterion", CRITERION_KEYS, err)) return HEXI_EINPUT;
+    } else {
+      w->k += count_keys(c);
+    }
+  }
+  return HEXI_OK;
+}
+
 static hexi_status get_int(const cJSON *obj, const char *key, const char *src, const char *where, int *out,
                            hexi_error *err) {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
@@ -84,6 +197,12 @@ static hexi_status parse_doc(const cJSON *root, const char *src, solver_problem 
   if (nnz > 2147483647L) return hexi_fail(err, HEXI_EINPUT, "%s: too many entries (%ld)", src, nnz);
   solver_problem *p = solver_problem_create(m, n, (int)nnz);
   if (!p) return hexi_fail(err, HEXI_ECOMPUTE, "out of memory for a problem of %d x %d with %ld entries", m, n, nnz);
+  /* the column (+1) that last used each row, for duplicate rows within a column */
+  int *row_col = calloc((size_t)m, sizeof(int));
+  if (!row_col) {
+    solver_problem_destroy(p);
+    return hexi_fail(err, HEXI_ECOMPUTE, "out of memory for a problem of %d x %d", m, n);
+  }
   char what[160];
   int j = 0;
   const cJSON *v;
@@ -153,6 +272,12 @@ static hexi_status parse_doc(const cJSON *root, const char *src, solver_problem 
         hexi_fail(err, HEXI_EINPUT, "%s: %s = %g is not a row index in [0, %d)", src, what, rv, m);
         goto bad;
       }
+      if (row_col[(int)rv] == i + 1) {
+        hexi_fail(err, HEXI_EINPUT, "%s: %s = %d appears twice in the column; give each row once (add the values)",
+                  src, what, (int)rv);
+        goto bad;
+      }
+      row_col[(int)rv] = i + 1;
       p->row[k] = (int)rv;
       snprintf(what, sizeof what, "column %d '%s': vals[%d]", i, nm, q);
       if (get_number(x, src, what, &p->val[k], err)) goto bad;
@@ -163,9 +288,11 @@ static hexi_status parse_doc(const cJSON *root, const char *src, solver_problem 
   const cJSON *crit = cJSON_GetObjectItemCaseSensitive(root, "criterion");
   if (crit && parse_criterion(crit, src, &p->criterion, err)) goto bad;
   if (solver_problem_check(p, err)) goto bad;
+  free(row_col);
   *out = p;
   return HEXI_OK;
 bad:
+  free(row_col);
   solver_problem_destroy(p);
   return err && err->status ? err->status : HEXI_EINPUT;
 }
@@ -182,7 +309,16 @@ hexi_status solver_problem_parse_json(const char *text, const char *source, solv
     return hexi_fail(err, HEXI_EINPUT, "%s:%d:%d: malformed JSON near here; fix the syntax (numbers must be finite, "
                      "no trailing commas)", source, line, col);
   }
-  hexi_status st = parse_doc(root, source, prob, err);
+  hexi_status st = HEXI_OK;
+  if (cJSON_IsObject(root)) {
+    long *off = NULL;
+    key_walk w = {text, source, NULL, 0, 0};
+    w.noff = key_offsets(text, &off);
+    w.off = w.noff >= 0 ? off : NULL;
+    st = check_keys(&w, root, "the problem", ROOT_KEYS, err);
+    free(off);
+  }
+  if (!st) st = parse_doc(root, source, prob, err);
   cJSON_Delete(root);
   return st;
 }
@@ -297,7 +433,7 @@ hexi_status solver_problem_write_json(const solver_problem *p, const char *path,
   st = solver_problem_print_json(p, out.fp, err);
   if (st) {
     hexi_outfile_abort(&out);
-    return st;
+    return hexi_fail(err, st, "%s: writing the problem JSON failed", path);
   }
   return hexi_outfile_commit(&out, err);
 }

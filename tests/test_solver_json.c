@@ -53,8 +53,12 @@ static void round_trip_every_field(void **state) {
   p->upper[5] = 1e-300;
   p->strength[4] = 0;
   p->strength[6] = 1.0 / 3.0;
-  /* an empty unilateral column: its entries go to the column before */
-  p->col_start[8] = p->col_start[9];
+  /* an empty unilateral column: its entries dropped (the capacity nnz stays) */
+  int drop = p->col_start[9] - p->col_start[8];
+  memmove(p->row + p->col_start[8], p->row + p->col_start[9], sizeof(int) * (size_t)(p->col_start[p->n] - p->col_start[9]));
+  memmove(p->val + p->col_start[8], p->val + p->col_start[9],
+          sizeof(double) * (size_t)(p->col_start[p->n] - p->col_start[9]));
+  for (int i = 9; i <= p->n; i++) p->col_start[i] -= drop;
   free(p->name[1]);
   p->name[1] = strdup("quote \" backslash \\ tab \t newline \n bell \a, m\xc3\xbcscle \xe2\x86\x92 ok");
   free(p->name[3]);
@@ -266,6 +270,38 @@ static void bad_input(void **state) {
              NULL, "power");
   expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--criterion poly:1", "power");
   expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--solver simplex", "simplex");
+  /* unknown keys, with their line and column, at every level */
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "],\n \"criterion\": {\"type\": "
+             "\"polynomial\",\n   \"pwr\": 4}}",
+             NULL, ":3:4: unknown key \"pwr\" in the criterion");
+  expect_bad("{\"m\": 2, \"n\": 1,\n \"D\": [1, 2], \"d\": [1, 2], \"columns\": [" COL_OK "]}", NULL,
+             ":2:2: unknown key \"D\" in the problem");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [\n{\"name\": {\"rows\": 1}, \"strength\": 5, "
+             "\"rows\": [0], \"vals\": [1], \"val\": 2}]}",
+             NULL, ":2:64: unknown key \"val\" in column 0");
+  /* duplicate keys, both places named */
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2],\n \"columns\": [" COL_OK "],\n \"m\": 3}", NULL,
+             ":3:2: duplicate key \"m\" in the problem (first at line 1, column 2)");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"strength\": 5, \"rows\": [0],\n"
+             "\"vals\": [1], \"strength\": 6}]}",
+             NULL, ":2:14: duplicate key \"strength\" in column 0 (first at line 1, column 44)");
+  /* a row twice in a column */
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [{\"strength\":5,\"rows\":[1,0,1],"
+             "\"vals\":[1,2,3]}]}",
+             NULL, "rows[2] = 1 appears twice");
+  /* options out of range name the option */
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--max-iter -5",
+             "--max-iter must be >= 1 (got -5)");
+  expect_bad("{\"m\": 2, \"n\": 1, \"d\": [1, 2], \"columns\": [" COL_OK "]}", "--max-iter 0", "--max-iter");
+}
+
+/* `hexi bench recruit --max-n` below the smallest problem: exit 2 naming the option. */
+static void bench_bad_max_n(void **state) {
+  const char *log = test_tmp("bench-bad.log");
+  assert_int_equal(test_run_hexi("bench recruit --max-n -1", log), 2);
+  char *msg = test_read_file(log, NULL);
+  if (!strstr(msg, "--max-n must be >= 100") || !strstr(msg, "got -1")) fail_msg("message '%s'", msg);
+  free(msg);
 }
 
 /* An infeasible problem from the command line: exit 1, the solution file names the row. */
@@ -315,6 +351,7 @@ int main(void) {
       cmocka_unit_test(bad_input),
       cmocka_unit_test(cli_infeasible),
       cmocka_unit_test(bench_json),
+      cmocka_unit_test(bench_bad_max_n),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
