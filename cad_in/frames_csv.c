@@ -58,7 +58,23 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
                    col_names[0]);
     goto done;
   }
-  int nf = split(line, field);
+  /* a UTF-8 byte order mark (spreadsheets write one) is not part of the first name */
+  char *head = line;
+  if (!strncmp(head, "\xef\xbb\xbf", 3)) head += 3;
+  int nf = split(head, field);
+  if (nf < 0) {
+    st = hexi_fail(err, HEXI_EINPUT, "%s:1: more than %d columns in the header; is this a frames CSV written by "
+                   "'hexi frames'?", path, MAX_FIELDS);
+    goto done;
+  }
+  for (int k = 1; k < nf; k++)
+    for (int q = 0; q < k; q++)
+      if (!strcmp(field[k], field[q])) {
+        st = hexi_fail(err, HEXI_EINPUT, "%s:1: column '%s' appears twice in the header (columns %d and %d); "
+                       "keep one", path, field[k], q + 1, k + 1);
+        goto done;
+      }
+  int nhead = nf;
   for (int c = 0; c < NCOL; c++) {
     where[c] = -1;
     for (int k = 0; k < nf; k++)
@@ -74,16 +90,16 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
     lineno++;
     if (line[0] == '\n' || line[0] == '\r' || line[0] == '\0') continue;
     nf = split(line, field);
+    if (nf != nhead) {
+      st = hexi_fail(err, HEXI_EINPUT, "%s:%ld: %s%d fields where the header has %d; check the commas of this row",
+                     path, lineno, nf < 0 ? "more than " : "", nf < 0 ? MAX_FIELDS : nf, nhead);
+      goto done;
+    }
     hexi_frame f;
     memset(&f, 0, sizeof f);
     int ncol = has_nodes ? NCOL : COL_H;
     for (int c = 0; c < ncol; c++) {
       int k = where[c];
-      if (k >= nf) {
-        st = hexi_fail(err, HEXI_EINPUT, "%s:%ld: only %d columns; column '%s' is missing", path, lineno, nf,
-                       col_names[c]);
-        goto done;
-      }
       const char *s = field[k];
       if (c == COL_NAME) {
         if (!*s || strlen(s) >= sizeof f.name) {

@@ -696,6 +696,40 @@ static void bad_input_exits_2_and_leaves_nothing(void **state) {
   free(text);
   set.frame[2].n[0] -= 1e-3;
   write_csv(&set, csv);
+  /* a column twice (the last would win), a row with a field too many or too few: the header's
+   * positions or the row's line named; a UTF-8 byte order mark is skipped */
+  text = test_read_file(csv, NULL);
+  const char *bad_csv = test_tmp("bad-fields.csv");
+  char *edited = malloc(strlen(text) + 16);
+  snprintf(args, sizeof args, "%s -o %s", bad_csv, out);
+  for (int e = 0; e < 4; e++) {
+    strcpy(edited, text);
+    char *eol = edited;
+    for (int k = 0; k < e; k++) eol = strchr(eol, '\n') + 1;
+    eol = strchr(eol, '\n');
+    if (e == 0) memcpy(strstr(edited, ",oz,"), ",ox,", 4);
+    if (e == 2) memmove(eol + 2, eol, strlen(eol) + 1), memcpy(eol, ",1", 2);
+    if (e == 3) *strrchr(edited, ',') = '\0'; /* the last row (line 5) loses its last field */
+    if (e == 1) memmove(edited + 3, edited, strlen(edited) + 1), memcpy(edited, "\xef\xbb\xbf", 3);
+    test_write_text(bad_csv, edited);
+    remove(out);
+    int rc = run_export(args, log);
+    msg = test_read_file(log, NULL);
+    const char *needle[] = {"bad-fields.csv:1: column 'ox' appears twice in the header (columns 5 and 7)", NULL,
+                            "bad-fields.csv:3: 18 fields where the header has 17",
+                            "bad-fields.csv:5: 16 fields where the header has 17"};
+    if (e == 1) {
+      if (rc != 0) fail_msg("a CSV with a byte order mark: exit %d: %s", rc, msg);
+      assert_true(test_file_exists(out));
+      remove(out);
+    } else {
+      if (rc != 2 || !strstr(msg, needle[e])) fail_msg("exit %d, message '%s', expected '%s'", rc, msg, needle[e]);
+      assert_false(test_file_exists(out));
+    }
+    free(msg);
+  }
+  free(edited);
+  free(text);
   /* unknown format, unknown extension, bad glyph, no -o, a mesh that does not exist */
   snprintf(args, sizeof args, "%s -o %s --format dwg", csv, out);
   assert_int_equal(run_export(args, NULL), 2);
