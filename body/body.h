@@ -768,9 +768,11 @@ hexi_status body_motion_columns(const body_model *model, cadin_motion *motion, c
                                   hexi_error *err);
 /* Warn once per coordinate whose filtered values in frames (columns col, as from
  * body_motion_columns) leave its range in the model, naming source, the values reached and
- * the range (deg or m). The numbers are still computed: the model may only be less valid there. */
+ * the range (deg or m). The numbers are still computed: the model may only be less valid there.
+ * no_in_degrees: the motion's header had no inDegrees line (read as radians, OpenSim's default);
+ * a rotational coordinate beyond 2 pi then gets a hint that the numbers look like degrees. */
 void body_motion_warn_ranges(const body_model *model, const body_motion_frames *frames, const int *col,
-                               const char *source);
+                               const char *source, int no_in_degrees);
 
 /* The tibia's long axis in its body frame (OpenSim's gait models: body y, along the shank,
  * pointing up), for body_axial_compression. */

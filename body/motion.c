@@ -23,7 +23,8 @@ hexi_status body_motion_columns(const body_model *m, cadin_motion *mo, const int
   return HEXI_OK;
 }
 
-void body_motion_warn_ranges(const body_model *m, const body_motion_frames *fr, const int *col, const char *source) {
+void body_motion_warn_ranges(const body_model *m, const body_motion_frames *fr, const int *col, const char *source,
+                             int no_in_degrees) {
   for (int c = 0; c < m->ncoord; c++) {
     if (col[c] < 0) continue;
     double lo = INFINITY, hi = -INFINITY;
@@ -36,8 +37,12 @@ void body_motion_warn_ranges(const body_model *m, const body_motion_frames *fr, 
     if (lo >= range[0] && hi <= range[1]) continue;
     int rot = m->coord_motion[c] != BODY_TRANSLATIONAL;
     double s = rot ? 180.0 / HEXI_PI : 1.0;
-    hexi_warn("%s: coordinate '%s' reaches %.4g .. %.4g %s, outside its range %.4g .. %.4g %s in the model", source,
-              m->coord_name[c], lo * s, hi * s, rot ? "deg" : "m", range[0] * s, range[1] * s, rot ? "deg" : "m");
+    /* a full turn and more, read as radians: the numbers are most likely degrees */
+    int looks_deg = no_in_degrees && rot && fmax(fabs(lo), fabs(hi)) > 2 * HEXI_PI;
+    hexi_warn("%s: coordinate '%s' reaches %.4g .. %.4g %s, outside its range %.4g .. %.4g %s in the model%s", source,
+              m->coord_name[c], lo * s, hi * s, rot ? "deg" : "m", range[0] * s, range[1] * s, rot ? "deg" : "m",
+              looks_deg ? "; the file has no inDegrees line, so its angles are read as radians (OpenSim's default), "
+                          "but these look like degrees: add inDegrees=yes to its header" : "");
   }
 }
 

@@ -251,6 +251,7 @@ typedef struct cadin_motion {
                           The reader cannot know which columns are rotational (the model does):
                           the caller converts with cadin_motion_to_radians. 0 for inDegrees=no
                           or when the key is absent (OpenSim's default is no). */
+  int in_degrees_given; /* 1 when the header has an inDegrees line at all */
   int version;         /* header `version` key, 0 when absent */
   int nrow;            /* number of rows (>= 2) */
   int ncol;            /* number of data columns, time excluded */

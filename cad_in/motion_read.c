@@ -94,6 +94,7 @@ hexi_status cadin_motion_read(const char *path, cadin_motion **out, hexi_error *
     char *key, *val;
     if (!header_key(s, &key, &val)) continue;
     if (!strcmp(key, "inDegrees")) {
+      m->in_degrees_given = 1;
       if (!strcasecmp(val, "yes")) m->in_degrees = 1;
       else if (!strcasecmp(val, "no")) m->in_degrees = 0;
       else {

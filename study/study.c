@@ -375,7 +375,7 @@ static hexi_status frames(study *s, const cadin_study *sp, double *q0, const int
   double lowpass = isnan(sp->lowpass_hz) ? BODY_MOTION_LOWPASS_HZ : sp->lowpass_hz;
   if (!st) st = body_motion_frames_make(mo, times, n, lowpass, &fr, err);
   if (!st) {
-    body_motion_warn_ranges(m, &fr, col, sp->motion);
+    body_motion_warn_ranges(m, &fr, col, sp->motion, !mo->in_degrees_given);
     s->lowpass_hz = fr.lowpass_hz;
     st = frame_arrays(s, n, err);
   }

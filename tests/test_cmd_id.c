@@ -340,8 +340,29 @@ static void id_range_warning(void **state) {
   char *msg = test_read_file(log, &len);
   assert_non_null(msg);
   assert_non_null(strstr(msg, "coordinate 'knee_angle_r' reaches 30 .. 30 deg, outside its range"));
+  assert_null(strstr(msg, "inDegrees"));
   free(msg);
   assert_true(test_file_exists(out));
+  /* the same numbers without the inDegrees line: radians (OpenSim's default), 30 rad = 1719 deg,
+   * and a hint that they look like degrees; with inDegrees=no said outright, no hint */
+  for (int said = 1; said >= 0; said--) {
+    char *hdr = strstr(text, said ? "inDegrees=yes\n" : "inDegrees=no \n");
+    if (said) memcpy(hdr, "inDegrees=no \n", 14);
+    else memmove(hdr, hdr + 14, strlen(hdr + 14) + 1);
+    test_write_text(mot, text);
+    remove(out);
+    assert_int_equal(test_run_hexi(args, log), 0);
+    msg = test_read_file(log, NULL);
+    assert_non_null(strstr(msg, "coordinate 'knee_angle_r' reaches 1719 .. 1719 deg, outside its range"));
+    if (said) {
+      assert_null(strstr(msg, "look like degrees"));
+    } else if (!strstr(msg, "has no inDegrees line, so its angles are read as radians (OpenSim's default), but "
+                       "these look like degrees: add inDegrees=yes")) {
+      fail_msg("no hint in '%s'", msg);
+    }
+    free(msg);
+    assert_true(test_file_exists(out));
+  }
 }
 
 int main(void) {
