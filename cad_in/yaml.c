@@ -126,12 +126,55 @@ hexi_status cadin_yaml_items(cadin_yaml *c, struct fy_node *root, const char *ke
   return HEXI_OK;
 }
 
-/* Parse the file; on a syntax error, the first message libfyaml collected. */
+/* The documents of the file, counted from the parser's events: -1 when they stop at a syntax
+ * error (the document load reports it), else the count (up to 2), with *line2 the 1-based
+ * line where the second starts. */
+static int count_documents(const char *path, struct fy_diag *diag, int *line2) {
+  struct fy_parse_cfg cfg = {NULL, FYPCF_QUIET, NULL, diag};
+  struct fy_parser *fyp = fy_parser_create(&cfg);
+  if (!fyp) return -1;
+  int ndoc = -1;
+  if (!fy_parser_set_input_file(fyp, path)) {
+    int n = 0;
+    struct fy_event *e;
+    while (!*line2 && (e = fy_parser_parse(fyp))) {
+      enum fy_event_type t = e->type;
+      if (t == FYET_DOCUMENT_START) n++;
+      /* an implicit start (after '...') has no mark of its own: the line of its first node */
+      const struct fy_mark *m = n == 2 ? fy_event_start_mark(e) : NULL;
+      if (m) *line2 = m->line + 1;
+      fy_parser_event_free(fyp, e);
+      if (t == FYET_STREAM_END) break;
+    }
+    if (!fy_parser_get_stream_error(fyp)) ndoc = n;
+  }
+  fy_parser_destroy(fyp);
+  return ndoc;
+}
+
+/* Parse the file; on a syntax error, the first message libfyaml collected. A file with no
+ * document (empty, or comments only) and one with a second document are errors too. */
 struct fy_document *cadin_yaml_parse(const char *path, hexi_error *err) {
   struct fy_diag_cfg dcfg;
   fy_diag_cfg_default(&dcfg);
   struct fy_diag *diag = fy_diag_create(&dcfg);
   if (diag) fy_diag_set_collect_errors(diag, true);
+  int line2 = 0, ndoc = count_documents(path, diag, &line2);
+  if (ndoc == 0 || ndoc == 2) {
+    if (ndoc == 0)
+      hexi_fail(err, HEXI_EINPUT, "%s: empty: no YAML keys in the file (only blank lines or comments); write its "
+                "keys (see the docs and data/examples)", path);
+    else
+      hexi_fail(err, HEXI_EINPUT, "%s:%d: a second YAML document starts here; the file holds one document: remove "
+                "the '---' (or '...') line and merge or delete what follows", path, line2);
+    if (diag) fy_diag_destroy(diag);
+    return NULL;
+  }
+  if (diag) {
+    fy_diag_destroy(diag);
+    diag = fy_diag_create(&dcfg);
+    if (diag) fy_diag_set_collect_errors(diag, true);
+  }
   struct fy_parse_cfg cfg = {NULL, FYPCF_QUIET, NULL, diag};
   struct fy_document *doc = fy_document_build_from_file(&cfg, path);
   if (!doc) {

@@ -203,6 +203,7 @@ static void reader_errors(void **state) {
            KNEE_EXO);
   read_bad(text, 6, "'twist' is not one of");
   read_bad("exoskeleton:\n  file: missing_exo.urdf\n", 2, "exoskeleton file: file 'missing_exo.urdf' not found");
+  read_bad("name: x\n...\n# a second one\nname: y\n", 4, "a second YAML document starts here");
 }
 
 /* ---------------------------------------------------------------- contact keys */

@@ -189,6 +189,26 @@ static void bad_study_writes_nothing(void **state) {
   text = test_read_file(log, &len);
   assert_non_null(strstr(text, "no body 'hand_r'"));
   free(text);
+  /* an empty study, and one of comments only: a clear message, not libfyaml's internal one */
+  const char *empty[] = {"", "# nothing yet\n\n"};
+  for (int e = 0; e < 2; e++) {
+    test_write_text(study, empty[e]);
+    snprintf(args, sizeof args, "run %s -o %s", study, dir);
+    assert_int_equal(test_run_hexi(args, log), 2);
+    assert_false(test_file_exists(dir));
+    text = test_read_file(log, &len);
+    snprintf(where, sizeof where, "%s: empty: no YAML keys in the file", study);
+    if (!strstr(text, where) || strstr(text, "fy_parse")) fail_msg("message '%s'", text);
+    free(text);
+  }
+  /* a second document: the line where it starts */
+  test_write_text(study, "name: a\nposture: {knee_angle_r: -60}\n---\nname: b\n");
+  assert_int_equal(test_run_hexi(args, log), 2);
+  assert_false(test_file_exists(dir));
+  text = test_read_file(log, &len);
+  snprintf(where, sizeof where, "%s:3: a second YAML document starts here", study);
+  if (!strstr(text, where)) fail_msg("message '%s'", text);
+  free(text);
 }
 
 int main(void) {
