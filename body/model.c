@@ -13,6 +13,9 @@
 /* Relative tolerance on the symmetry of an inertia and on its eigenvalues being
  * non-negative (OpenSim files carry 6 numbers, so only definiteness can be wrong). */
 #define INERTIA_TOL 1e-12
+/* How far (relative to the trace) the triangle inequality of the principal moments may be
+ * broken: room for numbers rounded to a few digits in the file. */
+#define INERTIA_TRIANGLE_TOL 1e-3
 /* Shortest joint axis accepted before normalising (the file's own unit). */
 #define AXIS_MIN_LENGTH 1e-12
 
@@ -122,6 +125,23 @@ static int inertia_matrix(const double in[6], double I[9]) {
   return hexi_m3_det(I) >= -tol * tr;
 }
 
+/* The principal moments of I (from inertia_matrix) obey the triangle inequality, each at most
+ * the sum of the other two: the second moments of the mass, tr(I)/2 - I, are positive
+ * semi-definite (principal minors, with a tolerance relative to the trace). */
+static int inertia_triangle(const double I[9]) {
+  double tr = I[0] + I[4] + I[8], h = tr / 2, t = INERTIA_TRIANGLE_TOL;
+  double J[9];
+  for (int i = 0; i < 9; i++) J[i] = -I[i];
+  J[0] += h;
+  J[4] += h;
+  J[8] += h;
+  if (J[0] < -t * tr || J[4] < -t * tr || J[8] < -t * tr) return 0;
+  if (J[0] * J[4] - J[1] * J[1] < -t * tr * tr || J[0] * J[8] - J[2] * J[2] < -t * tr * tr ||
+      J[4] * J[8] - J[5] * J[5] < -t * tr * tr)
+    return 0;
+  return hexi_m3_det(J) >= -t * tr * tr * tr;
+}
+
 static hexi_status compile_bodies(compiler *c) {
   const cadin_osim_model *s = c->spec;
   body_model *m = c->m;
@@ -136,6 +156,12 @@ static hexi_status compile_bodies(compiler *c) {
     hexi_v3_copy(m->body_com + 3 * (b + 1), sb->mass_center);
     if (!inertia_matrix(sb->inertia, m->body_inertia + 9 * (b + 1)))
       return fail_line(c, sb->line, "body '%s': inertia %g %g %g %g %g %g kg m^2 is not positive semi-definite",
+                       sb->name, sb->inertia[0], sb->inertia[1], sb->inertia[2], sb->inertia[3], sb->inertia[4],
+                       sb->inertia[5]);
+    if (!inertia_triangle(m->body_inertia + 9 * (b + 1)))
+      return fail_line(c, sb->line, "body '%s': inertia %g %g %g %g %g %g kg m^2 breaks the triangle inequality (a "
+                       "principal moment exceeds the sum of the other two): no rigid body has it; check the numbers "
+                       "(Ixx Iyy Izz Ixy Ixz Iyz, about the mass centre)",
                        sb->name, sb->inertia[0], sb->inertia[1], sb->inertia[2], sb->inertia[3], sb->inertia[4],
                        sb->inertia[5]);
     m->body_joint[b + 1] = -1;

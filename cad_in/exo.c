@@ -12,6 +12,9 @@
 /* Inertia entries that differ from their transpose by more than this fraction
  * of the largest entry make the tensor non-symmetric. */
 #define INERTIA_SYM_RTOL 1e-9
+/* How far (relative to the largest) a principal moment may exceed the sum of the other two
+ * before the inertia is refused: room for exported numbers rounded to a few digits. */
+#define INERTIA_TRIANGLE_RTOL 1e-3
 
 void cadin_pose_identity(cadin_pose *pose) {
   memset(pose->p, 0, sizeof pose->p);
@@ -131,6 +134,14 @@ static hexi_status check_segment(const cadin_exo *exo, const cadin_exo_segment *
                      "%s: %s '%s': inertia about the mass centre is not positive definite (principal moments %g, %g, %g kg*m^2); "
                      "check the exported inertia and its reference point",
                      where(exo, s->line, w, sizeof w), kind, s->name, ev[0], ev[1], ev[2]);
+  /* the moments of any mass distribution obey the triangle inequality: each is at most the sum
+   * of the other two (equal for a flat plate) */
+  if (ev[2] > (ev[0] + ev[1]) + INERTIA_TRIANGLE_RTOL * ev[2])
+    return hexi_fail(err, HEXI_EINPUT,
+                     "%s: %s '%s': principal moments of inertia %g, %g, %g kg*m^2 break the triangle inequality "
+                     "(%g > %g + %g): no rigid body has them; check the exported inertia (its unit, and that it is "
+                     "about the mass centre)",
+                     where(exo, s->line, w, sizeof w), kind, s->name, ev[0], ev[1], ev[2], ev[2], ev[0], ev[1]);
   return HEXI_OK;
 }
 

@@ -28,7 +28,7 @@ static const char *LINK =
     "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
     "<OpenSimDocument Version=\"40000\"><Model name=\"link\"><gravity>0 -9.81 0</gravity>\n"
     "<BodySet name=\"bodyset\"><objects>\n"
-    "<Body name=\"link1\"><mass>2</mass><mass_center>0.25 0 0</mass_center><inertia>0.01 0.01 0.05 0 0 0</inertia></Body>\n"
+    "<Body name=\"link1\"><mass>2</mass><mass_center>0.25 0 0</mass_center><inertia>0.01 0.05 0.05 0 0 0</inertia></Body>\n"
     "</objects></BodySet>\n"
     "<JointSet name=\"jointset\"><objects>\n"
     "<PinJoint name=\"shoulder\"><socket_parent_frame>ground_offset</socket_parent_frame><socket_child_frame>/bodyset/link1</socket_child_frame>\n"

@@ -407,6 +407,18 @@ static void compile_errors(void **state) {
   assert_non_null(strstr(err.msg, "inertia.osim:3:"));
   assert_non_null(strstr(err.msg, "positive semi-definite"));
   cadin_osim_free(spec);
+  spec = NULL;
+  /* positive definite, but 5 > 1 + 1: the triangle inequality of the principal moments */
+  char tri[2048];
+  snprintf(tri, sizeof tri, "%s", two_parents);
+  memcpy(strstr(tri, "1 1 1 2 0 0"), "1 1 5 0 0 0", 11);
+  hexi_error_clear(&err);
+  assert_int_equal(cadin_osim_read_memory(tri, strlen(tri), "inertia.osim", &spec, &err), HEXI_OK);
+  assert_int_equal(body_model_compile(spec, &m, &err), HEXI_EINPUT);
+  assert_null(m);
+  assert_non_null(strstr(err.msg, "inertia.osim:3:"));
+  assert_non_null(strstr(err.msg, "body 'b': inertia 1 1 5 0 0 0 kg m^2 breaks the triangle inequality"));
+  cadin_osim_free(spec);
 }
 
 int main(void) {

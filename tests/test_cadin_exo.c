@@ -415,6 +415,10 @@ static void test_yaml_errors(void **state) {
   read_fails(write_yaml("mass.yaml", "0", "0.01", mesh, "revolute", "b", "5", "b", "tension: 10"), "mass.yaml:3:", "'a'");
   read_fails(write_yaml("pd.yaml", "1", "-0.01", mesh, "revolute", "b", "5", "b", "tension: 10"), "pd.yaml:3:",
              "positive definite");
+  read_fails(write_yaml("tri.yaml", "1", "0.03", mesh, "revolute", "b", "5", "b", "tension: 10"), "tri.yaml:3:",
+             "segment 'a': principal moments of inertia 0.01, 0.01, 0.03 kg*m^2 break the triangle inequality");
+  /* a flat plate (0.02 = 0.01 + 0.01) is fine */
+  cadin_exo_free(read_ok(write_yaml("plate.yaml", "1", "0.02", mesh, "revolute", "b", "5", "b", "tension: 10")));
   read_fails(write_yaml("mesh.yaml", "1", "0.01", "nothere.stl", "revolute", "b", "5", "b", "tension: 10"), "mesh.yaml:10:",
              "nothere.stl");
   read_fails(write_yaml("type.yaml", "1", "0.01", mesh, "ball", "b", "5", "b", "tension: 10"), "type.yaml:12:", "ball");
