@@ -88,6 +88,21 @@ int cmd_frames(int argc, char **argv) {
     fprintf(stderr, "hexi frames: --grid '%s' must be ROWSxCOLS with both positive, e.g. 40x20\n", grid);
     return 2;
   }
+  /* each option that must be positive, named with the value given */
+  const struct {
+    const char *name;
+    double value;
+  } positive[] = {{"--spacing", opt.spacing},
+                  {"--every", opt.every_deg},
+                  {"--max-gap", opt.max_gap},
+                  {"--limb-aspect", opt.limb_cone.aspect},
+                  {"--threads", opt.nthread}};
+  for (size_t k = 0; k < sizeof positive / sizeof positive[0]; k++)
+    if (!(positive[k].value > 0)) {
+      fprintf(stderr, "hexi frames: %s %g must be positive; see 'hexi frames --help'\n", positive[k].name,
+              positive[k].value);
+      return 2;
+    }
   if (cuff && (has_grid || opt.has_cell || has_up)) {
     fprintf(stderr, "hexi frames: --grid, --cell and --up are for --seat\n");
     return 2;

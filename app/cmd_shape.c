@@ -108,6 +108,13 @@ int cmd_shape(int argc, char **argv) {
     fprintf(stderr, "hexi shape: unknown shape '%s'; use cuff, seat or limb\n", pos[0]);
     return 2;
   }
+  char ext[16];
+  if (strcmp(hexi_path_ext(out, ext, sizeof ext), "stl")) {
+    fprintf(stderr, "hexi shape: -o %s: hexi shape writes STL only; name the file .stl (a mesh tool such as "
+            "MeshLab or Blender converts it to other formats)\n", out);
+    hexi_mesh_free(mesh);
+    return 2;
+  }
   if (report_mesh_stl(mesh, out, stl_unit, &err)) {
     hexi_mesh_free(mesh);
     return cli_report("shape", &err);

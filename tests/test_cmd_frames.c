@@ -198,7 +198,17 @@ static void bad_input(void **state) {
   snprintf(args, sizeof args, "frames '%s' --cuff --axis 0,0,0,0,0,0 -o '%s'", stl, csv);
   run_bad(args, "direction", csv);
   snprintf(args, sizeof args, "frames '%s' --cuff --every 0 -o '%s'", stl, csv);
-  run_bad(args, "must be positive", csv);
+  run_bad(args, "--every 0 must be positive", csv);
+  /* each option named alone, with its value */
+  const char *positive[][2] = {{"--spacing -0.01", "--spacing -0.01 must be positive"},
+                               {"--max-gap 0", "--max-gap 0 must be positive"},
+                               {"--limb-aspect -2", "--limb-aspect -2 must be positive"},
+                               {"--threads 0", "--threads 0 must be positive"},
+                               {"--spacing nan", "--spacing"}};
+  for (int k = 0; k < 5; k++) {
+    snprintf(args, sizeof args, "frames '%s' --cuff %s -o '%s'", stl, positive[k][0], csv);
+    run_bad(args, positive[k][1], csv);
+  }
   snprintf(args, sizeof args, "frames '%s' --cuff --every 400 -o '%s'", stl, csv);
   run_bad(args, "more than a full turn", csv);
   /* NaN coordinates */
@@ -239,6 +249,11 @@ static void bad_input(void **state) {
   run_bad(args, "unknown shape", csv);
   snprintf(args, sizeof args, "shape cuff --extent 400 -o '%s'", csv);
   run_bad(args, "extent", csv);
+  /* an output not named .stl: refused (it used to get an STL whatever its name) */
+  char b6[4096];
+  const char *obj = tmp_keep(b6, "s.obj");
+  snprintf(args, sizeof args, "shape cuff -o '%s'", obj);
+  run_bad(args, "hexi shape writes STL only; name the file .stl", obj);
   assert_int_equal(test_run_hexi("frames --help", NULL), 0);
   assert_int_equal(test_run_hexi("shape --help", NULL), 0);
   assert_int_equal(test_run_hexi("bench --help", NULL), 0);
