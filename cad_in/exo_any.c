@@ -407,10 +407,11 @@ static hexi_status body(any_ctx *c, obj_kind kind, const char *name, const scope
   } else if (kind == OBJ_STL) {
     cadin_exo_mesh *m = &exo->segment[sc.seg].mesh[exo->segment[sc.seg].nmesh - 1];
     if (!m->file[0]) return fail_at(c, line, "AnyDrawSTL without FileName");
-    if (!cadin_file_exists(m->file)) {
+    const char *bad = cadin_file_problem(m->file);
+    if (bad) {
       char msg[4400];
-      snprintf(msg, sizeof msg, "segment '%s': STL file '%s' not found (FileName is taken relative to the .any file)",
-               exo->segment[sc.seg].name, m->file);
+      snprintf(msg, sizeof msg, "segment '%s': STL file '%s' %s (FileName is taken relative to the .any file)",
+               exo->segment[sc.seg].name, m->file, bad);
       return fail_at(c, line, msg);
     }
   }

@@ -130,10 +130,12 @@ static hexi_status read_meshes(urdf_ctx *c, xmlNode *link, cadin_exo_segment *s,
     if ((st = cadin_exo_grow((void **)&s->mesh, &cap, s->nmesh + 1, sizeof *s->mesh, c->err))) return st;
     cadin_exo_mesh *m = &s->mesh[s->nmesh++];
     resolve_mesh(c->path, fname, m->file, sizeof m->file);
-    if (!m->file[0] || !cadin_file_exists(m->file))
-      return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: link '%s': mesh file '%s' not found%s%s; export the meshes with the URDF",
-                       c->path, (int)xmlGetLineNo(mesh), s->name, fname, m->file[0] ? " (looked for " : " (package not found",
-                       m->file[0] ? m->file : ")");
+    const char *bad = m->file[0] ? cadin_file_problem(m->file) : "not found";
+    if (bad)
+      return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: link '%s': mesh file '%s' %s%s%s%s; export the meshes with the URDF",
+                       c->path, (int)xmlGetLineNo(mesh), s->name, fname, bad,
+                       m->file[0] ? " (looked for " : " (package not found", m->file[0] ? m->file : ")",
+                       m->file[0] ? ")" : "");
     snprintf(m->unit, sizeof m->unit, "m");
     m->scale[0] = m->scale[1] = m->scale[2] = 1.0;
     if ((st = attr_numbers(c, mesh, "scale", 3, m->scale))) return st;

@@ -17,9 +17,11 @@ static hexi_status read_mesh(cadin_yaml *c, struct fy_node *n, cadin_exo_segment
   hexi_status st;
   char name[4096];
   if ((st = cadin_yaml_keys(c, n, "mesh", k)) || (st = cadin_yaml_string(c, cadin_yaml_get(n, "file"), "file", name, sizeof name))) return st;
-  if (cadin_path_relative_to(c->path, name, m->file, sizeof m->file) || !cadin_file_exists(m->file))
-    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: segment '%s': mesh file '%s' not found (looked for %s; relative to this file)",
-                     c->path, cadin_yaml_line(n), s->name, name, m->file);
+  int too_long = cadin_path_relative_to(c->path, name, m->file, sizeof m->file);
+  const char *bad = too_long ? "not found" : cadin_file_problem(m->file);
+  if (bad)
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: segment '%s': mesh file '%s' %s (looked for %s; relative to this file)",
+                     c->path, cadin_yaml_line(n), s->name, name, bad, m->file);
   m->unit[0] = '\0';
   if (cadin_yaml_get(n, "unit")) {
     if ((st = cadin_yaml_string(c, cadin_yaml_get(n, "unit"), "unit", m->unit, sizeof m->unit))) return st;
@@ -142,9 +144,10 @@ static hexi_status read_cable(cadin_yaml *c, struct fy_node *n, cadin_exo_cable 
   if ((st = cadin_yaml_string(c, tf, "tension_file", name, sizeof name))) return st;
   if (cadin_path_relative_to(c->path, name, cb->tension_file, sizeof cb->tension_file))
     return cadin_yaml_bad(c, tf, "tension_file '%.200s' is too long%s", name, "");
-  if (!cadin_file_exists(cb->tension_file))
-    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: cable '%s': tension_file '%s' not found (looked for %s; relative to this file)",
-                     c->path, cadin_yaml_line(tf), cb->name, name, cb->tension_file);
+  const char *bad = cadin_file_problem(cb->tension_file);
+  if (bad)
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: cable '%s': tension_file '%s' %s (looked for %s; relative to this file)",
+                     c->path, cadin_yaml_line(tf), cb->name, name, bad, cb->tension_file);
   hexi_error csv_err;
   hexi_error_clear(&csv_err);
   if ((st = cadin_tension_csv_read(cb->tension_file, &cb->nsample, &cb->time, &cb->force, &csv_err)))
@@ -155,7 +158,8 @@ static hexi_status read_cable(cadin_yaml *c, struct fy_node *n, cadin_exo_cable 
 
 hexi_status cadin_exo_read_yaml(const char *path, cadin_exo **out, hexi_error *err) {
   *out = NULL;
-  if (!cadin_file_exists(path)) return hexi_fail(err, HEXI_EINPUT, "%s: exoskeleton file not found", path);
+  const char *bad = cadin_file_problem(path);
+  if (bad) return hexi_fail(err, HEXI_EINPUT, "%s: exoskeleton file %s", path, bad);
   struct fy_document *doc = cadin_yaml_parse(path, err);
   if (!doc) return HEXI_EINPUT;
   static const char *const k[] = {"name", "length_unit", "segments", "joints", "frames", "cables", NULL};

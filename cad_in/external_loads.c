@@ -65,9 +65,11 @@ hexi_status cadin_external_loads_read(const char *path, cadin_external_loads **o
                    path, (int)xmlGetLineNo(el));
     goto done;
   }
-  if (cadin_path_relative_to(path, buf, l->datafile, sizeof l->datafile) || !cadin_file_exists(l->datafile)) {
-    st = hexi_fail(err, HEXI_EINPUT, "%s:%d: <datafile> '%s' not found (looked for %s; it is taken relative to this file)",
-                   path, (int)xmlGetLineNo(cadin_xml_child(el, "datafile")), buf, l->datafile);
+  const char *bad =
+      cadin_path_relative_to(path, buf, l->datafile, sizeof l->datafile) ? "not found" : cadin_file_problem(l->datafile);
+  if (bad) {
+    st = hexi_fail(err, HEXI_EINPUT, "%s:%d: <datafile> '%s' %s (looked for %s; it is taken relative to this file)",
+                   path, (int)xmlGetLineNo(cadin_xml_child(el, "datafile")), buf, bad, l->datafile);
     goto done;
   }
   char lp[64];

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 void cadin_motion_free(cadin_motion *m) {
   if (!m) return;
@@ -70,6 +71,10 @@ static hexi_status grow(cadin_motion *m, int *cap, int need, hexi_error *err) {
 
 hexi_status cadin_motion_read(const char *path, cadin_motion **out, hexi_error *err) {
   *out = NULL;
+  /* a folder opens, then reads as nothing; a pipe may stream a motion, so only folders are refused */
+  struct stat sb;
+  if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+    return hexi_fail(err, HEXI_EINPUT, "%s: motion file is a directory, not a file", path);
   FILE *fp = fopen(path, "r");
   if (!fp) return hexi_fail(err, HEXI_EINPUT, "%s: cannot open motion file (%s)", path, strerror(errno));
   cadin_motion *m = calloc(1, sizeof *m);

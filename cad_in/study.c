@@ -23,9 +23,10 @@ hexi_status cadin_study_file_key(cadin_yaml *c, struct fy_node *n, const char *k
   hexi_status st = cadin_yaml_string(c, n, key, name, sizeof name);
   if (st) return st;
   if (cadin_path_relative_to(c->path, name, out, size)) return cadin_yaml_bad(c, n, "'%s': path '%.200s' is too long", key, name);
-  if (!cadin_file_exists(out))
-    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: %s: file '%s' not found (looked for %s; paths are relative to the study file)",
-                     c->path, cadin_yaml_line(n), key, name, out);
+  const char *bad = cadin_file_problem(out);
+  if (bad)
+    return hexi_fail(c->err, HEXI_EINPUT, "%s:%d: %s: file '%s' %s (looked for %s; paths are relative to the study file)",
+                     c->path, cadin_yaml_line(n), key, name, bad, out);
   return HEXI_OK;
 }
 
@@ -319,7 +320,8 @@ hexi_status cadin_study_read(const char *path, cadin_study **out, hexi_error *er
                                   "loads", "exoskeleton", "recruitment", "interfaces", "ground", "variants",
                                   "contact", "cases", NULL};
   *out = NULL;
-  if (!cadin_file_exists(path)) return hexi_fail(err, HEXI_EINPUT, "%s: study file not found", path);
+  const char *bad = cadin_file_problem(path);
+  if (bad) return hexi_fail(err, HEXI_EINPUT, "%s: study file %s", path, bad);
   struct fy_document *doc = cadin_yaml_parse(path, err);
   if (!doc) return HEXI_EINPUT;
   cadin_yaml c = {path, 1.0, err};

@@ -68,3 +68,11 @@ int cadin_file_exists(const char *path) {
   struct stat sb;
   return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
 }
+
+const char *cadin_file_problem(const char *path) {
+  struct stat sb;
+  if (stat(path, &sb) != 0) return "not found";
+  if (S_ISDIR(sb.st_mode)) return "is a directory, not a file";
+  if (!S_ISREG(sb.st_mode)) return "is not a regular file (a device, pipe or socket)";
+  return NULL;
+}

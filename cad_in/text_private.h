@@ -20,5 +20,9 @@ int cadin_parse_double(const char *s, double *x);
 int cadin_path_relative_to(const char *base, const char *name, char *out, size_t out_size);
 /* 1 when path names an existing regular file. */
 int cadin_file_exists(const char *path);
+/* NULL when path names an existing regular file, else what is wrong with it for a message
+ * "<file> <what>": "not found", "is a directory, not a file" or "is not a regular file (a
+ * device, pipe or socket)". */
+const char *cadin_file_problem(const char *path);
 
 #endif

@@ -24,8 +24,9 @@ static void keep_first_error(void *user, xmlErrorPtr e) {
 }
 
 xmlDoc *cadin_xml_parse(const char *path, const char *text, size_t len, const char *what, hexi_error *err) {
-  if (!text && !cadin_file_exists(path)) {
-    hexi_fail(err, HEXI_EINPUT, "%s: %s file not found", path, what);
+  const char *bad = text ? NULL : cadin_file_problem(path);
+  if (bad) {
+    hexi_fail(err, HEXI_EINPUT, "%s: %s file %s", path, what, bad);
     return NULL;
   }
   xmlParserCtxt *ctx = xmlNewParserCtxt();

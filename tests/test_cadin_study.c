@@ -204,6 +204,8 @@ static void reader_errors(void **state) {
   read_bad(text, 6, "'twist' is not one of");
   read_bad("exoskeleton:\n  file: missing_exo.urdf\n", 2, "exoskeleton file: file 'missing_exo.urdf' not found");
   read_bad("name: x\n...\n# a second one\nname: y\n", 4, "a second YAML document starts here");
+  read_bad("name: x\nmotion:\n  file: /\n", 3, "motion file: file '/' is a directory, not a file");
+  read_bad("name: x\nmotion:\n  file: /dev/null\n", 3, "is not a regular file");
 }
 
 /* ---------------------------------------------------------------- contact keys */

@@ -46,6 +46,16 @@ static void cli_model_info(void **state) {
   text = test_read_file(txt, NULL);
   assert_non_null(strstr(text, "bad.osim:4:"));
   free(text);
+  /* a folder and a device are not "not found" */
+  const char *notfile[][2] = {{HEXI_TEST_TMP, "OpenSim model file is a directory, not a file"},
+                              {"/dev/null", "/dev/null: OpenSim model file is not a regular file"}};
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, "model-info '%s'", notfile[k][0]);
+    assert_int_equal(test_run_hexi(args, txt), 2);
+    text = test_read_file(txt, NULL);
+    if (!strstr(text, notfile[k][1])) fail_msg("message '%s'", text);
+    free(text);
+  }
 }
 
 static void test_command(void **state) {

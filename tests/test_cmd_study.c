@@ -201,6 +201,18 @@ static void bad_study_writes_nothing(void **state) {
     if (!strstr(text, where) || strstr(text, "fy_parse")) fail_msg("message '%s'", text);
     free(text);
   }
+  /* a folder or a device given as the study */
+  const char *notfile[][2] = {{HEXI_TEST_TMP, "study file is a directory, not a file"},
+                              {"/dev/null", "/dev/null: study file is not a regular file"}};
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, "run '%s' -o %s", notfile[k][0], dir);
+    assert_int_equal(test_run_hexi(args, log), 2);
+    assert_false(test_file_exists(dir));
+    text = test_read_file(log, &len);
+    if (!strstr(text, notfile[k][1])) fail_msg("message '%s'", text);
+    free(text);
+  }
+  snprintf(args, sizeof args, "run %s -o %s", study, dir);
   /* a second document: the line where it starts */
   test_write_text(study, "name: a\nposture: {knee_angle_r: -60}\n---\nname: b\n");
   assert_int_equal(test_run_hexi(args, log), 2);
