@@ -417,6 +417,10 @@ static void test_yaml_errors(void **state) {
              "positive definite");
   read_fails(write_yaml("tri.yaml", "1", "0.03", mesh, "revolute", "b", "5", "b", "tension: 10"), "tri.yaml:3:",
              "segment 'a': principal moments of inertia 0.01, 0.01, 0.03 kg*m^2 break the triangle inequality");
+  /* one YAML document, not none */
+  read_fails(write_tmp("twodoc.yaml", "name: t\nsegments: []\n---\nname: u\n"), "twodoc.yaml:3:",
+             "a second YAML document starts here");
+  read_fails(write_tmp("emptyexo.yaml", "# to do\n"), "emptyexo.yaml: empty: no YAML keys", NULL);
   /* a flat plate (0.02 = 0.01 + 0.01) is fine */
   cadin_exo_free(read_ok(write_yaml("plate.yaml", "1", "0.02", mesh, "revolute", "b", "5", "b", "tension: 10")));
   read_fails(write_yaml("mesh.yaml", "1", "0.01", "nothere.stl", "revolute", "b", "5", "b", "tension: 10"), "mesh.yaml:10:",
