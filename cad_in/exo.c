@@ -210,6 +210,25 @@ hexi_status cadin_exo_validate(cadin_exo *exo, hexi_error *err) {
                          where(exo, exo->joint[i].line, w, sizeof w), exo->joint[i].child, exo->joint[k].name,
                          exo->joint[i].name);
   }
+  /* a cycle of joints (each segment the child of one joint, every one of them a parent too): walking
+   * up from any segment must end at a root within njoint steps */
+  for (int i = 0; i < exo->njoint; i++) {
+    int seg = exo->joint[i].parent_id, steps = 0;
+    for (int up = 1; up && steps <= exo->njoint; steps++) {
+      up = 0;
+      for (int k = 0; k < exo->njoint; k++)
+        if (exo->joint[k].child_id == seg) {
+          seg = exo->joint[k].parent_id;
+          up = 1;
+          break;
+        }
+    }
+    if (steps > exo->njoint)
+      return hexi_fail(err, HEXI_EINPUT, "%s: joint '%s' is in a closed loop of joints (segment '%s' is its own "
+                       "ancestor): joints must form a tree with a root segment that is no joint's child; tie the loop "
+                       "with the study's attachments instead", where(exo, exo->joint[i].line, w, sizeof w),
+                       exo->joint[i].name, exo->joint[i].parent);
+  }
   for (int i = 0; i < exo->nframe; i++) {
     cadin_exo_frame *f = &exo->frame[i];
     if ((f->segment_id = cadin_exo_segment_find(exo, f->segment)) < 0)

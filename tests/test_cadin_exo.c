@@ -436,6 +436,16 @@ static void test_yaml_errors(void **state) {
              "tensoin");
   read_fails(write_yaml("both.yaml", "1", "0.01", mesh, "revolute", "b", "5", "b", "tension: 1\n    tension_file: x.csv"),
              "both.yaml:14:", "exactly one");
+  /* Two joints each other's parent: a closed loop, named at the exoskeleton file's line (it was blamed on
+   * the human model's). */
+  read_fails(write_tmp("loop.yaml",
+                       "name: loop\nsegments:\n"
+                       "  - {name: a, mass: 1, com: [0, 0, 0], inertia: {ixx: 0.01, iyy: 0.01, izz: 0.01}}\n"
+                       "  - {name: b, mass: 1, com: [0, 0, 0], inertia: {ixx: 0.01, iyy: 0.01, izz: 0.01}}\n"
+                       "joints:\n"
+                       "  - {name: j1, type: revolute, parent: a, child: b, axis: [0, 1, 0]}\n"
+                       "  - {name: j2, type: revolute, parent: b, child: a, axis: [0, 1, 0]}\n"),
+             "loop.yaml:6:", "joint 'j1' is in a closed loop of joints");
   /* Two joints with the same child: not a tree. */
   read_fails(write_tmp("tree.yaml",
                        "segments:\n"
