@@ -357,10 +357,16 @@ hexi_status geom_cuff_frames(const geom_scene *scene, const geom_cuff_options *o
     return hexi_fail(err, HEXI_EINPUT, "%s: no ray from the axis meets the surface (all %d lines missed); the axis "
                      "must run inside the cuff: check the cuff axis, or have it fitted", m->source, c.nline);
   }
-  if (total + set->nframe > 2000000000LL) {
+  if (total + set->nframe > GEOM_MAX_FRAMES) {
     free(c.line);
-    return hexi_fail(err, HEXI_EINPUT, "%lld frames are too many; use a larger frame spacing or cuff line step", total);
+    return hexi_fail(err, HEXI_EINPUT, "%s: a frame spacing of %g m on %d lines gives %lld frames, more than %d; give "
+                     "a spacing in m (a cuff's frames are 10-20 mm apart: 0.018) or a larger line step", m->source,
+                     opt->spacing, c.nline, total, GEOM_MAX_FRAMES);
   }
+  if (total > GEOM_WARN_FRAMES)
+    hexi_warn("%s: %lld frames (spacing %g m, %d lines) take about %.1f GB and a while to sample; a cuff's frames are "
+              "usually 10-20 mm apart", m->source, total, opt->spacing, c.nline,
+              (double)total * sizeof(hexi_frame) / 1e9);
   if (geom_frameset_reserve(set, set->nframe + (int)total, err)) {
     free(c.line);
     return err->status;

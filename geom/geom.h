@@ -392,6 +392,10 @@ typedef enum geom_interface_kind {
 #define GEOM_INTERFACE_SPACING 0.018     /* cuff frame spacing along a line; seat square cell, m */
 #define GEOM_INTERFACE_MAX_TILT_DEG 60.0 /* steepest load-bearing seat surface, deg */
 #define GEOM_INTERFACE_MAX_GAP 0.02      /* largest gap to the limb before a frame is reported, m */
+/* Sampling that would make more frames than GEOM_MAX_FRAMES is refused (a spacing or grid typed in
+ * the wrong unit: 1e-9 m); above GEOM_WARN_FRAMES it is warned with the memory it takes. */
+#define GEOM_MAX_FRAMES 10000000
+#define GEOM_WARN_FRAMES 1000000
 /* Frames named in one warning before "... and N more". */
 #define GEOM_INTERFACE_WARN_NAMES 20
 

@@ -111,8 +111,12 @@ hexi_status geom_seat_frames(const geom_scene *scene, const geom_seat_options *o
     if (c.cols < 1) c.cols = 1;
   }
   if ((double)c.rows * c.cols > SEAT_MAX_CELLS)
-    return hexi_fail(err, HEXI_EINPUT, "a seat grid of %d x %d is too large (at most %d cells)", c.rows, c.cols,
-                     SEAT_MAX_CELLS);
+    return hexi_fail(err, HEXI_EINPUT, "a seat grid of %d x %d is too large (at most %d cells); a pressure mat has tens "
+                     "of rows and columns (40 x 20), and a cell size is in m", c.rows, c.cols, SEAT_MAX_CELLS);
+  if ((double)c.rows * c.cols > GEOM_WARN_FRAMES)
+    hexi_warn("%s: a seat grid of %d x %d is %.3g cells: about %.1f GB of frames and a while to sample; a pressure mat "
+              "has tens of rows and columns (40 x 20)", m->source, c.rows, c.cols, (double)c.rows * c.cols,
+              (double)c.rows * c.cols * sizeof(hexi_frame) / 1e9);
   c.cos_tilt = cos(opt->max_tilt_deg * GEOM_DEG);
   int ncell = c.rows * c.cols;
   if (geom_frameset_reserve(set, set->nframe + ncell, err)) return err->status;

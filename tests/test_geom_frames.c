@@ -575,6 +575,14 @@ static void bad_meshes(void **state) {
   assert_int_equal(geom_cuff_frames(s, &o, &set, &st, &err), HEXI_EINPUT);
   assert_non_null(strstr(err.msg, "runs across the cuff"));
   assert_int_equal(set.nframe, 0);
+  /* a spacing in the wrong unit (1e-9 m): refused before any frame is made, saying how many it would be */
+  hexi_v3_set(o.axis.d, 0, 0, -1);
+  o.spacing = 1e-9;
+  hexi_error_clear(&err);
+  assert_int_equal(geom_cuff_frames(s, &o, &set, &st, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, "a frame spacing of 1e-09 m on 24 lines gives"));
+  assert_non_null(strstr(err.msg, "more than 10000000"));
+  assert_int_equal(set.nframe, 0);
   hexi_frameset_free(&set);
   geom_scene_destroy(s);
   hexi_mesh_free(cyl);
