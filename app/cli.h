@@ -33,6 +33,9 @@ typedef struct cli_opt {
 #define CLI_OPT_JSON(dest, help) {"json", CLI_FLAG, (dest), 0, NULL, NULL, "off", (help)}
 #define CLI_OPT_THREADS(dest, defval) {"threads", CLI_INT, (dest), 0, "N", NULL, (defval), "threads for sampling"}
 
+/* hexi solve --solver ipopt warns above this many unknowns (a long wait). */
+#define CLI_IPOPT_WARN_UNKNOWNS 50000
+
 /* Parse argv[1..argc-1] (argv[0] is the command name). Options are matched
  * against opts (terminated by an entry with name NULL); --quiet and --help are
  * always accepted; an option with an alias is also matched by "-<alias>" (an

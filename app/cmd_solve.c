@@ -42,6 +42,11 @@ int cmd_solve(int argc, char **argv) {
   solver_problem *prob = NULL;
   if (solver_problem_read_json(pos[0], &prob, &err)) return cli_report("solve", &err);
   if (criterion_text) prob->criterion = crit;
+  /* Ipopt's cost grows with the unknowns (2.5 s for the bundled seat's 8,360): say so before a long wait */
+  if (opt.method == SOLVER_IPOPT && prob->n > CLI_IPOPT_WARN_UNKNOWNS)
+    hexi_warn("%s: Ipopt on %d unknowns and %d equations can take many minutes (2.5 s for 8,360 unknowns measured, "
+              "docs/performance.md); the fast path (--solver fast, the default) solves such problems in milliseconds",
+              pos[0], prob->n, prob->m);
   solver_workspace *ws = solver_workspace_create(prob, &err);
   solver_result res;
   hexi_outfile out;
