@@ -282,6 +282,135 @@ static hexi_status check_extents(const char *path, const char *part, const hexi_
   return HEXI_OK;
 }
 
+/* Nodes present and not nested deeper than walk's recursion should go. */
+static hexi_status check_nodes(const char *path, const struct aiNode *node, int depth, hexi_error *err) {
+  if (depth > 1000)
+    return hexi_fail(err, HEXI_EINPUT, "%s: the scene's nodes are nested more than 1000 deep; export the mesh again "
+                                       "from CAD (binary STL, for example)",
+                     path);
+  if (node->mNumMeshes && !node->mMeshes) goto broken;
+  if (node->mNumChildren && !node->mChildren) goto broken;
+  for (unsigned c = 0; c < node->mNumChildren; c++) {
+    if (!node->mChildren[c]) goto broken;
+    hexi_status st = check_nodes(path, node->mChildren[c], depth + 1, err);
+    if (st) return st;
+  }
+  return HEXI_OK;
+broken:
+  return hexi_fail(err, HEXI_EINPUT, "%s: assimp read an inconsistent scene (node '%s' without its mesh or child "
+                                     "list); export the mesh again from CAD (binary STL, for example)",
+                   path, node->mName.data);
+}
+
+/* What gather and walk rely on in the scene assimp read: meshes, vertex and face
+ * arrays present, every vertex index of every face below its mesh's vertex count,
+ * nodes present (walk skips node mesh indices out of range). */
+static hexi_status check_scene(const char *path, const struct aiScene *scene, hexi_error *err) {
+  if (scene->mNumMeshes && !scene->mMeshes) goto broken;
+  for (unsigned i = 0; i < scene->mNumMeshes; i++) {
+    const struct aiMesh *am = scene->mMeshes[i];
+    if (!am || (am->mNumVertices && !am->mVertices) || (am->mNumFaces && !am->mFaces)) goto broken;
+    int many = scene->mNumMeshes > 1;
+    for (unsigned f = 0; f < am->mNumFaces; f++) {
+      const struct aiFace *face = &am->mFaces[f];
+      if (face->mNumIndices && !face->mIndices) goto broken;
+      for (unsigned k = 0; k < face->mNumIndices; k++)
+        if (face->mIndices[k] >= am->mNumVertices)
+          return hexi_fail(err, HEXI_EINPUT,
+                           "%s: face %u (counting from 0)%s%s%s refers to vertex %u, but the %s has %u vertices (0 to "
+                           "%u); the export is broken: export the mesh again from CAD (binary STL, for example)",
+                           path, f, many ? " of mesh '" : "", many ? am->mName.data : "", many ? "'" : "",
+                           face->mIndices[k], many ? "mesh" : "file", am->mNumVertices,
+                           am->mNumVertices ? am->mNumVertices - 1 : 0);
+    }
+  }
+  return check_nodes(path, scene->mRootNode, 0, err);
+broken:
+  return hexi_fail(err, HEXI_EINPUT, "%s: assimp read an inconsistent scene (a mesh without its vertex or face "
+                                     "arrays); export the mesh again from CAD (binary STL, for example)",
+                   path);
+}
+
+/* Next token of an OFF file into tok, skipping '#' comments and counting lines; 0 at the end. */
+static int off_token(FILE *fp, char *tok, size_t size, int *line) {
+  int c;
+  for (;;) {
+    c = fgetc(fp);
+    if (c == EOF) return 0;
+    if (c == '\n') (*line)++;
+    if (c == '#') {
+      while ((c = fgetc(fp)) != EOF && c != '\n') {
+      }
+      if (c == EOF) return 0;
+      (*line)++;
+      continue;
+    }
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') break;
+  }
+  size_t n = 0;
+  while (c != EOF && c != ' ' && c != '\t' && c != '\r' && c != '\n' && c != '#') {
+    if (n + 1 < size) tok[n++] = (char)c;
+    c = fgetc(fp);
+  }
+  tok[n] = '\0';
+  if (c != EOF) ungetc(c, fp);
+  return 1;
+}
+
+/* Skip to the end of the current line. */
+static void off_skip_line(FILE *fp, int *line) {
+  int c;
+  while ((c = fgetc(fp)) != EOF && c != '\n') {
+  }
+  if (c == '\n') (*line)++;
+}
+
+/* assimp clamps an OFF face's out-of-range vertex index to the last vertex and reads on,
+ * so hexi checks OFF files itself: header, "V F E" counts, V vertex lines, then each face
+ * "n i1 .. in". Only the indices are judged here; anything else assimp reports. */
+static hexi_status check_off_indices(const char *path, hexi_error *err) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return HEXI_OK;
+  char tok[64];
+  int line = 1;
+  long nv = -1, nf = -1;
+  if (!off_token(fp, tok, sizeof tok, &line)) goto out;
+  char *end;
+  if (strstr(tok, "OFF")) {
+    if (!off_token(fp, tok, sizeof tok, &line)) goto out;
+  }
+  nv = strtol(tok, &end, 10);
+  if (*end || !off_token(fp, tok, sizeof tok, &line)) goto out;
+  nf = strtol(tok, &end, 10);
+  if (*end || nv < 0 || nf < 0) goto out;
+  off_skip_line(fp, &line);
+  for (long v = 0; v < nv; v++) {
+    if (!off_token(fp, tok, sizeof tok, &line)) goto out;
+    off_skip_line(fp, &line);
+  }
+  for (long f = 0; f < nf; f++) {
+    if (!off_token(fp, tok, sizeof tok, &line)) goto out;
+    long n = strtol(tok, &end, 10);
+    if (*end || n < 0) goto out;
+    for (long k = 0; k < n; k++) {
+      if (!off_token(fp, tok, sizeof tok, &line)) goto out;
+      long vi = strtol(tok, &end, 10);
+      if (*end) goto out;
+      if (vi < 0 || vi >= nv) {
+        fclose(fp);
+        return hexi_fail(err, HEXI_EINPUT,
+                         "%s:%d: face %ld (counting from 0) refers to vertex %ld, but the file has %ld vertices (0 to %ld); the export "
+                         "is broken: export the mesh again from CAD (binary STL, for example)",
+                         path, line, f, vi, nv, nv ? nv - 1 : 0);
+      }
+    }
+    off_skip_line(fp, &line);
+  }
+out:
+  fclose(fp);
+  return HEXI_OK;
+}
+
 /* ---------------------------------------------------------------- units */
 
 /* Decide the unit: opt->unit, else the file's, else DEFAULT_UNIT. *factor maps
@@ -437,12 +566,33 @@ hexi_status cadin_mesh_load_report(const char *path, const cadin_mesh_options *o
     goto done;
   }
   aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
-  ld.scene = aiImportFileExWithProperties(path, aiProcess_Triangulate, NULL, props);
+  /* Read without post-processing, check what assimp read (triangulating or gathering a
+   * face with a bad vertex index reads past the vertex array), then triangulate. hexi
+   * checks the scene itself rather than asking for aiProcess_ValidateDataStructure:
+   * when that validation fails, assimp 5.2's aiApplyPostProcessing frees the scene
+   * twice, and at import it would pre-empt the messages below with assimp's own. */
+  if (fmt == &formats[3] && (st = check_off_indices(path, err))) {
+    aiReleasePropertyStore(props);
+    goto done;
+  }
+  ld.scene = aiImportFileExWithProperties(path, 0, NULL, props);
   aiReleasePropertyStore(props);
+  if (ld.scene && ld.scene->mRootNode) {
+    if ((st = check_scene(path, ld.scene, err))) goto done;
+    ld.scene = aiApplyPostProcessing(ld.scene, aiProcess_Triangulate);
+    if (!ld.scene) {
+      st = hexi_fail(err, HEXI_EINPUT, "%s: assimp could not triangulate the faces of the %s file; export the mesh "
+                                       "again from CAD (binary STL, for example)",
+                     path, fmt->name);
+      goto done;
+    }
+  }
   if (!ld.scene || !ld.scene->mRootNode) {
-    st = hexi_fail(err, HEXI_EINPUT, "%s: cannot read the file as %s (%s); export it again, or check that the "
-                                     "extension matches the content",
-                   path, fmt->name, aiGetErrorString());
+    const char *why = aiGetErrorString();
+    st = hexi_fail(err, HEXI_EINPUT, "%s: cannot read the file as %s (%s); %s", path, fmt->name, why,
+                   strstr(why, "out of range") ? "a face refers to a vertex the file does not have: the export is "
+                                                 "broken, export the mesh again from CAD (binary STL, for example)"
+                                               : "export it again, or check that the extension matches the content");
     goto done;
   }
   double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};

@@ -538,6 +538,60 @@ static void threemf_unit_and_names(void **state) {
 
 /* ---------------------------------------------------------------- bad input */
 
+/* A face with an out-of-range vertex index, far (1000000) and just (3, of 3 vertices)
+ * too large, in PLY, OFF and OBJ: HEXI_EINPUT from the library and exit 2 from
+ * hexi mesh-info, naming the file, the face, the index and the vertex count. */
+static void bad_vertex_index(void **state) {
+  static const char *const ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                                 "0 0 0\n10 0 0\n0 10 0\n3 0 1 2\n3 0 1 %s\n";
+  static const char *const off = "OFF\n# two faces\n3 2 0\n0 0 0\n10 0 0\n0 10 0\n3 0 1 2\n4 0 1 2 %s\n";
+  static const char *const obj = "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\nf 1 2 %s\n";
+  static const char *const big[] = {"1000000", "3"}, *const big_obj[] = {"1000000", "4"};
+  char text[1024], args[8192], name[64];
+  for (int b = 0; b < 2; b++) {
+    snprintf(name, sizeof name, "bad-index-%d.ply", b);
+    const char *path = test_tmp(name);
+    snprintf(text, sizeof text, ply, big[b]);
+    test_write_text(path, text);
+    char needle[128];
+    snprintf(needle, sizeof needle, "face 1 (counting from 0) refers to vertex %s, but the file has 3 vertices", big[b]);
+    load_fails(path, NULL, NULL, needle);
+    load_fails(path, NULL, NULL, "export the mesh again");
+    const char *out = test_tmp("bad-index.out");
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    char *msg = test_read_file(out, NULL);
+    assert_non_null(msg);
+    assert_non_null(strstr(msg, needle));
+    free(msg);
+
+    snprintf(name, sizeof name, "bad-index-%d.off", b);
+    path = test_tmp(name);
+    snprintf(text, sizeof text, off, big[b]);
+    test_write_text(path, text);
+    snprintf(needle, sizeof needle, ":8: face 1 (counting from 0) refers to vertex %s, but the file has 3 vertices", big[b]);
+    load_fails(path, NULL, NULL, needle);
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    msg = test_read_file(out, NULL);
+    assert_non_null(strstr(msg, needle));
+    free(msg);
+
+    snprintf(name, sizeof name, "bad-index-%d.obj", b);
+    path = test_tmp(name);
+    snprintf(text, sizeof text, obj, big_obj[b]);
+    test_write_text(path, text);
+    load_fails(path, NULL, NULL, "vertex index out of range");
+    load_fails(path, NULL, NULL, "export the mesh again");
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    msg = test_read_file(out, NULL);
+    assert_non_null(strstr(msg, "vertex index out of range"));
+    free(msg);
+  }
+}
+
 static void bad_files_named(void **state) {
   load_fails("/nonexistent/dir/cuff.stl", NULL, NULL, "cannot open");
   const char *step = test_tmp("cuff.step");
@@ -659,6 +713,7 @@ int main(void) {
       cmocka_unit_test(collada_unit_element),
       cmocka_unit_test(threemf_unit_and_names),
       cmocka_unit_test(bad_files_named),
+      cmocka_unit_test(bad_vertex_index),
       cmocka_unit_test(implausible_extents_warn),
       cmocka_unit_test(real_scan_welds),
   };
