@@ -535,8 +535,8 @@ static hexi_status gather(loader *ld, int keep, double factor, hexi_mesh *m, cad
   return st;
 }
 
-hexi_status cadin_mesh_load_report(const char *path, const cadin_mesh_options *opt, hexi_mesh **out,
-                                   cadin_mesh_report *report, hexi_error *err) {
+hexi_status cadin_mesh_load_in_process(const char *path, const cadin_mesh_options *opt, hexi_mesh **out,
+                                       cadin_mesh_report *report, hexi_error *err) {
   *out = NULL;
   cadin_mesh_report rep_local;
   cadin_mesh_report *rep = report ? report : &rep_local;
@@ -681,6 +681,7 @@ done:
   return HEXI_OK;
 }
 
-hexi_status cadin_mesh_load(const char *path, const cadin_mesh_options *opt, hexi_mesh **mesh, hexi_error *err) {
-  return cadin_mesh_load_report(path, opt, mesh, NULL, err);
+hexi_status cadin_check_mesh_file(const char *path, hexi_error *err) {
+  const format_def *fmt = NULL;
+  return check_file(path, &fmt, err);
 }

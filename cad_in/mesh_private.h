@@ -3,9 +3,21 @@
 #ifndef HEXI_CAD_IN_MESH_PRIVATE_H
 #define HEXI_CAD_IN_MESH_PRIVATE_H
 
+#include "cad_in/cad_in.h"
 #include "core/core.h"
 
 #include <stdint.h>
+
+/* ---------------------------------------------------------------- reading */
+
+/* cadin_mesh_load_report in this process: assimp runs here. Used by the child process
+ * that cadin_mesh_load_report forks (mesh_child.c), and directly when
+ * HEXI_MESH_IN_PROCESS=1. Checks the file (cadin_check_mesh_file) first. */
+hexi_status cadin_mesh_load_in_process(const char *path, const cadin_mesh_options *opt, hexi_mesh **mesh,
+                                       cadin_mesh_report *report, hexi_error *err);
+/* The checks made before assimp opens a file: exists, not a directory, readable, a
+ * known format by extension, not empty. */
+hexi_status cadin_check_mesh_file(const char *path, hexi_error *err);
 
 /* ---------------------------------------------------------------- welding */
 

@@ -52,6 +52,11 @@ int hexi_log_quiet(void);
 void hexi_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void hexi_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int hexi_warn_count(void); /* warnings printed since start */
+/* Hand notes and warnings (the text after "hexi: " / "hexi: warning: ") to sink
+ * instead of printing them; NULL prints again. Quiet still drops notes and warnings
+ * are still counted. The mesh reader's child process forwards its messages so. */
+typedef void (*hexi_log_sink)(int warning, const char *msg, void *ctx);
+void hexi_log_set_sink(hexi_log_sink sink, void *ctx);
 
 /* Progress for long work: a bar with ETA on a terminal, a few plain lines
  * otherwise; nothing when quiet. Call begin, then update with done in [0,total],

@@ -30,13 +30,31 @@ void hexi_log_set_quiet(int quiet) { log_quiet = quiet; }
 int hexi_log_quiet(void) { return log_quiet; }
 int hexi_warn_count(void) { return log_warnings; }
 
+static hexi_log_sink log_sink = NULL;
+static void *log_sink_ctx = NULL;
+
+void hexi_log_set_sink(hexi_log_sink sink, void *ctx) {
+  log_sink = sink;
+  log_sink_ctx = ctx;
+}
+
+static void log_vprint(int warning, const char *fmt, va_list ap) {
+  if (log_sink) {
+    char msg[4 * HEXI_ERR_MSG];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    log_sink(warning, msg, log_sink_ctx);
+    return;
+  }
+  fputs(warning ? "hexi: warning: " : "hexi: ", stderr);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+}
+
 void hexi_note(const char *fmt, ...) {
   if (log_quiet) return;
   va_list ap;
   va_start(ap, fmt);
-  fputs("hexi: ", stderr);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+  log_vprint(0, fmt, ap);
   va_end(ap);
 }
 
@@ -44,9 +62,7 @@ void hexi_warn(const char *fmt, ...) {
   va_list ap;
   log_warnings++;
   va_start(ap, fmt);
-  fputs("hexi: warning: ", stderr);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+  log_vprint(1, fmt, ap);
   va_end(ap);
 }
 

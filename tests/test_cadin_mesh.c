@@ -592,6 +592,94 @@ static void bad_vertex_index(void **state) {
   }
 }
 
+/* One mesh read in the child process and in hexi's own (HEXI_MESH_IN_PROCESS=1): the
+ * same vertices bit for bit, triangles, parts, unit, source and report. */
+static void same_in_child_and_in_process(const char *path, const char *part) {
+  cadin_mesh_report rc, rp;
+  hexi_mesh *c = load_ok(path, NULL, part, &rc);
+  setenv("HEXI_MESH_IN_PROCESS", "1", 1);
+  hexi_mesh *p = load_ok(path, NULL, part, &rp);
+  unsetenv("HEXI_MESH_IN_PROCESS");
+  assert_int_equal(c->nvert, p->nvert);
+  assert_int_equal(c->ntri, p->ntri);
+  assert_int_equal(c->npart, p->npart);
+  assert_memory_equal(c->vert, p->vert, sizeof(double) * 3 * (size_t)p->nvert);
+  assert_memory_equal(c->tri, p->tri, sizeof(int) * 3 * (size_t)p->ntri);
+  assert_memory_equal(c->tri_part, p->tri_part, sizeof(int) * (size_t)p->ntri);
+  for (int i = 0; i < p->npart; i++) assert_string_equal(c->part_name[i], p->part_name[i]);
+  assert_string_equal(c->source, p->source);
+  assert_string_equal(c->unit, p->unit);
+  assert_memory_equal(&c->unit_scale, &p->unit_scale, sizeof p->unit_scale);
+  assert_memory_equal(&rc, &rp, sizeof rc);
+  hexi_mesh_free(c);
+  hexi_mesh_free(p);
+}
+
+/* The child process: results as in-process, notes and warnings forwarded in order, and a
+ * child that crashes, aborts, hangs or runs out of memory (HEXI_MESH_TEST_CHILD) is bad
+ * input naming the file and what happened, with the parent unharmed. */
+static void child_process_contains_assimp(void **state) {
+  const char *cuff = HEXI_DATA_DIR "/examples/shank_cuff.stl";
+  same_in_child_and_in_process(cuff, NULL);
+  same_in_child_and_in_process(HEXI_DATA_DIR "/examples/seat.stl", NULL);
+  const char *obj = test_tmp("child-parts.obj");
+  test_write_text(obj, obj_box_and_lid);
+  same_in_child_and_in_process(obj, NULL);
+  same_in_child_and_in_process(obj, "lid");
+
+  /* the notes and warnings on stderr, the same in both ways and in the same order */
+  const char *tiny = test_tmp("child-tiny.obj"); /* 0.1 mm across: an implausible-extent warning */
+  test_write_text(tiny, "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 2 2\n");
+  char args[8192];
+  const char *out = test_tmp("child.out"), *err_child = test_tmp("child.err"), *err_inproc = test_tmp("inproc.err");
+  snprintf(args, sizeof args, "mesh-info '%s'", tiny);
+  assert_int_equal(test_run_hexi_split(args, out, err_child), 0);
+  snprintf(args, sizeof args, "mesh-info '%s'", tiny);
+  setenv("HEXI_MESH_IN_PROCESS", "1", 1);
+  assert_int_equal(test_run_hexi_split(args, out, err_inproc), 0);
+  unsetenv("HEXI_MESH_IN_PROCESS");
+  char *a = test_read_file(err_child, NULL), *b = test_read_file(err_inproc, NULL);
+  assert_non_null(a);
+  assert_non_null(b);
+  assert_non_null(strstr(a, "warning:"));
+  assert_non_null(strstr(a, "carry no unit"));
+  assert_string_equal(a, b);
+  free(a);
+  free(b);
+
+  static const char *const hook[] = {"segv", "abort", "hang", "oom"};
+  static const char *const said[] = {"crashed with signal 11", "crashed with signal 6", "ran past 0.5 s",
+                                     "ran out of memory (the limit is 256 MB"};
+  setenv("HEXI_MESH_TIMEOUT_S", "0.5", 1);
+  setenv("HEXI_MESH_MEMORY_MB", "256", 1);
+  for (int i = 0; i < 4; i++) {
+    setenv("HEXI_MESH_TEST_CHILD", hook[i], 1);
+    load_fails(cuff, NULL, NULL, said[i]);
+    load_fails(cuff, NULL, NULL, "export the mesh again from CAD");
+    snprintf(args, sizeof args, "mesh-info '%s'", cuff);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    char *msg = test_read_file(out, NULL);
+    assert_non_null(msg);
+    if (!strstr(msg, said[i])) fprintf(stderr, "message: %s\n", msg);
+    assert_non_null(strstr(msg, said[i]));
+    assert_non_null(strstr(msg, cuff));
+    free(msg);
+  }
+  unsetenv("HEXI_MESH_TEST_CHILD");
+  /* the parent reads on: no zombie, no leaked pipe, the same mesh */
+  same_in_child_and_in_process(cuff, NULL);
+  setenv("HEXI_MESH_TIMEOUT_S", "soon", 1);
+  load_fails(cuff, NULL, NULL, "HEXI_MESH_TIMEOUT_S");
+  unsetenv("HEXI_MESH_TIMEOUT_S");
+  unsetenv("HEXI_MESH_MEMORY_MB");
+  /* a file whose header asks for 2e9 vertices: assimp runs out of the memory limit */
+  const char *huge = test_tmp("huge-count.off");
+  test_write_text(huge, "OFF\n2000000000 1 0\n0 0 0\n");
+  setenv("HEXI_MESH_MEMORY_MB", "256", 1);
+  load_fails(huge, NULL, NULL, "ran out of memory");
+  unsetenv("HEXI_MESH_MEMORY_MB");
+}
+
 static void bad_files_named(void **state) {
   load_fails("/nonexistent/dir/cuff.stl", NULL, NULL, "cannot open");
   const char *step = test_tmp("cuff.step");
@@ -714,6 +802,7 @@ int main(void) {
       cmocka_unit_test(threemf_unit_and_names),
       cmocka_unit_test(bad_files_named),
       cmocka_unit_test(bad_vertex_index),
+      cmocka_unit_test(child_process_contains_assimp),
       cmocka_unit_test(implausible_extents_warn),
       cmocka_unit_test(real_scan_welds),
   };
