@@ -21,8 +21,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-/* Defaults of HEXI_MESH_TIMEOUT_S and HEXI_MESH_MEMORY_MB. 20 s is a hundred times
- * what the largest bundled mesh takes; 4 GiB holds some 50 M triangles. */
+/* Defaults of HEXI_MESH_TIMEOUT_S and HEXI_MESH_MEMORY_MB: 20 s is thousands of times
+ * what a bundled mesh takes (about 1 ms); 4 GiB is far more than an interface needs. */
 #define CHILD_TIMEOUT_S 20.0
 #define CHILD_MEMORY_MB 4096.0
 
