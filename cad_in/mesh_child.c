@@ -125,7 +125,7 @@ static int test_hook(double limit_bytes) {
   return 0;
 }
 
-static void noreturn_child(int fd, const char *path, const cadin_mesh_options *opt, double limit_bytes) {
+_Noreturn static void child_main(int fd, const char *path, const cadin_mesh_options *opt, double limit_bytes) {
   /* Signals end the child as the default does, not through handlers the parent (or a
    * test framework) installed: a crash must reach the parent as a crash. */
   static const int sigs[] = {SIGINT, SIGTERM, SIGPIPE, SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGALRM};
@@ -277,7 +277,7 @@ static hexi_status load_in_child(const char *path, const cadin_mesh_options *opt
   }
   if (pid == 0) {
     close(fd[0]);
-    noreturn_child(fd[1], path, opt, limit_bytes);
+    child_main(fd[1], path, opt, limit_bytes);
   }
   close(fd[1]);
 

@@ -618,6 +618,18 @@ static void same_in_child_and_in_process(const char *path, const char *part) {
 /* The child process: results as in-process, notes and warnings forwarded in order, and a
  * child that crashes, aborts, hangs or runs out of memory (HEXI_MESH_TEST_CHILD) is bad
  * input naming the file and what happened, with the parent unharmed. */
+/* Under AddressSanitizer the child has no memory limit (docs/meshes.md). */
+#if defined(__SANITIZE_ADDRESS__)
+#define CHILD_MEMORY_LIMIT 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CHILD_MEMORY_LIMIT 0
+#endif
+#endif
+#ifndef CHILD_MEMORY_LIMIT
+#define CHILD_MEMORY_LIMIT 1
+#endif
+
 static void child_process_contains_assimp(void **state) {
   const char *cuff = HEXI_DATA_DIR "/examples/shank_cuff.stl";
   same_in_child_and_in_process(cuff, NULL);
@@ -652,7 +664,7 @@ static void child_process_contains_assimp(void **state) {
                                      "ran out of memory (the limit is 256 MB"};
   setenv("HEXI_MESH_TIMEOUT_S", "0.5", 1);
   setenv("HEXI_MESH_MEMORY_MB", "256", 1);
-  for (int i = 0; i < 4; i++) {
+  for (int i = 0; i < (CHILD_MEMORY_LIMIT ? 4 : 3); i++) {
     setenv("HEXI_MESH_TEST_CHILD", hook[i], 1);
     load_fails(cuff, NULL, NULL, said[i]);
     load_fails(cuff, NULL, NULL, "export the mesh again from CAD");
@@ -673,6 +685,7 @@ static void child_process_contains_assimp(void **state) {
   unsetenv("HEXI_MESH_TIMEOUT_S");
   unsetenv("HEXI_MESH_MEMORY_MB");
   /* a file whose header asks for 2e9 vertices: assimp runs out of the memory limit */
+  if (!CHILD_MEMORY_LIMIT) return;
   const char *huge = test_tmp("huge-count.off");
   test_write_text(huge, "OFF\n2000000000 1 0\n0 0 0\n");
   setenv("HEXI_MESH_MEMORY_MB", "256", 1);
