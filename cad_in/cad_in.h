@@ -66,8 +66,14 @@ const char *cadin_mesh_formats(void);
  * set to the unit the coordinates were read in. opt may be NULL. Warns when the
  * extents are implausible for a body interface (fails when opt->refuse_implausible).
  * Errors (HEXI_EINPUT, message naming the file and part): missing or unreadable
- * file, unknown format, unreadable content, unknown part, no triangles, NaN or
- * infinite coordinates, implausible extents when refused. On failure *mesh is NULL. */
+ * file, unknown format, unreadable content, a face's vertex index out of range,
+ * unknown part, no triangles, NaN or infinite coordinates, implausible extents when
+ * refused; the mesh library crashing, aborting, or running past the time or memory
+ * limit on the file. assimp runs in a child process (fork) with those limits
+ * (HEXI_MESH_TIMEOUT_S, default 20 s; HEXI_MESH_MEMORY_MB, default 4096), which hands
+ * back the same mesh and messages as reading here would; HEXI_MESH_IN_PROCESS=1 reads
+ * in this process, for trusted files and debugging (docs/meshes.md, "Malformed files
+ * and limits"). On failure *mesh is NULL. */
 hexi_status cadin_mesh_load(const char *path, const cadin_mesh_options *opt, hexi_mesh **mesh, hexi_error *err);
 
 /* cadin_mesh_load that also says what it did in *report (may be NULL). */

@@ -11,7 +11,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <errno.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <zip.h>
 
 #ifndef HEXI_SHARED_DIR
@@ -618,6 +621,16 @@ static void same_in_child_and_in_process(const char *path, const char *part) {
 /* The child process: results as in-process, notes and warnings forwarded in order, and a
  * child that crashes, aborts, hangs or runs out of memory (HEXI_MESH_TEST_CHILD) is bad
  * input naming the file and what happened, with the parent unharmed. */
+/* Open file descriptors of this process. */
+static int count_fds(void) {
+  DIR *d = opendir("/proc/self/fd");
+  assert_non_null(d);
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d));) n += e->d_name[0] != '.';
+  closedir(d);
+  return n;
+}
+
 /* Under AddressSanitizer the child has no memory limit (docs/meshes.md). */
 #if defined(__SANITIZE_ADDRESS__)
 #define CHILD_MEMORY_LIMIT 0
@@ -659,6 +672,7 @@ static void child_process_contains_assimp(void **state) {
   free(a);
   free(b);
 
+  int fds_before = count_fds();
   static const char *const hook[] = {"segv", "abort", "hang", "oom"};
   static const char *const said[] = {"crashed with signal 11", "crashed with signal 6", "ran past 0.5 s",
                                      "ran out of memory (the limit is 256 MB"};
@@ -680,6 +694,10 @@ static void child_process_contains_assimp(void **state) {
   unsetenv("HEXI_MESH_TEST_CHILD");
   /* the parent reads on: no zombie, no leaked pipe, the same mesh */
   same_in_child_and_in_process(cuff, NULL);
+  assert_int_equal(count_fds(), fds_before);
+  errno = 0;
+  assert_int_equal(waitpid(-1, NULL, WNOHANG), -1);
+  assert_int_equal(errno, ECHILD);
   setenv("HEXI_MESH_TIMEOUT_S", "soon", 1);
   load_fails(cuff, NULL, NULL, "HEXI_MESH_TIMEOUT_S");
   unsetenv("HEXI_MESH_TIMEOUT_S");
