@@ -328,14 +328,16 @@ static hexi_status load_in_child(const char *path, const cadin_mesh_options *opt
                      "%s: the mesh reader was killed (signal %d), perhaps by the system for want of memory; the file is "
                      "probably malformed or very large: %s",
                      path, sig, reexport);
-    else
+    else {
+      char oom[160] = "";
+      if (sig == SIGABRT && limit_bytes > 0)
+        snprintf(oom, sizeof oom, " (an abort can also mean that the reader ran out of memory: the limit is %.0f MB, "
+                                  "HEXI_MESH_MEMORY_MB)", memory_mb);
       st = hexi_fail(err, HEXI_EINPUT,
                      "%s: the mesh library (assimp) crashed with signal %d (%s) reading the file; the file is probably "
                      "malformed: %s%s",
-                     path, sig, strsignal(sig), reexport,
-                     sig == SIGABRT ? " (an abort can also mean the reader ran out of memory: the limit is "
-                                      "HEXI_MESH_MEMORY_MB)"
-                                    : "");
+                     path, sig, strsignal(sig), reexport, oom);
+    }
   } else if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0 ||
              (st = take_result(path, buf, len, memory_mb, out, rep, err)) == (hexi_status)-1)
     st = hexi_fail(err, HEXI_EINPUT, "%s: the mesh reader ended without handing back the mesh (exit status %d); %s",
