@@ -11,7 +11,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <errno.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <zip.h>
 
 #ifndef HEXI_SHARED_DIR
@@ -538,6 +541,176 @@ static void threemf_unit_and_names(void **state) {
 
 /* ---------------------------------------------------------------- bad input */
 
+/* A face with an out-of-range vertex index, far (1000000) and just (3, of 3 vertices)
+ * too large, in PLY, OFF and OBJ: HEXI_EINPUT from the library and exit 2 from
+ * hexi mesh-info, naming the file, the face, the index and the vertex count. */
+static void bad_vertex_index(void **state) {
+  static const char *const ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                                 "0 0 0\n10 0 0\n0 10 0\n3 0 1 2\n3 0 1 %s\n";
+  static const char *const off = "OFF\n# two faces\n3 2 0\n0 0 0\n10 0 0\n0 10 0\n3 0 1 2\n4 0 1 2 %s\n";
+  static const char *const obj = "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\nf 1 2 %s\n";
+  static const char *const big[] = {"1000000", "3"}, *const big_obj[] = {"1000000", "4"};
+  char text[1024], args[8192], name[64];
+  for (int b = 0; b < 2; b++) {
+    snprintf(name, sizeof name, "bad-index-%d.ply", b);
+    const char *path = test_tmp(name);
+    snprintf(text, sizeof text, ply, big[b]);
+    test_write_text(path, text);
+    char needle[128];
+    snprintf(needle, sizeof needle, "face 1 (counting from 0) refers to vertex %s, but the file has 3 vertices", big[b]);
+    load_fails(path, NULL, NULL, needle);
+    load_fails(path, NULL, NULL, "export the mesh again");
+    const char *out = test_tmp("bad-index.out");
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    char *msg = test_read_file(out, NULL);
+    assert_non_null(msg);
+    assert_non_null(strstr(msg, needle));
+    free(msg);
+
+    snprintf(name, sizeof name, "bad-index-%d.off", b);
+    path = test_tmp(name);
+    snprintf(text, sizeof text, off, big[b]);
+    test_write_text(path, text);
+    snprintf(needle, sizeof needle, ":8: face 1 (counting from 0) refers to vertex %s, but the file has 3 vertices", big[b]);
+    load_fails(path, NULL, NULL, needle);
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    msg = test_read_file(out, NULL);
+    assert_non_null(strstr(msg, needle));
+    free(msg);
+
+    snprintf(name, sizeof name, "bad-index-%d.obj", b);
+    path = test_tmp(name);
+    snprintf(text, sizeof text, obj, big_obj[b]);
+    test_write_text(path, text);
+    load_fails(path, NULL, NULL, "vertex index out of range");
+    load_fails(path, NULL, NULL, "export the mesh again");
+    snprintf(args, sizeof args, "mesh-info '%s'", path);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    msg = test_read_file(out, NULL);
+    assert_non_null(strstr(msg, "vertex index out of range"));
+    free(msg);
+  }
+}
+
+/* One mesh read in the child process and in hexi's own (HEXI_MESH_IN_PROCESS=1): the
+ * same vertices bit for bit, triangles, parts, unit, source and report. */
+static void same_in_child_and_in_process(const char *path, const char *part) {
+  cadin_mesh_report rc, rp;
+  hexi_mesh *c = load_ok(path, NULL, part, &rc);
+  setenv("HEXI_MESH_IN_PROCESS", "1", 1);
+  hexi_mesh *p = load_ok(path, NULL, part, &rp);
+  unsetenv("HEXI_MESH_IN_PROCESS");
+  assert_int_equal(c->nvert, p->nvert);
+  assert_int_equal(c->ntri, p->ntri);
+  assert_int_equal(c->npart, p->npart);
+  assert_memory_equal(c->vert, p->vert, sizeof(double) * 3 * (size_t)p->nvert);
+  assert_memory_equal(c->tri, p->tri, sizeof(int) * 3 * (size_t)p->ntri);
+  assert_memory_equal(c->tri_part, p->tri_part, sizeof(int) * (size_t)p->ntri);
+  for (int i = 0; i < p->npart; i++) assert_string_equal(c->part_name[i], p->part_name[i]);
+  assert_string_equal(c->source, p->source);
+  assert_string_equal(c->unit, p->unit);
+  assert_memory_equal(&c->unit_scale, &p->unit_scale, sizeof p->unit_scale);
+  assert_memory_equal(&rc, &rp, sizeof rc);
+  hexi_mesh_free(c);
+  hexi_mesh_free(p);
+}
+
+/* The child process: results as in-process, notes and warnings forwarded in order, and a
+ * child that crashes, aborts, hangs or runs out of memory (HEXI_MESH_TEST_CHILD) is bad
+ * input naming the file and what happened, with the parent unharmed. */
+/* Open file descriptors of this process. */
+static int count_fds(void) {
+  DIR *d = opendir("/proc/self/fd");
+  assert_non_null(d);
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d));) n += e->d_name[0] != '.';
+  closedir(d);
+  return n;
+}
+
+/* Under AddressSanitizer the child has no memory limit (docs/meshes.md). */
+#if defined(__SANITIZE_ADDRESS__)
+#define CHILD_MEMORY_LIMIT 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CHILD_MEMORY_LIMIT 0
+#endif
+#endif
+#ifndef CHILD_MEMORY_LIMIT
+#define CHILD_MEMORY_LIMIT 1
+#endif
+
+static void child_process_contains_assimp(void **state) {
+  const char *cuff = HEXI_DATA_DIR "/examples/shank_cuff.stl";
+  same_in_child_and_in_process(cuff, NULL);
+  same_in_child_and_in_process(HEXI_DATA_DIR "/examples/seat.stl", NULL);
+  const char *obj = test_tmp("child-parts.obj");
+  test_write_text(obj, obj_box_and_lid);
+  same_in_child_and_in_process(obj, NULL);
+  same_in_child_and_in_process(obj, "lid");
+
+  /* the notes and warnings on stderr, the same in both ways and in the same order */
+  const char *tiny = test_tmp("child-tiny.obj"); /* 0.1 mm across: an implausible-extent warning */
+  test_write_text(tiny, "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 2 2\n");
+  char args[8192];
+  const char *out = test_tmp("child.out"), *err_child = test_tmp("child.err"), *err_inproc = test_tmp("inproc.err");
+  snprintf(args, sizeof args, "mesh-info '%s'", tiny);
+  assert_int_equal(test_run_hexi_split(args, out, err_child), 0);
+  snprintf(args, sizeof args, "mesh-info '%s'", tiny);
+  setenv("HEXI_MESH_IN_PROCESS", "1", 1);
+  assert_int_equal(test_run_hexi_split(args, out, err_inproc), 0);
+  unsetenv("HEXI_MESH_IN_PROCESS");
+  char *a = test_read_file(err_child, NULL), *b = test_read_file(err_inproc, NULL);
+  assert_non_null(a);
+  assert_non_null(b);
+  assert_non_null(strstr(a, "warning:"));
+  assert_non_null(strstr(a, "carry no unit"));
+  assert_string_equal(a, b);
+  free(a);
+  free(b);
+
+  int fds_before = count_fds();
+  static const char *const hook[] = {"segv", "abort", "hang", "oom"};
+  static const char *const said[] = {"crashed with signal 11", "crashed with signal 6", "ran past 0.5 s",
+                                     "ran out of memory (the limit is 256 MB"};
+  setenv("HEXI_MESH_TIMEOUT_S", "0.5", 1);
+  setenv("HEXI_MESH_MEMORY_MB", "256", 1);
+  for (int i = 0; i < (CHILD_MEMORY_LIMIT ? 4 : 3); i++) {
+    setenv("HEXI_MESH_TEST_CHILD", hook[i], 1);
+    load_fails(cuff, NULL, NULL, said[i]);
+    load_fails(cuff, NULL, NULL, "export the mesh again from CAD");
+    snprintf(args, sizeof args, "mesh-info '%s'", cuff);
+    assert_int_equal(test_run_hexi(args, out), 2);
+    char *msg = test_read_file(out, NULL);
+    assert_non_null(msg);
+    if (!strstr(msg, said[i])) fprintf(stderr, "message: %s\n", msg);
+    assert_non_null(strstr(msg, said[i]));
+    assert_non_null(strstr(msg, cuff));
+    free(msg);
+  }
+  unsetenv("HEXI_MESH_TEST_CHILD");
+  /* the parent reads on: no zombie, no leaked pipe, the same mesh */
+  same_in_child_and_in_process(cuff, NULL);
+  assert_int_equal(count_fds(), fds_before);
+  errno = 0;
+  assert_int_equal(waitpid(-1, NULL, WNOHANG), -1);
+  assert_int_equal(errno, ECHILD);
+  setenv("HEXI_MESH_TIMEOUT_S", "soon", 1);
+  load_fails(cuff, NULL, NULL, "HEXI_MESH_TIMEOUT_S");
+  unsetenv("HEXI_MESH_TIMEOUT_S");
+  unsetenv("HEXI_MESH_MEMORY_MB");
+  /* a file whose header asks for 2e9 vertices: assimp runs out of the memory limit */
+  if (!CHILD_MEMORY_LIMIT) return;
+  const char *huge = test_tmp("huge-count.off");
+  test_write_text(huge, "OFF\n2000000000 1 0\n0 0 0\n");
+  setenv("HEXI_MESH_MEMORY_MB", "256", 1);
+  load_fails(huge, NULL, NULL, "ran out of memory");
+  unsetenv("HEXI_MESH_MEMORY_MB");
+}
+
 static void bad_files_named(void **state) {
   load_fails("/nonexistent/dir/cuff.stl", NULL, NULL, "cannot open");
   const char *step = test_tmp("cuff.step");
@@ -659,6 +832,8 @@ int main(void) {
       cmocka_unit_test(collada_unit_element),
       cmocka_unit_test(threemf_unit_and_names),
       cmocka_unit_test(bad_files_named),
+      cmocka_unit_test(bad_vertex_index),
+      cmocka_unit_test(child_process_contains_assimp),
       cmocka_unit_test(implausible_extents_warn),
       cmocka_unit_test(real_scan_welds),
   };
