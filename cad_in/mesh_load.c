@@ -368,6 +368,39 @@ static void off_skip_line(FILE *fp, int *line) {
 /* assimp clamps an OFF face's out-of-range vertex index to the last vertex and reads on,
  * so hexi checks OFF files itself: header, "V F E" counts, V vertex lines, then each face
  * "n i1 .. in". Only the indices are judged here; anything else assimp reports. */
+/* A binary STL is 84 bytes of header and count, then 50 bytes per triangle: a file of another size
+ * (truncated in transfer, or with bytes after its triangles) is refused here with both numbers, where
+ * assimp says only "Failed to determine STL storage representation". A file that starts with "solid"
+ * and does not have a binary STL's size is ASCII: left to assimp. */
+static hexi_status check_stl_size(const char *path, hexi_error *err) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return HEXI_OK;
+  unsigned char head[512];
+  size_t got = fread(head, 1, sizeof head, fp);
+  long size = fseek(fp, 0, SEEK_END) == 0 ? ftell(fp) : -1;
+  fclose(fp);
+  /* a file starting "solid" is ASCII (or a binary one whose header says solid: then its size fits) */
+  int ascii = got >= 5 && !memcmp(head, "solid", 5);
+  if (size < 0) return HEXI_OK;
+  if (ascii && size < 84) return HEXI_OK;
+  if (size < 84)
+    return hexi_fail(err, HEXI_EINPUT, "%s: a binary STL needs an 84-byte header; the file has %ld bytes (truncated?): "
+                     "export it again", path, size);
+  unsigned long n = (unsigned long)head[80] | (unsigned long)head[81] << 8 | (unsigned long)head[82] << 16 |
+                    (unsigned long)head[83] << 24;
+  double want = 84.0 + 50.0 * (double)n;
+  if (ascii && (double)size != want) return HEXI_OK;
+  if ((double)size < want)
+    return hexi_fail(err, HEXI_EINPUT, "%s: truncated binary STL: its header says %lu triangles (%.0f bytes) but the "
+                     "file has %ld bytes, %ld whole triangles; the file was cut short: export or copy it again", path,
+                     n, want, size, (size - 84) / 50);
+  if ((double)size > want)
+    return hexi_fail(err, HEXI_EINPUT, "%s: binary STL with %.0f bytes after its triangles: its header says %lu "
+                     "triangles (%.0f bytes) but the file has %ld bytes; export it again (or it is not an STL)",
+                     path, (double)size - want, n, want, size);
+  return HEXI_OK;
+}
+
 static hexi_status check_off_indices(const char *path, hexi_error *err) {
   FILE *fp = fopen(path, "rb");
   if (!fp) return HEXI_OK;
@@ -571,7 +604,7 @@ hexi_status cadin_mesh_load_in_process(const char *path, const cadin_mesh_option
    * checks the scene itself rather than asking for aiProcess_ValidateDataStructure:
    * when that validation fails, assimp 5.2's aiApplyPostProcessing frees the scene
    * twice, and at import it would pre-empt the messages below with assimp's own. */
-  if (fmt == &formats[3] && (st = check_off_indices(path, err))) {
+  if ((fmt == &formats[3] && (st = check_off_indices(path, err))) || (fmt == &formats[0] && (st = check_stl_size(path, err)))) {
     aiReleasePropertyStore(props);
     goto done;
   }

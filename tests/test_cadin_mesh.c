@@ -725,6 +725,27 @@ static void bad_files_named(void **state) {
   const char *nosolid = test_tmp("nofacets.stl");
   test_write_text(nosolid, "solid empty\nendsolid empty\n");
   load_fails(nosolid, NULL, NULL, "no triangles");
+  /* a binary STL cut short in transfer, and one with bytes after its triangles: both numbers named */
+  {
+    size_t len = 0;
+    char *src = test_read_file(HEXI_DATA_DIR "/examples/foot_strap.stl", &len);
+    assert_non_null(src);
+    assert_int_equal(len, 84 + 50 * 1076);
+    const char *cut = test_tmp("cut.stl"), *longer = test_tmp("longer.stl");
+    FILE *fp = fopen(cut, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(src, 1, 84 + 50 * 538 + 7, fp), 84 + 50 * 538 + 7);
+    fclose(fp);
+    load_fails(cut, NULL, NULL, "truncated binary STL: its header says 1076 triangles (53884 bytes) but the file has "
+                                "26991 bytes, 538 whole triangles");
+    fp = fopen(longer, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(src, 1, len, fp), len);
+    for (int i = 0; i < 100; i++) fputc(0, fp);
+    fclose(fp);
+    load_fails(longer, NULL, NULL, "binary STL with 100 bytes after its triangles");
+    free(src);
+  }
   const char *dir = test_tmp("dir.stl");
   mkdir(dir, 0755);
   load_fails(dir, NULL, NULL, "directory");
