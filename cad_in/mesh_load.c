@@ -401,6 +401,47 @@ static hexi_status check_stl_size(const char *path, hexi_error *err) {
   return HEXI_OK;
 }
 
+/* OBJ faces refer to the vertices defined before them (1-based, or negative counting back from the
+ * last): a face outside them is refused naming its line, where assimp says only "vertex index out of
+ * range". Only the vertex part of v/vt/vn is checked. */
+static hexi_status check_obj_indices(const char *path, hexi_error *err) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return HEXI_OK;
+  char buf[4096];
+  long nv = 0;
+  int line = 0;
+  hexi_status st = HEXI_OK;
+  while (!st && fgets(buf, sizeof buf, fp)) {
+    line++;
+    size_t len = strlen(buf);
+    int whole = len && buf[len - 1] == '\n';
+    if (buf[0] == 'v' && (buf[1] == ' ' || buf[1] == '\t')) nv++;
+    else if (buf[0] == 'f' && (buf[1] == ' ' || buf[1] == '\t')) {
+      for (char *p = buf + 2; *p && !st;) {
+        while (*p == ' ' || *p == '\t') p++;
+        if (!*p || *p == '\n' || *p == '\r' || *p == '#') break;
+        char *end;
+        long i = strtol(p, &end, 10);
+        if (end == p) break; /* not a number: assimp judges the line */
+        long at = i > 0 ? i : nv + i + 1;
+        if (i == 0 || at < 1 || at > nv)
+          st = hexi_fail(err, HEXI_EINPUT, "%s:%d: a face refers to vertex %ld, but %ld vertices are defined before it; "
+                         "the export is broken: export the mesh again from CAD (binary STL, for example)",
+                         path, line, i, nv);
+        p = end;
+        while (*p && *p != ' ' && *p != '\t' && *p != '\n') p++; /* the /vt/vn part */
+      }
+    }
+    /* a line longer than the buffer: skip its rest */
+    while (!whole && len == sizeof buf - 1 && fgets(buf, sizeof buf, fp)) {
+      len = strlen(buf);
+      whole = len && buf[len - 1] == '\n';
+    }
+  }
+  fclose(fp);
+  return st;
+}
+
 static hexi_status check_off_indices(const char *path, hexi_error *err) {
   FILE *fp = fopen(path, "rb");
   if (!fp) return HEXI_OK;
@@ -604,7 +645,8 @@ hexi_status cadin_mesh_load_in_process(const char *path, const cadin_mesh_option
    * checks the scene itself rather than asking for aiProcess_ValidateDataStructure:
    * when that validation fails, assimp 5.2's aiApplyPostProcessing frees the scene
    * twice, and at import it would pre-empt the messages below with assimp's own. */
-  if ((fmt == &formats[3] && (st = check_off_indices(path, err))) || (fmt == &formats[0] && (st = check_stl_size(path, err)))) {
+  if ((fmt == &formats[3] && (st = check_off_indices(path, err))) || (fmt == &formats[0] && (st = check_stl_size(path, err))) ||
+      (fmt == &formats[1] && (st = check_obj_indices(path, err)))) {
     aiReleasePropertyStore(props);
     goto done;
   }

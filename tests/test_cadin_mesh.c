@@ -585,14 +585,33 @@ static void bad_vertex_index(void **state) {
     path = test_tmp(name);
     snprintf(text, sizeof text, obj, big_obj[b]);
     test_write_text(path, text);
-    load_fails(path, NULL, NULL, "vertex index out of range");
+    /* the face's line named (assimp said only "vertex index out of range") */
+    char want[128];
+    snprintf(want, sizeof want, ":5: a face refers to vertex %s, but 3 vertices are defined before it", big_obj[b]);
+    load_fails(path, NULL, NULL, want);
     load_fails(path, NULL, NULL, "export the mesh again");
     snprintf(args, sizeof args, "mesh-info '%s'", path);
     assert_int_equal(test_run_hexi(args, out), 2);
     msg = test_read_file(out, NULL);
-    assert_non_null(strstr(msg, "vertex index out of range"));
+    assert_non_null(strstr(msg, want));
     free(msg);
   }
+}
+
+/* OBJ's relative (negative) vertex indices and v/vt/vn triples are read as assimp reads them: the
+ * index check accepts them. */
+static void obj_relative_indices(void **state) {
+  (void)state;
+  const char *path = test_tmp("relative.obj");
+  test_write_text(path, "v 0 0 0\nv 10 0 0\nv 0 10 0\nvt 0 0\nf -3/1 -2/1 -1/1\n");
+  hexi_mesh *m = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = cadin_mesh_load(path, NULL, &m, &err);
+  if (st) fprintf(stderr, "%s\n", err.msg);
+  assert_int_equal(st, HEXI_OK);
+  assert_int_equal(m->ntri, 1);
+  hexi_mesh_free(m);
 }
 
 /* One mesh read in the child process and in hexi's own (HEXI_MESH_IN_PROCESS=1): the
@@ -854,6 +873,7 @@ int main(void) {
       cmocka_unit_test(threemf_unit_and_names),
       cmocka_unit_test(bad_files_named),
       cmocka_unit_test(bad_vertex_index),
+      cmocka_unit_test(obj_relative_indices),
       cmocka_unit_test(child_process_contains_assimp),
       cmocka_unit_test(implausible_extents_warn),
       cmocka_unit_test(real_scan_welds),
