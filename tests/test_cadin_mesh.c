@@ -834,7 +834,11 @@ static void real_scan_welds(void **state) {
   const char *path = HEXI_SHARED_DIR "/data/meshes/openlimb_FullSize_Mean_Skin_Shape_2025-04.stl";
   size_t len = 0;
   unsigned char *raw = (unsigned char *)test_read_file(path, &len);
-  if (!raw) skip();
+  if (!raw) {
+    fprintf(stderr, "real_scan_welds skipped: %s is missing (the OpenLimb scan, CC BY-SA 4.0, lives beside the "
+            "repository in ../shared/data/meshes/ and is not shipped with hexi)\n", path);
+    skip();
+  }
   uint32_t n;
   memcpy(&n, raw + 80, 4);
   assert_int_equal(len, 84 + 50 * (size_t)n);
