@@ -17,6 +17,17 @@ if(HEXI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# HEXI_FUZZ builds the libFuzzer harnesses of fuzz/ (docs/reliability.md): clang only, every
+# library instrumented for libFuzzer, ASan and UBSan. `make fuzz` configures it in build-fuzz/.
+option(HEXI_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang)" OFF)
+if(HEXI_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HEXI_FUZZ needs clang (CC=clang CXX=clang++ cmake ... -DHEXI_FUZZ=ON)")
+  endif()
+  add_compile_options(-g -fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(embree 3 REQUIRED)
@@ -110,6 +121,9 @@ set_target_properties(hexi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_D
 
 enable_testing()
 add_subdirectory(tests)
+if(HEXI_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,7 @@
 # Thin wrapper over CMake. `make` builds build/hexi; `make test` runs every test;
 # `make demo` runs the embedded default study into out/demo/.
+# `make fuzz FUZZ_SECONDS=N [FUZZERS="osim motion"]` builds the libFuzzer harnesses (clang, in
+# build-fuzz/) and runs each reader's for N seconds (docs/reliability.md).
 # SANITIZE=1 builds with AddressSanitizer and UndefinedBehaviorSanitizer (in build-san/).
 
 MAKEFLAGS += --no-print-directory
@@ -12,7 +14,7 @@ BUILD    ?= build
 CMAKEOPT := -DCMAKE_BUILD_TYPE=Release
 endif
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench fuzz clean
 
 all: build
 
@@ -38,5 +40,14 @@ bench: build
 	@$(BUILD)/hexi bench frames --json
 	@$(BUILD)/hexi bench recruit --json
 
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_JOBS    ?= 2
+fuzz: deps
+	@[ -f $(FUZZ_BUILD)/CMakeCache.txt ] || CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DHEXI_FUZZ=ON \
+		-DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	@cmake --build $(FUZZ_BUILD) --target fuzzers -j $(FUZZ_JOBS)
+	@scripts/fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZERS)
+
 clean:
-	rm -rf build build-san
+	rm -rf build build-san build-fuzz

@@ -1,0 +1,19 @@
+/* Fuzz the exoskeleton reader (cadin_exo_read) on a .urdf file. Mesh files it names are
+ * looked up next to the input, where only m.stl (a small tetrahedron) exists. */
+#include "cad_in/cad_in.h"
+#include "fuzz_common.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  static int once;
+  if (!once) {
+    fuzz_write_stl();
+    once = 1;
+  }
+  const char *path = fuzz_write("exo.urdf", data, size);
+  cadin_exo *exo = NULL;
+  hexi_error err = {0};
+  cadin_exo_read(path, &exo, &err);
+  fuzz_report(&err);
+  cadin_exo_free(exo);
+  return 0;
+}
