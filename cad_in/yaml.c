@@ -3,6 +3,7 @@
 #include "cad_in/exo_private.h"
 #include "cad_in/text_private.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -126,8 +127,66 @@ hexi_status cadin_yaml_items(cadin_yaml *c, struct fy_node *root, const char *ke
   return HEXI_OK;
 }
 
+/* Length of the well-formed UTF-8 sequence at s[0..n) (1 to 4), or 0 when it is not one
+ * (stray continuation byte, overlong form, surrogate, beyond U+10FFFF, cut short). */
+static size_t utf8_seq(const unsigned char *s, size_t n) {
+  unsigned char c = s[0];
+  if (c < 0x80) return 1;
+  size_t len;
+  unsigned lo = 0x80, hi = 0xBF; /* range of the second byte */
+  if (c >= 0xC2 && c <= 0xDF) len = 2;
+  else if (c >= 0xE0 && c <= 0xEF) {
+    len = 3;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    len = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+  } else return 0;
+  if (n < len || s[1] < lo || s[1] > hi) return 0;
+  for (size_t i = 2; i < len; i++)
+    if ((s[i] & 0xC0) != 0x80) return 0;
+  return len;
+}
+
+/* HEXI_OK when the file is UTF-8 throughout (or cannot be read: libfyaml says so then), else
+ * an error naming the line and column of the first byte that is not. YAML files are UTF-8,
+ * and libfyaml 0.7.12 never returns on some that are not (a directive line, '%', ending the
+ * file in an invalid byte: found by fuzz/fuzz_exo_yaml.c, docs/reliability.md). */
+static hexi_status check_utf8(const char *path, hexi_error *err) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return HEXI_OK;
+  unsigned char buf[65536 + 4];
+  size_t have = 0, n;
+  int line = 1, col = 1;
+  hexi_status st = HEXI_OK;
+  while (st == HEXI_OK && (n = fread(buf + have, 1, sizeof buf - 4 - have, fp)) + have > 0) {
+    size_t len = have + n, i = 0;
+    int eof = n == 0 || feof(fp);
+    while (i < len) {
+      size_t k = utf8_seq(buf + i, len - i);
+      if (!k && !eof && len - i < 4) break; /* a sequence cut by the buffer: read on */
+      if (!k) {
+        st = hexi_fail(err, HEXI_EINPUT, "%s:%d: not valid YAML: byte 0x%02X at column %d is not UTF-8; save the file as UTF-8",
+                       path, line, buf[i], col);
+        break;
+      }
+      if (buf[i] == '\n') line++, col = 1;
+      else col++;
+      i += k;
+    }
+    have = len - i;
+    memmove(buf, buf + i, have);
+    if (eof) break;
+  }
+  fclose(fp);
+  return st;
+}
+
 /* Parse the file; on a syntax error, the first message libfyaml collected. */
 struct fy_document *cadin_yaml_parse(const char *path, hexi_error *err) {
+  if (check_utf8(path, err)) return NULL;
   struct fy_diag_cfg dcfg;
   fy_diag_cfg_default(&dcfg);
   struct fy_diag *diag = fy_diag_create(&dcfg);
