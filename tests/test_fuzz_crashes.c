@@ -118,7 +118,27 @@ static void every_saved_crash(void **state) {
   print_message("%d saved fuzzer input(s) read without a crash\n", n);
 }
 
+/* libfyaml 0.7.12 never returned on a directive line ending the file in a byte that is not
+ * UTF-8 (found by fuzz_exo_yaml): the YAML readers refuse such files first, naming the place. */
+static void yaml_not_utf8(void **state) {
+  (void)state;
+  hexi_error err = {0};
+  cadin_exo *e = NULL;
+  assert_int_equal(cadin_exo_read(put("fuzz-hang.yaml", "%\xff", 2), &e, &err), HEXI_EINPUT);
+  assert_null(e);
+  assert_non_null(strstr(err.msg, ":1: not valid YAML: byte 0xFF at column 2 is not UTF-8"));
+  hexi_error_clear(&err);
+  cadin_study *s = NULL;
+  assert_int_equal(cadin_study_read(put("fuzz-hang-study.yaml", "name: x\n%\xc3", 10), &s, &err), HEXI_EINPUT);
+  assert_null(s);
+  assert_non_null(strstr(err.msg, ":2: not valid YAML: byte 0xC3 at column 2 is not UTF-8"));
+  hexi_error_clear(&err);
+  /* UTF-8 beyond ASCII is fine */
+  assert_int_equal(cadin_exo_read(put("fuzz-utf8.yaml", "name: caf\xc3\xa9 \xf0\x9f\xa6\xbf\n", 17), &e, &err), HEXI_EINPUT);
+  assert_null(strstr(err.msg, "UTF-8"));
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(every_saved_crash)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(every_saved_crash), cmocka_unit_test(yaml_not_utf8)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
