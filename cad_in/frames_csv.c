@@ -4,6 +4,7 @@
 #include "cad_in/cad_in.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -99,7 +100,9 @@ hexi_status cadin_frames_read_csv(const char *path, hexi_frameset *set, hexi_err
         f.angle_deg = NAN;
         continue;
       }
-      if (!parse_num(s, &x) || ((c == COL_LINE || c == COL_NODE) && (x != (int)x))) {
+      /* an integer column: in int's range first, (int)x of a larger number is undefined */
+      if (!parse_num(s, &x) ||
+          ((c == COL_LINE || c == COL_NODE) && (!(x >= INT_MIN && x <= INT_MAX) || x != (int)x))) {
         st = hexi_fail(err, HEXI_EINPUT, "%s:%ld: column '%s' holds '%s', not a finite %s", path, lineno,
                        col_names[c], s, (c == COL_LINE || c == COL_NODE) ? "integer" : "number");
         goto done;
