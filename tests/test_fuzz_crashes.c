@@ -138,7 +138,21 @@ static void yaml_not_utf8(void **state) {
   assert_null(strstr(err.msg, "UTF-8"));
 }
 
+/* A node number beyond int's range was converted with (int)x, undefined (fuzz_frames_csv, UBSan). */
+static void frames_node_beyond_int(void **state) {
+  (void)state;
+  static const char csv[] = "name,line,node,angle_deg,ox,oy,oz,nx,ny,nz,tx,ty,tz,bx,by,bz,area_m2\n"
+                            "thigh,0,3e36,0,0.1,0,0.4,1,0,0,0,1,0,0,0,1,0.0004\n";
+  hexi_frameset set;
+  hexi_frameset_init(&set);
+  hexi_error err = {0};
+  assert_int_equal(cadin_frames_read_csv(put("fuzz-node.csv", csv, sizeof csv - 1), &set, &err), HEXI_EINPUT);
+  assert_non_null(strstr(err.msg, ":2: column 'node' holds '3e36', not a finite integer"));
+  hexi_frameset_free(&set);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(every_saved_crash), cmocka_unit_test(yaml_not_utf8)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(every_saved_crash), cmocka_unit_test(yaml_not_utf8),
+                                     cmocka_unit_test(frames_node_beyond_int)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
