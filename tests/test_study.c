@@ -243,23 +243,33 @@ static void run_twice_same_bits(void **state) {
   free_study(s);
 }
 
+/* The study given as text, compiled and run for mode, must stop with status want and a message holding
+ * needle1 and needle2 (NULL: not checked). */
+static void run_fails(const char *name, const char *text, study_mode mode, hexi_status want, const char *needle1,
+                      const char *needle2) {
+  cadin_study *spec = test_read_study(name, text);
+  study *s = NULL;
+  hexi_error err;
+  hexi_error_clear(&err);
+  hexi_status st = study_create(spec, mode, GAIT2392, &s, &err);
+  if (!st) st = study_run(s, &err);
+  cadin_study_free(spec);
+  study_destroy(s);
+  if (st != want || !strstr(err.msg, needle1) || (needle2 && !strstr(err.msg, needle2)))
+    fprintf(stderr, "%s: status %d: %s\n", name, (int)st, err.msg);
+  assert_int_equal(st, want);
+  assert_non_null(strstr(err.msg, needle1));
+  if (needle2) assert_non_null(strstr(err.msg, needle2));
+}
+
 /* A crouch without a floor: the pelvis residuals carry the whole weight; the run fails (exit 1) saying
  * the model cannot balance and that a support is missing, unless the study allows it (then it warns and
  * the residuals' share of body weight is in the results). */
 static void unbalanced_run_fails(void **state) {
   (void)state;
-  cadin_study *spec = test_read_study("no_floor.yaml", "posture: {knee_angle_r: -30}\n");
-  study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  hexi_status st = study_create(spec, STUDY_RUN, GAIT2392, &s, &err);
-  if (!st) st = study_run(s, &err);
-  assert_int_equal(st, HEXI_ECOMPUTE);
-  assert_non_null(strstr(err.msg, "the model cannot balance at t = 0 s"));
-  assert_non_null(strstr(err.msg, "a support is missing"));
-  study_destroy(s);
-  cadin_study_free(spec);
-  s = run_mode("no_floor_allowed.yaml", "posture: {knee_angle_r: -30}\nrecruitment: {allow_unbalanced: true}\n",
+  run_fails("no_floor.yaml", "posture: {knee_angle_r: -30}\n", STUDY_RUN, HEXI_ECOMPUTE,
+            "the model cannot balance at t = 0 s", "a support is missing");
+  study *s = run_mode("no_floor_allowed.yaml", "posture: {knee_angle_r: -30}\nrecruitment: {allow_unbalanced: true}\n",
                STUDY_RUN);
   assert_true(s->in.allow_unbalanced);
   assert_close(s->bw_share_residual[0], 1.0, 1e-6); /* the residuals hold up the whole weight */
@@ -321,17 +331,7 @@ static void attachment_in_the_wrong_unit(void **state) {
            "    - {name: shank_strap, frame: shank_cuff_centre, body: tibia_r, xyz: [0.065, -0.185, 0], rpy: [-90, 0, 0],\n"
            "       constrain: [tx, ty]}\n",
            KNEE_EXO);
-  cadin_study *spec = test_read_study("cm_strap.yaml", text);
-  study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  hexi_status st = study_create(spec, STUDY_ID, GAIT2392, &s, &err);
-  if (!st) st = study_run(s, &err);
-  assert_int_equal(st, HEXI_EINPUT);
-  assert_non_null(strstr(err.msg, "cannot be placed on its attachments"));
-  assert_non_null(strstr(err.msg, "length_unit"));
-  study_destroy(s);
-  cadin_study_free(spec);
+  run_fails("cm_strap.yaml", text, STUDY_ID, HEXI_EINPUT, "cannot be placed on its attachments", "length_unit");
 }
 
 /* A copy of the squat's force plates with every time + dt s and every point column (*_p[xyz])
