@@ -392,15 +392,8 @@ static void plates_outside_the_motion(void **state) {
   (void)state;
   char text[8192];
   snprintf(text, sizeof text, "motion:\n  file: %s\n  external_loads: %s\n", SQUAT, plates_copy("plates_late", 10, 1));
-  cadin_study *spec = test_read_study("late_plates.yaml", text);
-  study *st = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(study_create(spec, STUDY_ID, GAIT2392, &st, &err), HEXI_EINPUT);
-  assert_null(st);
-  assert_non_null(strstr(err.msg, "late_plates.yaml:2: external loads: the force data of"));
-  assert_non_null(strstr(err.msg, "run 10 .. 14 s but the motion is analysed over 0 .. 4 s"));
-  cadin_study_free(spec);
+  run_fails("late_plates.yaml", text, STUDY_ID, HEXI_EINPUT, "late_plates.yaml:2: external loads: the force data of",
+            "run 10 .. 14 s but the motion is analysed over 0 .. 4 s");
 }
 
 /* Plate positions in mm (the squat's points x 1000): the point of the loaded plate lies metres from
@@ -425,16 +418,8 @@ static void plates_in_millimetres(void **state) {
  * both ranges: a wrong file or a time in the wrong unit must not shorten the analysis silently. */
 static void window_past_the_motion(void **state) {
   (void)state;
-  cadin_study *spec = test_read_study("window.yaml",
-                                      "motion:\n  file: " HEXI_DATA_DIR "/examples/motion/squat.mot\n  from: 1\n  to: 10\n");
-  study *s = NULL;
-  hexi_error err;
-  hexi_error_clear(&err);
-  assert_int_equal(study_create(spec, STUDY_ID, GAIT2392, &s, &err), HEXI_EINPUT);
-  assert_null(s);
-  assert_non_null(strstr(err.msg, "window.yaml:2: motion: the analysis window 1 .. 10 s reaches past"));
-  assert_non_null(strstr(err.msg, "runs 0 .. 4 s"));
-  cadin_study_free(spec);
+  run_fails("window.yaml", "motion:\n  file: " HEXI_DATA_DIR "/examples/motion/squat.mot\n  from: 1\n  to: 10\n", STUDY_ID,
+            HEXI_EINPUT, "window.yaml:2: motion: the analysis window 1 .. 10 s reaches past", "runs 0 .. 4 s");
 }
 
 int main(void) {
