@@ -4,6 +4,7 @@
 #ifndef HEXI_FUZZ_COMMON_H
 #define HEXI_FUZZ_COMMON_H
 
+#include "cad_in/cad_in.h"
 #include "core/core.h"
 
 #include <stdint.h>
@@ -83,6 +84,17 @@ static inline void fuzz_write_grf(void) {
       "0.5\t0\t360\t0\t0.1\t0\t0.1\t0\t0\t0\t0\t360\t0\t0.1\t0\t-0.1\t0\t0\t0\n"
       "1\t0\t370\t0\t0.1\t0\t0.1\t0\t0\t0\t0\t370\t0\t0.1\t0\t-0.1\t0\t0\t0\n";
   fuzz_write("grf.mot", (const uint8_t *)grf, sizeof grf - 1);
+}
+
+/* One exoskeleton file read by cadin_exo_read (the format from name's extension) and freed. */
+static inline int fuzz_exo_read(const char *name, const uint8_t *data, size_t size) {
+  const char *path = fuzz_write(name, data, size);
+  cadin_exo *exo = NULL;
+  hexi_error err = {0};
+  cadin_exo_read(path, &exo, &err);
+  fuzz_report(&err);
+  cadin_exo_free(exo);
+  return 0;
 }
 
 #endif

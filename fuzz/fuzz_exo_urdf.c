@@ -9,11 +9,5 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     fuzz_write_stl();
     once = 1;
   }
-  const char *path = fuzz_write("exo.urdf", data, size);
-  cadin_exo *exo = NULL;
-  hexi_error err = {0};
-  cadin_exo_read(path, &exo, &err);
-  fuzz_report(&err);
-  cadin_exo_free(exo);
-  return 0;
+  return fuzz_exo_read("exo.urdf", data, size);
 }

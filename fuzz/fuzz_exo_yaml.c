@@ -12,11 +12,5 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     fuzz_copy("data/examples/knee_exo/tension.csv", "tension.csv");
     once = 1;
   }
-  const char *path = fuzz_write("exo.yaml", data, size);
-  cadin_exo *exo = NULL;
-  hexi_error err = {0};
-  cadin_exo_read(path, &exo, &err);
-  fuzz_report(&err);
-  cadin_exo_free(exo);
-  return 0;
+  return fuzz_exo_read("exo.yaml", data, size);
 }
