@@ -497,6 +497,10 @@ typedef struct body_eq_options {
 
 body_eq_options body_eq_options_default(void);
 
+/* The mobilities of joint j: its distinct unlocked coordinates into coord (in axis order), their
+ * count returned (0 .. 6); the joint's reactions are the 6 - count constrained directions. */
+int body_joint_mobilities(const body_model *model, int j, int coord[6]);
+
 typedef struct body_eq {
   const body_model *model; /* not owned; must outlive the equations */
   /* C (m x n) by columns (CSC, as in CSparse): pattern fixed by body_eq_create, values per frame */

@@ -87,17 +87,19 @@ static char *name_of(hexi_arena *arena, const char *fmt, const char *a, const ch
 }
 
 /* Mobile (unlocked) coordinates of each joint: the coordinates of its axes. */
-static void joint_mobilities(const body_model *m, body_eq *eq) {
-  for (int j = 0; j < m->njoint; j++) {
-    int *mob = eq->joint_mobile + 6 * j, n = 0;
-    for (int a = 0; a < 6; a++) {
-      int c = m->joint_axis_coord[6 * j + a], seen = 0;
-      if (c < 0 || m->coord_locked[c]) continue;
-      for (int i = 0; i < n; i++) seen |= mob[i] == c;
-      if (!seen) mob[n++] = c;
-    }
-    eq->joint_nmobile[j] = n;
+int body_joint_mobilities(const body_model *m, int j, int coord[6]) {
+  int n = 0;
+  for (int a = 0; a < 6; a++) {
+    int c = m->joint_axis_coord[6 * j + a], seen = 0;
+    if (c < 0 || m->coord_locked[c]) continue;
+    for (int i = 0; i < n; i++) seen |= coord[i] == c;
+    if (!seen) coord[n++] = c;
   }
+  return n;
+}
+
+static void joint_mobilities(const body_model *m, body_eq *eq) {
+  for (int j = 0; j < m->njoint; j++) eq->joint_nmobile[j] = body_joint_mobilities(m, j, eq->joint_mobile + 6 * j);
 }
 
 /* Reaction columns of joint j: its constrained directions, none when the options switch it off. */

@@ -31,16 +31,10 @@ void study_variant_get(const cadin_study *spec, int k, study_variant *v, int *de
 
 /* ------------------------------------------------------------ which human body each segment moves with */
 
-/* Mobile (unlocked) coordinates of joint j. */
+/* Mobile (unlocked) coordinates of joint j (body_joint_mobilities). */
 static int joint_mobile(const body_model *m, int j) {
-  int n = 0, seen[6] = {-1, -1, -1, -1, -1, -1};
-  for (int a = 0; a < 6; a++) {
-    int c = m->joint_axis_coord[6 * j + a], dup = 0;
-    if (c < 0 || m->coord_locked[c]) continue;
-    for (int i = 0; i < n; i++) dup |= seen[i] == c;
-    if (!dup) seen[n++] = c;
-  }
-  return n;
+  int coord[6];
+  return body_joint_mobilities(m, j, coord);
 }
 
 
