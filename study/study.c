@@ -873,6 +873,14 @@ static void warn_implausible(const study *s) {
               STUDY_MOMENT_MAX_NM);
 }
 
+/* Time frame f for a message, into buf (CADIN_LABEL_MAX + 16 bytes): "t = T s", or a static case's
+ * name (in quotes after "case" when quoted). Returns buf. */
+static const char *frame_label(const study *s, int f, int quoted, char *buf) {
+  if (!s->ncase) snprintf(buf, CADIN_LABEL_MAX + 16, "t = %g s", s->time[f]);
+  else snprintf(buf, CADIN_LABEL_MAX + 16, quoted ? "case '%s'" : "%s", s->case_name[f]);
+  return buf;
+}
+
 /* One warning naming the frames where the residuals carried more than CONTACT_RESIDUAL_WARN_BW of
  * body weight: the model did not balance there. */
 static void warn_residuals(const study *s) {
@@ -882,11 +890,9 @@ static void warn_residuals(const study *s) {
   for (int f = 0; f < s->nframe; f++) {
     if (!(s->residual_force[f] > limit)) continue;
     worst = fmax(worst, s->residual_force[f]);
+    char label[CADIN_LABEL_MAX + 16];
     if (n++ < 8 && at < (int)sizeof list - 48)
-      at += snprintf(list + at, sizeof list - (size_t)at, "%s%s%s", n > 1 ? ", " : "",
-                     s->ncase ? s->case_name[f] : "", s->ncase ? "" : "");
-    if (!s->ncase && n <= 8 && at < (int)sizeof list - 48)
-      at += snprintf(list + at, sizeof list - (size_t)at, "t = %g s", s->time[f]);
+      at += snprintf(list + at, sizeof list - (size_t)at, "%s%s", n > 1 ? ", " : "", frame_label(s, f, 0, label));
   }
   if (n && !(!s->in.allow_unbalanced && worst > STUDY_UNBALANCED_BW * s->body_weight_n)) /* check_balance fails those */
     hexi_warn("%s:%s%s%s the pelvis residuals carry up to %.1f N (%.0f %% of body weight; more than %.0f %%, %.1f N, "
@@ -908,9 +914,8 @@ static hexi_status check_balance(const study *s, hexi_error *err) {
         (worst < 0 || s->residual_force[f] > s->residual_force[worst]))
       worst = f;
   if (worst < 0) return HEXI_OK;
-  char at[160], shortage[1024] = "";
-  if (s->ncase) snprintf(at, sizeof at, "case '%s'", s->case_name[worst]);
-  else snprintf(at, sizeof at, "t = %g s", s->time[worst]);
+  char at[CADIN_LABEL_MAX + 16], shortage[1024] = "";
+  frame_label(s, worst, 1, at);
   const contact_model *c = s->contact;
   size_t len = 0;
   for (int i = 0; c && i < c->ninterface && len < sizeof shortage - 200; i++) {

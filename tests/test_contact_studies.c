@@ -1,4 +1,4 @@
-/* Physics the contact model must reproduce (docs/contact.md; thesis ch. 3–5, ../shared/docs/METHODS.md),
+/* Physics the contact model must reproduce (docs/contact.md; thesis ch. 3–5),
  * on studies written by the tests:
  *   - a seated person on inclined plane seats: fixed in the world, the seat needs friction
  *     mu >= tan(angle) to push straight up and the floor's friction braces the person below it; on a
